@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.22)
+project(sphmovie VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(SPH_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+set(SPH_SANITIZE "" CACHE STRING "Sanitizers to enable: address, undefined, thread (comma separated)")
+
+include(cmake/Warnings.cmake)
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(common)
+add_subdirectory(solver)
+add_subdirectory(cases)
+add_subdirectory(media)
+add_subdirectory(render)
+add_subdirectory(app)
+
+if(SPH_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(SPH_BUILD_BENCH)
+    add_subdirectory(bench)
+endif()

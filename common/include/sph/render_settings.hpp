@@ -1,0 +1,42 @@
+#pragma once
+// Render settings as plain data: cases/ fills them from the case file's [render] and [output]
+// tables, render/ reads them. Neither module depends on the other.
+#include <string>
+#include <vector>
+
+namespace sph {
+
+struct RenderSettings {
+    std::string style = "color";       ///< "color" (colour map) or "paper" (black on white)
+    std::string colormap = "viridis";  ///< "viridis", "coolwarm" (diverging), "grey"
+    std::string color_by = "pressure"; ///< "pressure", "speed", "density", "type"
+    /// Fixed colour range in the quantity's SI unit (Pa, m/s, kg/m^3). When min == max the case
+    /// loader fills it (pressure: 0 .. rho0 g H).
+    double range_min = 0;
+    double range_max = 0;
+    std::string boundary_color = "#8c5a3c"; ///< boundary particles (hex RGB)
+    std::string background = "#ffffff";
+    bool colorbar = true;
+    bool time_label = true;
+    bool axes = false;
+    std::string title; ///< optional title drawn on frames; empty = none
+    int width = 1280;  ///< frame size in pixels
+    int height = 720;
+};
+
+struct OutputPlan {
+    std::vector<double> times;      ///< figure panel times (s)
+    double frame_interval = 0;      ///< simulated s between movie frames; 0 = no movie/frames
+    double metrics_interval = 0.01; ///< simulated s between metrics.csv rows
+    int fps = 30;
+    bool movie = true;   ///< write movie.mp4 (needs frame_interval > 0)
+    bool gif = false;    ///< write movie.gif
+    bool frames = false; ///< write frames/NNNNN.png
+    bool figure = true;  ///< write figure.png from `times`
+    bool vtk = true;     ///< write .vtp + .pvd at snapshot times
+    int figure_columns = 3;
+    int figure_width = 1800; ///< figure sheet width in pixels
+    int crf = 20;            ///< H.264 constant rate factor
+};
+
+} // namespace sph

@@ -1,0 +1,2 @@
+add_library(sph_render INTERFACE)
+target_link_libraries(sph_render INTERFACE sph_common)

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Quick start: installs what is missing, builds, and runs the dam-break case into out/dam_break/.
+# Extra arguments go to `sphmovie run` (e.g. ./run.sh --set physics.alpha=0.05).
+set -euo pipefail
+cd "$(dirname "$0")"
+scripts/setup.sh
+build/app/sphmovie run cases/dam_break.toml -o out/dam_break "$@"

@@ -1,0 +1,19 @@
+# Test helper: one GoogleTest executable per call, registered with ctest under a label
+# (unit: seconds; validation: physics against references, minutes; render: images and media).
+include(GoogleTest)
+function(sph_add_gtest name)
+    cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${T_SOURCES})
+    target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main sph_warnings)
+    target_compile_definitions(${name} PRIVATE
+        SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+    if(NOT T_TIMEOUT)
+        set(T_TIMEOUT 120)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+                         DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(validation)
+add_subdirectory(render)
