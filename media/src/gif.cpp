@@ -1,0 +1,274 @@
+// GifWriter: per-frame popularity palette -> PAL8 AVFrame -> libavcodec "gif" -> "gif" muxer.
+#include "sph/media/gif.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/error.h>
+#include <libavutil/opt.h>
+}
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <filesystem>
+#include <numeric>
+#include <system_error>
+
+#include "sph/error.hpp"
+
+namespace sph::media {
+
+namespace {
+
+std::string avErr(int code) {
+    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+    av_strerror(code, buf, sizeof buf);
+    return buf;
+}
+
+int binOf(const std::uint8_t* px) {
+    return ((px[0] >> 3) << 10) | ((px[1] >> 3) << 5) | (px[2] >> 3);
+}
+
+} // namespace
+
+void quantizeImage(const Image& img, std::vector<std::uint8_t>& indices,
+                   std::vector<std::uint32_t>& palette) {
+    constexpr int kBins = 1 << 15;
+    const std::size_t n = static_cast<std::size_t>(img.width) * img.height;
+    const int ch = img.channels;
+    std::vector<std::uint32_t> count(kBins, 0);
+    std::vector<std::array<std::uint64_t, 3>> sum(kBins, {0, 0, 0});
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t* px = img.pixels.data() + i * ch;
+        const int b = binOf(px);
+        ++count[b];
+        sum[b][0] += px[0];
+        sum[b][1] += px[1];
+        sum[b][2] += px[2];
+    }
+    std::vector<int> used;
+    for (int b = 0; b < kBins; ++b) {
+        if (count[b]) {
+            used.push_back(b);
+        }
+    }
+    // Most frequent bins first; equal counts in bin order, so the result is fully determined.
+    std::stable_sort(used.begin(), used.end(), [&](int a, int b) { return count[a] > count[b]; });
+    const std::size_t k = std::min<std::size_t>(used.size(), 256);
+    palette.assign(k, 0);
+    std::vector<std::array<int, 3>> pal_rgb(k);
+    std::vector<int> bin_index(kBins, -1);
+    for (std::size_t j = 0; j < k; ++j) {
+        const int b = used[j];
+        for (int c = 0; c < 3; ++c) {
+            pal_rgb[j][c] = static_cast<int>((sum[b][c] + count[b] / 2) / count[b]);
+        }
+        palette[j] = (static_cast<std::uint32_t>(pal_rgb[j][0]) << 16) |
+                     (static_cast<std::uint32_t>(pal_rgb[j][1]) << 8) |
+                     static_cast<std::uint32_t>(pal_rgb[j][2]);
+        bin_index[b] = static_cast<int>(j);
+    }
+    // Bins that did not make the palette map to the nearest entry (by their mean colour).
+    for (std::size_t u = k; u < used.size(); ++u) {
+        const int b = used[u];
+        std::array<int, 3> c;
+        for (int q = 0; q < 3; ++q) {
+            c[q] = static_cast<int>((sum[b][q] + count[b] / 2) / count[b]);
+        }
+        int best = 0;
+        int best_d = 1 << 30;
+        for (std::size_t j = 0; j < k; ++j) {
+            const int dr = c[0] - pal_rgb[j][0], dg = c[1] - pal_rgb[j][1],
+                      db = c[2] - pal_rgb[j][2];
+            const int d = 2 * dr * dr + 4 * dg * dg + 3 * db * db;
+            if (d < best_d) {
+                best_d = d;
+                best = static_cast<int>(j);
+            }
+        }
+        bin_index[b] = best;
+    }
+    indices.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        indices[i] = static_cast<std::uint8_t>(bin_index[binOf(img.pixels.data() + i * ch)]);
+    }
+}
+
+struct GifWriter::Impl {
+    std::string path, tmp;
+    int width = 0, height = 0, delay = 0;
+    long long frames = 0;
+    bool finished = false;
+    AVFormatContext* fmt = nullptr;
+    AVCodecContext* enc = nullptr;
+    AVStream* stream = nullptr;
+    AVFrame* frame = nullptr;
+    AVPacket* pkt = nullptr;
+    std::vector<std::uint8_t> indices;
+    std::vector<std::uint32_t> palette;
+
+    ~Impl() {
+        release();
+        if (!finished && !tmp.empty()) {
+            std::error_code ec;
+            std::filesystem::remove(tmp, ec);
+        }
+    }
+    void release() {
+        av_frame_free(&frame);
+        av_packet_free(&pkt);
+        avcodec_free_context(&enc);
+        if (fmt) {
+            if (fmt->pb) {
+                avio_closep(&fmt->pb);
+            }
+            avformat_free_context(fmt);
+            fmt = nullptr;
+        }
+    }
+    void encode(AVFrame* f) {
+        int rc = avcodec_send_frame(enc, f);
+        if (rc < 0) {
+            throw IoError("GIF " + path + ": encoding failed: " + avErr(rc));
+        }
+        for (;;) {
+            rc = avcodec_receive_packet(enc, pkt);
+            if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) {
+                return;
+            }
+            if (rc < 0) {
+                throw IoError("GIF " + path + ": encoder error: " + avErr(rc));
+            }
+            if (pkt->duration <= 0) {
+                pkt->duration = delay;
+            }
+            av_packet_rescale_ts(pkt, enc->time_base, stream->time_base);
+            pkt->stream_index = stream->index;
+            rc = av_interleaved_write_frame(fmt, pkt);
+            av_packet_unref(pkt);
+            if (rc < 0) {
+                throw IoError("GIF " + path + ": write failed: " + avErr(rc) + " (disk full?)");
+            }
+        }
+    }
+};
+
+GifWriter::GifWriter(const std::string& path, int width, int height, int delay_cs)
+    : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.path = path;
+    m.width = width;
+    m.height = height;
+    m.delay = delay_cs;
+    if (width <= 0 || height <= 0 || width > 65535 || height > 65535) {
+        throw InputError("GIF " + path + ": frame size " + std::to_string(width) + "x" +
+                         std::to_string(height) + " must be between 1 and 65535 pixels");
+    }
+    if (delay_cs < 2 || delay_cs > 65535) {
+        throw InputError("GIF " + path + ": frame delay " + std::to_string(delay_cs) +
+                         " cs must be between 2 and 65535 hundredths of a second");
+    }
+    const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_GIF);
+    if (!codec) {
+        throw IoError("GIF " + path + ": this FFmpeg build has no GIF encoder");
+    }
+    m.tmp = path + ".tmp";
+    int rc = avformat_alloc_output_context2(&m.fmt, nullptr, "gif", m.tmp.c_str());
+    if (rc < 0 || !m.fmt) {
+        throw IoError("GIF " + path + ": cannot create the GIF muxer: " + avErr(rc));
+    }
+    m.enc = avcodec_alloc_context3(codec);
+    m.enc->width = width;
+    m.enc->height = height;
+    m.enc->pix_fmt = AV_PIX_FMT_PAL8;
+    m.enc->time_base = AVRational{1, 100};
+    rc = avcodec_open2(m.enc, codec, nullptr);
+    if (rc < 0) {
+        throw IoError("GIF " + path + ": cannot open the GIF encoder: " + avErr(rc));
+    }
+    m.stream = avformat_new_stream(m.fmt, nullptr);
+    m.stream->time_base = m.enc->time_base;
+    avcodec_parameters_from_context(m.stream->codecpar, m.enc);
+    rc = avio_open(&m.fmt->pb, m.tmp.c_str(), AVIO_FLAG_WRITE);
+    if (rc < 0) {
+        throw IoError("GIF " + path + ": cannot open " + m.tmp + " for writing: " + avErr(rc) +
+                      "; check that the directory exists and is writable");
+    }
+    AVDictionary* opts = nullptr;
+    av_dict_set(&opts, "loop", "0", 0); // 0 = loop forever
+    rc = avformat_write_header(m.fmt, &opts);
+    av_dict_free(&opts);
+    if (rc < 0) {
+        throw IoError("GIF " + path + ": cannot write the header: " + avErr(rc));
+    }
+    m.frame = av_frame_alloc();
+    m.pkt = av_packet_alloc();
+    m.frame->format = AV_PIX_FMT_PAL8;
+    m.frame->width = width;
+    m.frame->height = height;
+    rc = av_frame_get_buffer(m.frame, 0);
+    if (rc < 0) {
+        throw IoError("GIF " + path + ": cannot allocate a frame: " + avErr(rc));
+    }
+}
+
+GifWriter::~GifWriter() = default;
+
+void GifWriter::addFrame(const Image& img) {
+    Impl& m = *impl_;
+    if (m.finished) {
+        throw Error("GIF " + m.path + ": addFrame() after finish()");
+    }
+    if (img.width != m.width || img.height != m.height ||
+        (img.channels != 3 && img.channels != 4)) {
+        throw InputError("GIF " + m.path + ": frame " + std::to_string(m.frames) + " is " +
+                         std::to_string(img.width) + "x" + std::to_string(img.height) + "x" +
+                         std::to_string(img.channels) + " but the GIF is " +
+                         std::to_string(m.width) + "x" + std::to_string(m.height) + " RGB/RGBA");
+    }
+    quantizeImage(img, m.indices, m.palette);
+    int rc = av_frame_make_writable(m.frame);
+    if (rc < 0) {
+        throw IoError("GIF " + m.path + ": frame buffer not writable: " + avErr(rc));
+    }
+    for (int y = 0; y < m.height; ++y) {
+        std::memcpy(m.frame->data[0] + static_cast<std::ptrdiff_t>(y) * m.frame->linesize[0],
+                    m.indices.data() + static_cast<std::size_t>(y) * m.width, m.width);
+    }
+    auto* pal = reinterpret_cast<std::uint32_t*>(m.frame->data[1]);
+    for (int j = 0; j < 256; ++j) {
+        const std::uint32_t rgb = j < static_cast<int>(m.palette.size()) ? m.palette[j] : 0;
+        pal[j] = 0xFF000000u | rgb; // AVPALETTE entries are native-endian ARGB
+    }
+    m.frame->pts = m.frames * m.delay;
+    m.encode(m.frame);
+    ++m.frames;
+}
+
+void GifWriter::finish() {
+    Impl& m = *impl_;
+    if (m.finished) {
+        return;
+    }
+    m.encode(nullptr);
+    int rc = av_write_trailer(m.fmt);
+    if (rc < 0) {
+        throw IoError("GIF " + m.path + ": writing the trailer failed: " + avErr(rc));
+    }
+    m.release();
+    std::error_code ec;
+    std::filesystem::rename(m.tmp, m.path, ec);
+    if (ec) {
+        std::filesystem::remove(m.tmp, ec);
+        throw IoError("GIF " + m.path + ": rename from " + m.tmp + " failed: " + ec.message());
+    }
+    m.finished = true;
+}
+
+long long GifWriter::frameCount() const {
+    return impl_->frames;
+}
+
+} // namespace sph::media

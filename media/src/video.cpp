@@ -1,0 +1,309 @@
+// VideoWriter: RGB frames -> swscale to yuv420p -> encoder send/receive loop -> muxer.
+#include "sph/media/video.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/error.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+
+#include <algorithm>
+#include <filesystem>
+#include <system_error>
+#include <vector>
+
+#include "sph/error.hpp"
+
+namespace sph::media {
+
+namespace {
+
+std::string avErr(int code) {
+    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+    av_strerror(code, buf, sizeof buf);
+    return buf;
+}
+
+} // namespace
+
+struct VideoWriter::Impl {
+    std::string path, tmp, codec_name;
+    int width = 0, height = 0, fps = 0;
+    bool fallback = false;
+    bool finished = false;
+    long long frames = 0;
+    AVFormatContext* fmt = nullptr;
+    AVCodecContext* enc = nullptr;
+    AVStream* stream = nullptr;
+    AVFrame* frame = nullptr;
+    AVPacket* pkt = nullptr;
+    SwsContext* sws = nullptr;
+    int sws_src_channels = 0;
+    bool header_written = false;
+
+    // An unfinished writer (exception in the constructor or upstream) drops its temp file.
+    ~Impl() {
+        release();
+        if (!finished && !tmp.empty()) {
+            std::error_code ec;
+            std::filesystem::remove(tmp, ec);
+        }
+    }
+
+    void release() {
+        sws_freeContext(sws);
+        sws = nullptr;
+        av_frame_free(&frame);
+        av_packet_free(&pkt);
+        avcodec_free_context(&enc);
+        if (fmt) {
+            if (fmt->pb) {
+                avio_closep(&fmt->pb);
+            }
+            avformat_free_context(fmt);
+            fmt = nullptr;
+        }
+    }
+
+    // Tries to open `codec` with the writer's settings; returns the opened context or nullptr.
+    AVCodecContext* tryOpen(const AVCodec* codec, int crf, bool global_header) {
+        AVCodecContext* c = avcodec_alloc_context3(codec);
+        if (!c) {
+            return nullptr;
+        }
+        c->width = width;
+        c->height = height;
+        c->time_base = AVRational{1, fps};
+        c->framerate = AVRational{fps, 1};
+        c->pix_fmt = AV_PIX_FMT_YUV420P;
+        c->gop_size = std::max(1, 2 * fps);
+        c->max_b_frames = 2;
+        // swscale converts with BT.601 coefficients in limited range; tag the stream to match.
+        c->colorspace = AVCOL_SPC_SMPTE170M;
+        c->color_range = AVCOL_RANGE_MPEG;
+        c->color_primaries = AVCOL_PRI_BT709;
+        c->color_trc = AVCOL_TRC_IEC61966_2_1;
+        if (global_header) {
+            c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+        }
+        AVDictionary* opts = nullptr;
+        if (codec->id == AV_CODEC_ID_H264) {
+            av_dict_set(&opts, "crf", std::to_string(crf).c_str(), 0);
+            av_dict_set(&opts, "preset", "medium", 0);
+        } else {
+            // MPEG-4 part 2 has no CRF: map it onto a fixed quantiser (crf 20 -> q 3).
+            const int q = std::clamp(1 + (crf - 14) / 3, 1, 31);
+            c->flags |= AV_CODEC_FLAG_QSCALE;
+            c->global_quality = FF_QP2LAMBDA * q;
+        }
+        const int rc = avcodec_open2(c, codec, &opts);
+        av_dict_free(&opts);
+        if (rc < 0) {
+            avcodec_free_context(&c);
+            return nullptr;
+        }
+        return c;
+    }
+
+    void openEncoder(int crf, bool global_header) {
+        std::vector<const AVCodec*> candidates;
+        if (const AVCodec* x264 = avcodec_find_encoder_by_name("libx264")) {
+            candidates.push_back(x264);
+        }
+        void* it = nullptr;
+        while (const AVCodec* c = av_codec_iterate(&it)) {
+            if (av_codec_is_encoder(c) && c->id == AV_CODEC_ID_H264 &&
+                std::find(candidates.begin(), candidates.end(), c) == candidates.end()) {
+                candidates.push_back(c);
+            }
+        }
+        for (const AVCodec* c : candidates) {
+            if ((enc = tryOpen(c, crf, global_header))) {
+                codec_name = c->name;
+                return;
+            }
+        }
+        if (const AVCodec* m4 = avcodec_find_encoder(AV_CODEC_ID_MPEG4)) {
+            if ((enc = tryOpen(m4, crf, global_header))) {
+                codec_name = m4->name;
+                fallback = true;
+                return;
+            }
+        }
+        throw IoError("cannot create video " + path +
+                      ": no H.264 or MPEG-4 encoder could be opened; install an FFmpeg build "
+                      "with libx264 (Debian: libavcodec-extra) or the built-in mpeg4 encoder");
+    }
+
+    // Sends `f` (nullptr = flush) and writes every packet the encoder hands back.
+    void encode(AVFrame* f) {
+        int rc = avcodec_send_frame(enc, f);
+        if (rc < 0) {
+            throw IoError("video " + path + ": encoding frame " + std::to_string(frames) +
+                          " failed: " + avErr(rc));
+        }
+        for (;;) {
+            rc = avcodec_receive_packet(enc, pkt);
+            if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) {
+                return;
+            }
+            if (rc < 0) {
+                throw IoError("video " + path + ": encoder error: " + avErr(rc));
+            }
+            av_packet_rescale_ts(pkt, enc->time_base, stream->time_base);
+            pkt->stream_index = stream->index;
+            rc = av_interleaved_write_frame(fmt, pkt);
+            av_packet_unref(pkt);
+            if (rc < 0) {
+                throw IoError("video " + path + ": writing a packet to " + tmp +
+                              " failed: " + avErr(rc) + " (disk full?)");
+            }
+        }
+    }
+};
+
+VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps, int crf)
+    : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.path = path;
+    m.width = width;
+    m.height = height;
+    m.fps = fps;
+    if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0) {
+        throw InputError("video " + path + ": frame size " + std::to_string(width) + "x" +
+                         std::to_string(height) +
+                         " is not allowed; width and height must be positive and even (yuv420p "
+                         "halves the chroma planes); choose an even render width/height");
+    }
+    if (fps <= 0 || fps > 1000) {
+        throw InputError("video " + path + ": fps = " + std::to_string(fps) +
+                         " must be between 1 and 1000");
+    }
+    if (crf < 0 || crf > 51) {
+        throw InputError("video " + path + ": crf = " + std::to_string(crf) +
+                         " must be between 0 and 51 (lower = better quality)");
+    }
+    m.tmp = path + ".tmp";
+    // The container follows the final name's extension (.mp4 -> mp4); the temp name would not.
+    const AVOutputFormat* ofmt = av_guess_format(nullptr, path.c_str(), nullptr);
+    if (!ofmt) {
+        ofmt = av_guess_format("mp4", nullptr, nullptr);
+    }
+    int rc = avformat_alloc_output_context2(&m.fmt, ofmt, nullptr, m.tmp.c_str());
+    if (rc < 0 || !m.fmt) {
+        throw IoError("video " + path + ": cannot create the container: " + avErr(rc));
+    }
+    m.openEncoder(crf, (m.fmt->oformat->flags & AVFMT_GLOBALHEADER) != 0);
+
+    m.stream = avformat_new_stream(m.fmt, nullptr);
+    if (!m.stream) {
+        throw IoError("video " + path + ": cannot add a video stream");
+    }
+    m.stream->time_base = m.enc->time_base;
+    m.stream->avg_frame_rate = AVRational{fps, 1};
+    rc = avcodec_parameters_from_context(m.stream->codecpar, m.enc);
+    if (rc < 0) {
+        throw IoError("video " + path + ": cannot set stream parameters: " + avErr(rc));
+    }
+    rc = avio_open(&m.fmt->pb, m.tmp.c_str(), AVIO_FLAG_WRITE);
+    if (rc < 0) {
+        throw IoError("video " + path + ": cannot open " + m.tmp + " for writing: " + avErr(rc) +
+                      "; check that the directory exists and is writable");
+    }
+    AVDictionary* mux_opts = nullptr;
+    if (std::string(m.fmt->oformat->name).find("mp4") != std::string::npos ||
+        std::string(m.fmt->oformat->name).find("mov") != std::string::npos) {
+        av_dict_set(&mux_opts, "movflags", "+faststart", 0);
+    }
+    rc = avformat_write_header(m.fmt, &mux_opts);
+    av_dict_free(&mux_opts);
+    if (rc < 0) {
+        throw IoError("video " + path + ": cannot write the container header: " + avErr(rc));
+    }
+    m.header_written = true;
+
+    m.frame = av_frame_alloc();
+    m.pkt = av_packet_alloc();
+    if (!m.frame || !m.pkt) {
+        throw IoError("video " + path + ": out of memory allocating frame buffers");
+    }
+    m.frame->format = AV_PIX_FMT_YUV420P;
+    m.frame->width = width;
+    m.frame->height = height;
+    rc = av_frame_get_buffer(m.frame, 0);
+    if (rc < 0) {
+        throw IoError("video " + path + ": cannot allocate a frame: " + avErr(rc));
+    }
+}
+
+VideoWriter::~VideoWriter() = default;
+
+void VideoWriter::addFrame(const Image& img) {
+    Impl& m = *impl_;
+    if (m.finished) {
+        throw Error("video " + m.path + ": addFrame() after finish()");
+    }
+    if (img.width != m.width || img.height != m.height ||
+        (img.channels != 3 && img.channels != 4)) {
+        throw InputError("video " + m.path + ": frame " + std::to_string(m.frames) + " is " +
+                         std::to_string(img.width) + "x" + std::to_string(img.height) + "x" +
+                         std::to_string(img.channels) + " but the movie is " +
+                         std::to_string(m.width) + "x" + std::to_string(m.height) +
+                         " RGB/RGBA; render every frame at the same size");
+    }
+    if (!m.sws || m.sws_src_channels != img.channels) {
+        sws_freeContext(m.sws);
+        m.sws = sws_getContext(m.width, m.height,
+                               img.channels == 4 ? AV_PIX_FMT_RGBA : AV_PIX_FMT_RGB24, m.width,
+                               m.height, AV_PIX_FMT_YUV420P, SWS_BICUBIC | SWS_ACCURATE_RND,
+                               nullptr, nullptr, nullptr);
+        if (!m.sws) {
+            throw IoError("video " + m.path + ": cannot create the RGB->YUV converter");
+        }
+        m.sws_src_channels = img.channels;
+    }
+    int rc = av_frame_make_writable(m.frame);
+    if (rc < 0) {
+        throw IoError("video " + m.path + ": frame buffer not writable: " + avErr(rc));
+    }
+    const uint8_t* src[1] = {img.pixels.data()};
+    const int src_stride[1] = {img.width * img.channels};
+    sws_scale(m.sws, src, src_stride, 0, m.height, m.frame->data, m.frame->linesize);
+    m.frame->pts = m.frames;
+    m.encode(m.frame);
+    ++m.frames;
+}
+
+void VideoWriter::finish() {
+    Impl& m = *impl_;
+    if (m.finished) {
+        return;
+    }
+    m.encode(nullptr); // flush: drain every delayed (B-frame / lookahead) packet
+    int rc = av_write_trailer(m.fmt);
+    if (rc < 0) {
+        throw IoError("video " + m.path + ": writing the trailer failed: " + avErr(rc));
+    }
+    m.release();
+    std::error_code ec;
+    std::filesystem::rename(m.tmp, m.path, ec);
+    if (ec) {
+        std::filesystem::remove(m.tmp, ec);
+        throw IoError("video " + m.path + ": rename from " + m.tmp + " failed: " + ec.message());
+    }
+    m.finished = true;
+}
+
+const std::string& VideoWriter::codecName() const {
+    return impl_->codec_name;
+}
+bool VideoWriter::isFallback() const {
+    return impl_->fallback;
+}
+long long VideoWriter::frameCount() const {
+    return impl_->frames;
+}
+
+} // namespace sph::media

@@ -1,0 +1,542 @@
+// Renderer: layout, GL particle pass (instanced quads with an analytic disc coverage), read-back
+// with row flip, CPU overlays.
+#include "sph/render/renderer.hpp"
+
+#include "gl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "sph/error.hpp"
+
+namespace sph::render {
+
+namespace {
+
+constexpr Rgb kBlack{0, 0, 0};
+constexpr Rgb kText{25, 25, 25};
+constexpr Rgb kFrame{40, 40, 40};
+
+// ---------------------------------------------------------------- ticks and labels
+
+double niceStep(double range, int target) {
+    const double raw = range / std::max(1, target);
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    const double f = raw / mag;
+    const double nice = f < 1.5 ? 1 : f < 2.25 ? 2 : f < 3.5 ? 2.5 : f < 7.5 ? 5 : 10;
+    return nice * mag;
+}
+
+std::vector<double> niceTicks(double lo, double hi, int target) {
+    std::vector<double> ticks;
+    if (!(hi > lo)) {
+        return ticks;
+    }
+    const double step = niceStep(hi - lo, target);
+    const double eps = step * 1e-6;
+    for (double k = std::ceil((lo - eps) / step); k * step <= hi + eps; k += 1) {
+        ticks.push_back(k * step);
+    }
+    return ticks;
+}
+
+std::string formatTick(double v, double step) {
+    int decimals = 0;
+    while (decimals < 6 &&
+           std::abs(step * std::pow(10.0, decimals) - std::round(step * std::pow(10.0, decimals))) >
+               1e-6 * std::pow(10.0, decimals)) {
+        ++decimals;
+    }
+    if (std::abs(v) < step * 1e-6) {
+        v = 0; // no "-0"
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+// ---------------------------------------------------------------- GL helpers
+
+GLuint compileShader(GLenum type, const char* src) {
+    GLuint sh = glCreateShader(type);
+    glShaderSource(sh, 1, &src, nullptr);
+    glCompileShader(sh);
+    GLint ok = 0;
+    glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[2048] = {0};
+        glGetShaderInfoLog(sh, sizeof log, nullptr, log);
+        glDeleteShader(sh);
+        throw Error(std::string("renderer: GLSL shader failed to compile: ") + log);
+    }
+    return sh;
+}
+
+const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_disc;  // centre x, y (pixels, y down), radius (pixels)
+layout(location = 1) in vec4 a_color;
+uniform vec2 u_size;
+out vec2 v_offset;
+flat out float v_radius;
+flat out vec4 v_color;
+void main() {
+    vec2 corner = vec2((gl_VertexID & 1) == 0 ? -1.0 : 1.0, (gl_VertexID & 2) == 0 ? -1.0 : 1.0);
+    float extent = a_disc.z + 1.0;
+    vec2 p = a_disc.xy + corner * extent;
+    v_offset = corner * extent;
+    v_radius = a_disc.z;
+    v_color = a_color;
+    gl_Position = vec4(p.x / u_size.x * 2.0 - 1.0, 1.0 - p.y / u_size.y * 2.0, 0.0, 1.0);
+}
+)";
+
+const char* kFragmentShader = R"(#version 330 core
+in vec2 v_offset;
+flat in float v_radius;
+flat in vec4 v_color;
+out vec4 o_color;
+void main() {
+    // Coverage of the pixel by the disc, approximated by a one-pixel linear ramp at the edge.
+    float a = clamp(v_radius + 0.5 - length(v_offset), 0.0, 1.0);
+    if (a <= 0.0) discard;
+    o_color = vec4(v_color.rgb, a * v_color.a);
+}
+)";
+
+struct DiscInstance {
+    float x, y, r;
+    std::uint8_t rgba[4];
+};
+static_assert(sizeof(DiscInstance) == 16);
+
+void checkSnapshot(const Snapshot& s) {
+    const std::size_t n = s.x.size();
+    if (s.y.size() != n || s.u.size() != n || s.v.size() != n || s.p.size() != n ||
+        s.rho.size() != n || s.kind.size() != n) {
+        throw InputError("renderer: snapshot '" + s.case_name +
+                         "' has particle arrays of different lengths (x, y, u, v, p, rho, kind "
+                         "must all have size() entries); fill it with Snapshot::resize()");
+    }
+    if (!(s.bounds.width() > 0) || !(s.bounds.height() > 0)) {
+        throw InputError("renderer: snapshot '" + s.case_name +
+                         "' has empty bounds; set Snapshot::bounds to the domain rectangle");
+    }
+}
+
+void checkSettings(const RenderSettings& s) {
+    if (s.style != "color" && s.style != "paper") {
+        throw InputError("render.style = \"" + s.style +
+                         "\" is unknown; allowed values: \"color\", \"paper\"");
+    }
+}
+
+} // namespace
+
+// ---------------------------------------------------------------- scale and layout
+
+ColorScale colorScale(const RenderSettings& s) {
+    ColorScale cs;
+    cs.quantity = s.color_by;
+    if (s.color_by == "pressure") {
+        cs.display_factor = 1e-3;
+        cs.label = "p (kPa)";
+    } else if (s.color_by == "speed") {
+        cs.label = "|u| (m/s)";
+    } else if (s.color_by == "density") {
+        cs.label = "ρ (kg/m³)";
+    } else if (s.color_by == "type") {
+        cs.label = "";
+    } else {
+        throw InputError("render.color_by = \"" + s.color_by +
+                         "\" is unknown; allowed values: \"pressure\", \"speed\", \"density\", "
+                         "\"type\"");
+    }
+    if (s.range_min == s.range_max) {
+        cs.min = 0;
+        cs.max = 1;
+        cs.defaulted = true;
+    } else {
+        cs.min = s.range_min;
+        cs.max = s.range_max;
+    }
+    return cs;
+}
+
+std::string timeLabel(double t) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "t = %.2f s", t);
+    return buf;
+}
+
+FrameLayout computeLayout(int width, int height, const Snapshot& snap, const RenderSettings& s) {
+    FrameLayout L;
+    L.width = width;
+    L.height = height;
+    const double ref = std::min(static_cast<double>(width), height * 16.0 / 9.0);
+    L.font_px = std::clamp(static_cast<int>(std::lround(ref / 60.0)), 11, 48);
+    const int f = L.font_px;
+    const int pad = std::max(4, f / 2);
+    const bool paper = s.style == "paper";
+    const bool bar = s.colorbar && !paper;
+    const bool top_text = s.time_label || !s.title.empty();
+
+    const int top = top_text ? static_cast<int>(std::lround(1.9 * f)) : pad;
+    const int bottom = s.axes ? static_cast<int>(std::lround(2.9 * f)) : pad;
+    const int left = s.axes ? static_cast<int>(std::lround(4.4 * f)) : pad;
+    const int bar_w = std::max(10, f);
+    const int right = bar ? pad + bar_w + static_cast<int>(std::lround(4.4 * f)) + pad : pad;
+    L.plot = {left, top, std::max(left + 1, width - right), std::max(top + 1, height - bottom)};
+
+    const double grow = 0.5 * std::max(snap.dx, snap.boundary_spacing);
+    const double xmin = snap.bounds.xmin - grow, xmax = snap.bounds.xmax + grow;
+    const double ymin = snap.bounds.ymin - grow, ymax = snap.bounds.ymax + grow;
+    const double mpp =
+        std::max((xmax - xmin) / L.plot.width(), (ymax - ymin) / L.plot.height()) * 1.02;
+    const double pcx = 0.5 * (L.plot.x0 + L.plot.x1), pcy = 0.5 * (L.plot.y0 + L.plot.y1);
+    L.camera.metres_per_pixel = mpp;
+    L.camera.origin_x = 0.5 * (xmin + xmax) - pcx * mpp;
+    L.camera.origin_y = 0.5 * (ymin + ymax) + pcy * mpp;
+    L.domain = {static_cast<int>(std::lround(L.camera.px(xmin))),
+                static_cast<int>(std::lround(L.camera.py(ymax))),
+                static_cast<int>(std::lround(L.camera.px(xmax))),
+                static_cast<int>(std::lround(L.camera.py(ymin)))};
+
+    if (bar) {
+        const int cap = static_cast<int>(std::lround(1.6 * f)); // caption above the bar
+        int y0 = L.domain.y0, y1 = L.domain.y1;
+        const int min_h = static_cast<int>(0.6 * L.plot.height());
+        if (y1 - y0 < min_h) {
+            const int c = (y0 + y1) / 2;
+            y0 = c - min_h / 2;
+            y1 = y0 + min_h;
+        }
+        y0 = std::max(y0, cap + f / 2);
+        y1 = std::min(y1, height - f);
+        const int x0 = L.plot.x1 + pad;
+        L.colorbar = {x0, y0, x0 + bar_w, std::max(y0 + 1, y1)};
+    }
+    return L;
+}
+
+// ---------------------------------------------------------------- overlays
+
+void drawColorbar(Image& img, TextRenderer& text, const PixelRect& bar, const RenderSettings& s,
+                  int f) {
+    if (bar.empty()) {
+        return;
+    }
+    const ColorScale cs = colorScale(s);
+    const int tick_len = std::max(3, f / 3);
+    if (cs.quantity == "type") {
+        // Legend: two swatches.
+        const Rgb fluid = Colormap(s.colormap)(0.35);
+        const Rgb wall = parseHexColor(s.boundary_color);
+        const int sw = bar.width();
+        const int y = bar.y0 + (bar.height() - 3 * sw) / 2;
+        fillRect(img, bar.x0, y, bar.x1, y + sw, fluid);
+        strokeRect(img, bar.x0, y, bar.x1, y + sw, kFrame);
+        text.draw(img, "fluid", bar.x1 + f / 2, y + sw / 2, f, kText, HAlign::Left, VAlign::Middle);
+        fillRect(img, bar.x0, y + 2 * sw, bar.x1, y + 3 * sw, wall);
+        strokeRect(img, bar.x0, y + 2 * sw, bar.x1, y + 3 * sw, kFrame);
+        text.draw(img, "boundary", bar.x1 + f / 2, y + 2 * sw + sw / 2, f, kText, HAlign::Left,
+                  VAlign::Middle);
+        return;
+    }
+    const Colormap cmap(s.colormap);
+    const int h = bar.height();
+    for (int row = 0; row < h; ++row) {
+        const double t = (h - 1 - row + 0.5) / h; // bottom = min, top = max
+        fillRect(img, bar.x0, bar.y0 + row, bar.x1, bar.y0 + row + 1, cmap(t));
+    }
+    strokeRect(img, bar.x0, bar.y0, bar.x1, bar.y1, kFrame);
+    const double lo = cs.min * cs.display_factor, hi = cs.max * cs.display_factor;
+    const auto ticks = niceTicks(lo, hi, std::clamp(h / (3 * f), 2, 8));
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : (hi - lo);
+    for (double v : ticks) {
+        const double t = (v - lo) / (hi - lo);
+        const int y = bar.y1 - static_cast<int>(std::lround(t * h));
+        const int yc = std::clamp(y, bar.y0, bar.y1 - 1);
+        fillRect(img, bar.x1, yc, bar.x1 + tick_len, yc + 1, kFrame);
+        fillRect(img, bar.x1 - tick_len / 2, yc, bar.x1, yc + 1, kFrame);
+        text.draw(img, formatTick(v, step), bar.x1 + tick_len + f / 3, yc, f, kText, HAlign::Left,
+                  VAlign::Middle);
+    }
+    text.draw(img, cs.label, bar.x0 + bar.width() / 2, bar.y0 - f / 2, f, kText, HAlign::Left,
+              VAlign::Bottom);
+}
+
+namespace {
+
+void drawAxes(Image& img, TextRenderer& text, const FrameLayout& L) {
+    const int f = L.font_px;
+    const PixelRect& d = L.domain;
+    strokeRect(img, d.x0, d.y0, d.x1, d.y1, kFrame);
+    const int tick_len = std::max(3, f / 3);
+    const Camera& cam = L.camera;
+    const double x_lo = cam.origin_x + d.x0 * cam.metres_per_pixel;
+    const double x_hi = cam.origin_x + d.x1 * cam.metres_per_pixel;
+    const double y_hi = cam.origin_y - d.y0 * cam.metres_per_pixel;
+    const double y_lo = cam.origin_y - d.y1 * cam.metres_per_pixel;
+    const auto xt = niceTicks(x_lo, x_hi, std::clamp(d.width() / (5 * f), 2, 10));
+    const auto yt = niceTicks(y_lo, y_hi, std::clamp(d.height() / (3 * f), 2, 10));
+    const double xs = xt.size() > 1 ? xt[1] - xt[0] : 1;
+    const double ys = yt.size() > 1 ? yt[1] - yt[0] : 1;
+    for (double x : xt) {
+        const int px = static_cast<int>(std::floor(cam.px(x)));
+        fillRect(img, px, d.y1, px + 1, d.y1 + tick_len, kFrame);
+        text.draw(img, formatTick(x, xs), px, d.y1 + tick_len + 2, f, kText, HAlign::Center,
+                  VAlign::Top);
+    }
+    int label_w = 0;
+    for (double y : yt) {
+        const int py = static_cast<int>(std::floor(cam.py(y)));
+        fillRect(img, d.x0 - tick_len, py, d.x0, py + 1, kFrame);
+        const std::string s = formatTick(y, ys);
+        label_w = std::max(label_w, text.width(s, f));
+        text.draw(img, s, d.x0 - tick_len - 3, py, f, kText, HAlign::Right, VAlign::Middle);
+    }
+    text.draw(img, "x (m)", (d.x0 + d.x1) / 2,
+              d.y1 + tick_len + 2 + text.ascent(f) + text.descent(f), f, kText, HAlign::Center,
+              VAlign::Top);
+    text.draw(img, "y (m)", d.x0 - tick_len - 6 - label_w, (d.y0 + d.y1) / 2, f, kText,
+              HAlign::Center, VAlign::Bottom, true);
+}
+
+} // namespace
+
+// ---------------------------------------------------------------- GL state
+
+struct Renderer::Gl {
+    GLuint program = 0, vao = 0, vbo = 0, fbo = 0, rbo = 0;
+    GLint u_size = -1;
+    int fbo_w = 0, fbo_h = 0;
+    std::vector<DiscInstance> instances;
+    std::vector<std::uint8_t> readback;
+
+    void init() {
+        GLuint vs = compileShader(GL_VERTEX_SHADER, kVertexShader);
+        GLuint fs = compileShader(GL_FRAGMENT_SHADER, kFragmentShader);
+        program = glCreateProgram();
+        glAttachShader(program, vs);
+        glAttachShader(program, fs);
+        glLinkProgram(program);
+        glDeleteShader(vs);
+        glDeleteShader(fs);
+        GLint ok = 0;
+        glGetProgramiv(program, GL_LINK_STATUS, &ok);
+        if (!ok) {
+            char log[2048] = {0};
+            glGetProgramInfoLog(program, sizeof log, nullptr, log);
+            throw Error(std::string("renderer: GLSL program failed to link: ") + log);
+        }
+        u_size = glGetUniformLocation(program, "u_size");
+        glGenVertexArrays(1, &vao);
+        glGenBuffers(1, &vbo);
+        glBindVertexArray(vao);
+        glBindBuffer(GL_ARRAY_BUFFER, vbo);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(DiscInstance), nullptr);
+        glVertexAttribDivisor(0, 1);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(DiscInstance),
+                              reinterpret_cast<const void*>(offsetof(DiscInstance, rgba)));
+        glVertexAttribDivisor(1, 1);
+        glBindVertexArray(0);
+    }
+
+    void ensureTarget(int w, int h) {
+        if (fbo && fbo_w == w && fbo_h == h) {
+            return;
+        }
+        GLint max_size = 0;
+        glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+        if (w > max_size || h > max_size) {
+            throw InputError("renderer: " + std::to_string(w) + "x" + std::to_string(h) +
+                             " exceeds the GL limit of " + std::to_string(max_size) +
+                             " pixels per side; render smaller frames");
+        }
+        if (!fbo) {
+            glGenFramebuffers(1, &fbo);
+            glGenRenderbuffers(1, &rbo);
+        }
+        glBindRenderbuffer(GL_RENDERBUFFER, rbo);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rbo);
+        const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+        if (status != GL_FRAMEBUFFER_COMPLETE) {
+            throw Error("renderer: framebuffer object incomplete (status " +
+                        std::to_string(status) + ") at " + std::to_string(w) + "x" +
+                        std::to_string(h));
+        }
+        fbo_w = w;
+        fbo_h = h;
+    }
+
+    void release() {
+        if (program) {
+            glDeleteProgram(program);
+            glDeleteVertexArrays(1, &vao);
+            glDeleteBuffers(1, &vbo);
+        }
+        if (fbo) {
+            glDeleteFramebuffers(1, &fbo);
+            glDeleteRenderbuffers(1, &rbo);
+        }
+        program = fbo = 0;
+    }
+};
+
+Renderer::Renderer(int width, int height) : Renderer(width, height, createHeadlessContext()) {}
+
+Renderer::Renderer(int width, int height, std::unique_ptr<GlContext> context)
+    : width_(width), height_(height), context_(std::move(context)) {
+    if (width < 16 || height < 16) {
+        throw InputError("renderer: frame size " + std::to_string(width) + "x" +
+                         std::to_string(height) + " is too small; use at least 16x16 pixels");
+    }
+    if (!context_) {
+        throw Error("renderer: no GL context given");
+    }
+    text_ = std::make_unique<TextRenderer>();
+    context_->makeCurrent();
+    gl_ = std::make_unique<Gl>();
+    gl_->init();
+}
+
+Renderer::~Renderer() {
+    if (gl_ && context_) {
+        try {
+            context_->makeCurrent();
+            gl_->release();
+        } catch (...) {
+            // The context goes away next; nothing left to do.
+        }
+    }
+}
+
+Image Renderer::draw(const Snapshot& snap, const RenderSettings& s) {
+    return draw(snap, s, width_, height_);
+}
+
+Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, int height) {
+    checkSnapshot(snap);
+    checkSettings(s);
+    if (width < 16 || height < 16) {
+        throw InputError("renderer: frame size " + std::to_string(width) + "x" +
+                         std::to_string(height) + " is too small; use at least 16x16 pixels");
+    }
+    const bool paper = s.style == "paper";
+    const ColorScale cs = colorScale(s);
+    const Colormap cmap(s.colormap);
+    const Rgb background = paper ? Rgb{255, 255, 255} : parseHexColor(s.background);
+    const Rgb wall = paper ? kBlack : parseHexColor(s.boundary_color);
+    const Rgb type_fluid = cmap(0.35);
+    const FrameLayout L = computeLayout(width, height, snap, s);
+    const Camera& cam = L.camera;
+
+    // Per-particle instances: boundary first so fluid at the wall is drawn on top.
+    auto& inst = gl_->instances;
+    inst.clear();
+    inst.reserve(snap.size());
+    const double inv_range = 1.0 / (cs.max - cs.min);
+    const double r_fluid =
+        std::max(0.5, 0.5 * snap.dx * (paper ? 0.75 : 1.0) / cam.metres_per_pixel);
+    const double r_wall = std::max(0.5, 0.5 * snap.boundary_spacing / cam.metres_per_pixel);
+    for (int pass = 0; pass < 2; ++pass) {
+        const ParticleKind want = pass == 0 ? ParticleKind::Boundary : ParticleKind::Fluid;
+        for (std::size_t i = 0; i < snap.size(); ++i) {
+            if (snap.kind[i] != want) {
+                continue;
+            }
+            Rgb c;
+            if (want == ParticleKind::Boundary) {
+                c = wall;
+            } else if (paper) {
+                c = kBlack;
+            } else if (cs.quantity == "type") {
+                c = type_fluid;
+            } else {
+                double q = 0;
+                if (cs.quantity == "pressure") {
+                    q = snap.p[i];
+                } else if (cs.quantity == "speed") {
+                    q = std::hypot(snap.u[i], snap.v[i]);
+                } else {
+                    q = snap.rho[i];
+                }
+                c = cmap((q - cs.min) * inv_range);
+            }
+            inst.push_back({static_cast<float>(cam.px(snap.x[i])),
+                            static_cast<float>(cam.py(snap.y[i])),
+                            static_cast<float>(want == ParticleKind::Boundary ? r_wall : r_fluid),
+                            {c[0], c[1], c[2], 255}});
+        }
+    }
+
+    context_->makeCurrent();
+    gl_->ensureTarget(width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
+    glViewport(0, 0, width, height);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glClearColor(background[0] / 255.f, background[1] / 255.f, background[2] / 255.f, 1.f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    if (!inst.empty()) {
+        glEnable(GL_BLEND);
+        glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+        glUseProgram(gl_->program);
+        glUniform2f(gl_->u_size, static_cast<float>(width), static_cast<float>(height));
+        glBindVertexArray(gl_->vao);
+        glBindBuffer(GL_ARRAY_BUFFER, gl_->vbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(DiscInstance)),
+                     inst.data(), GL_STREAM_DRAW);
+        glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(inst.size()));
+        glBindVertexArray(0);
+    }
+    auto& rb = gl_->readback;
+    rb.resize(static_cast<std::size_t>(width) * height * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rb.data());
+    const GLenum err = glGetError();
+    if (err != GL_NO_ERROR) {
+        throw Error("renderer: OpenGL error " + std::to_string(err) + " while drawing '" +
+                    snap.case_name + "'");
+    }
+
+    // GL rows run bottom-up; Image rows run top-down.
+    Image img(width, height, 3);
+    for (int y = 0; y < height; ++y) {
+        const std::uint8_t* src = rb.data() + static_cast<std::size_t>(height - 1 - y) * width * 4;
+        std::uint8_t* dst = img.at(0, y);
+        for (int x = 0; x < width; ++x) {
+            dst[3 * x] = src[4 * x];
+            dst[3 * x + 1] = src[4 * x + 1];
+            dst[3 * x + 2] = src[4 * x + 2];
+        }
+    }
+
+    // CPU overlays.
+    const int f = L.font_px;
+    if (s.axes) {
+        drawAxes(img, *text_, L);
+    }
+    if (!L.colorbar.empty()) {
+        drawColorbar(img, *text_, L.colorbar, s, f);
+    }
+    const int band_mid = L.plot.y0 / 2;
+    if (s.time_label) {
+        text_->draw(img, timeLabel(snap.time), L.domain.x0, band_mid, f, kText, HAlign::Left,
+                    VAlign::Middle);
+    }
+    if (!s.title.empty()) {
+        text_->draw(img, s.title, (L.domain.x0 + L.domain.x1) / 2, band_mid,
+                    static_cast<int>(std::lround(f * 1.1)), kText, HAlign::Center, VAlign::Middle);
+    }
+    return img;
+}
+
+} // namespace sph::render
