@@ -1,1 +1,3 @@
-add_subdirectory(render)
+if(SPH_BUILD_RENDER)
+    add_subdirectory(render)
+endif()

@@ -16,4 +16,6 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(validation)
-add_subdirectory(render)
+if(SPH_BUILD_RENDER)
+    add_subdirectory(render)
+endif()

@@ -18,20 +18,20 @@ struct Bounds {
 };
 
 struct Snapshot {
-    std::string case_name;  ///< case.name
-    std::string title;      ///< case.title
-    double time = 0;        ///< simulated time (s)
-    std::int64_t step = 0;  ///< steps taken to reach `time`
-    double dx = 0.01;       ///< fluid lattice spacing (m): a fluid particle's drawn diameter
+    std::string case_name; ///< case.name
+    std::string title;     ///< case.title
+    double time = 0;       ///< simulated time (s)
+    std::int64_t step = 0; ///< steps taken to reach `time`
+    double dx = 0.01;      ///< fluid lattice spacing (m): a fluid particle's drawn diameter
     double boundary_spacing = 0.01; ///< boundary particle spacing (m): its drawn diameter
-    double rho0 = 1000;     ///< reference density (kg/m^3)
-    Bounds bounds;          ///< the case's domain (walls included), for camera fitting
+    double rho0 = 1000;             ///< reference density (kg/m^3)
+    Bounds bounds;                  ///< the case's domain (walls included), for camera fitting
 
     // One entry per particle, fluid first. SI units.
-    std::vector<double> x, y;     ///< position (m)
-    std::vector<double> u, v;     ///< velocity (m/s)
-    std::vector<double> p;        ///< pressure (Pa)
-    std::vector<double> rho;      ///< density (kg/m^3)
+    std::vector<double> x, y; ///< position (m)
+    std::vector<double> u, v; ///< velocity (m/s)
+    std::vector<double> p;    ///< pressure (Pa)
+    std::vector<double> rho;  ///< density (kg/m^3)
     std::vector<ParticleKind> kind;
 
     std::size_t size() const { return x.size(); }

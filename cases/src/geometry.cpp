@@ -1,0 +1,89 @@
+#include "geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sph::geometry {
+
+void appendPolyline(std::vector<Vec2>& out, const std::vector<Vec2>& pts, double spacing) {
+    for (std::size_t s = 0; s + 1 < pts.size(); ++s) {
+        const Vec2 a = pts[s], b = pts[s + 1];
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        const auto parts = std::max<long>(1, std::lround(len / spacing));
+        for (long k = 0; k < parts; ++k) {
+            const double t = double(k) / double(parts);
+            out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+        }
+    }
+    if (!pts.empty())
+        out.push_back(pts.back());
+}
+
+void appendPolygon(std::vector<Vec2>& out, const std::vector<Vec2>& verts, double spacing,
+                   bool filled) {
+    std::vector<Vec2> ring = verts;
+    ring.push_back(verts.front());
+    std::vector<Vec2> outline;
+    appendPolyline(outline, ring, spacing);
+    outline.pop_back(); // the closing vertex repeats the first
+    out.insert(out.end(), outline.begin(), outline.end());
+    if (!filled)
+        return;
+    double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+    for (const auto& v : verts) {
+        xmin = std::min(xmin, v.x);
+        ymin = std::min(ymin, v.y);
+        xmax = std::max(xmax, v.x);
+        ymax = std::max(ymax, v.y);
+    }
+    // Lattice anchored at the first vertex, so a shape placed on a wall's lattice lines up with it.
+    const double ox = verts.front().x, oy = verts.front().y;
+    const long i0 = static_cast<long>(std::floor((xmin - ox) / spacing));
+    const long i1 = static_cast<long>(std::ceil((xmax - ox) / spacing));
+    const long j0 = static_cast<long>(std::floor((ymin - oy) / spacing));
+    const long j1 = static_cast<long>(std::ceil((ymax - oy) / spacing));
+    for (long j = j0; j <= j1; ++j)
+        for (long i = i0; i <= i1; ++i) {
+            const Vec2 p{ox + double(i) * spacing, oy + double(j) * spacing};
+            if (!pointInPolygon(p, verts))
+                continue;
+            double d = 1e300;
+            for (std::size_t e = 0; e < verts.size(); ++e)
+                d = std::min(d, distanceToSegment(p, verts[e], verts[(e + 1) % verts.size()]));
+            if (d >= 0.5 * spacing)
+                out.push_back(p);
+        }
+}
+
+void removeDuplicates(std::vector<Vec2>& pts, double tol) {
+    std::vector<Vec2> kept;
+    kept.reserve(pts.size());
+    for (const auto& p : pts) {
+        const bool dup = std::any_of(kept.begin(), kept.end(), [&](const Vec2& q) {
+            return std::abs(p.x - q.x) < tol && std::abs(p.y - q.y) < tol;
+        });
+        if (!dup)
+            kept.push_back(p);
+    }
+    pts.swap(kept);
+}
+
+bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly) {
+    bool inside = false;
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+        const Vec2 a = poly[i], b = poly[j];
+        if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x)
+            inside = !inside;
+    }
+    return inside;
+}
+
+double distanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const double vx = b.x - a.x, vy = b.y - a.y;
+    const double len2 = vx * vx + vy * vy;
+    double t = len2 > 0 ? ((p.x - a.x) * vx + (p.y - a.y) * vy) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    return std::hypot(p.x - (a.x + t * vx), p.y - (a.y + t * vy));
+}
+
+} // namespace sph::geometry

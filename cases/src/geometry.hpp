@@ -1,0 +1,26 @@
+#pragma once
+// Geometry builders: boundary particles along polylines and on/in polygons.
+#include <vector>
+
+namespace sph::geometry {
+
+struct Vec2 {
+    double x, y;
+};
+
+/// Particles along the polyline at (close to) `spacing`: each segment is split into a whole
+/// number of equal parts, so every vertex gets a particle and corners are shared.
+void appendPolyline(std::vector<Vec2>& out, const std::vector<Vec2>& pts, double spacing);
+
+/// A closed polygon's outline; with `filled`, also a square lattice of the same spacing inside
+/// it, keeping at least half a spacing from the outline (a solid body fluid cannot enter).
+void appendPolygon(std::vector<Vec2>& out, const std::vector<Vec2>& verts, double spacing,
+                   bool filled);
+
+/// Removes later points closer than `tol` to an earlier one (shared corners of walls).
+void removeDuplicates(std::vector<Vec2>& pts, double tol);
+
+bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly);
+double distanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b);
+
+} // namespace sph::geometry

@@ -1,0 +1,746 @@
+// Case loading: TOML text -> checked document (keys, types) -> overrides -> effective settings
+// (defaults, derived defaults, ranges) -> Scene (geometry built into particles).
+#include "geometry.hpp"
+#include "schema.hpp"
+#include "sph/error.hpp"
+#include "sph/physics.hpp"
+#include "sph/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace sph {
+namespace {
+
+using schema::KeySpec;
+using schema::Type;
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j)
+            cur[j] = std::min(
+                {prev[j] + 1, cur[j - 1] + 1,
+                 prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1)});
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+std::string nearest(std::string_view word, const std::vector<std::string_view>& candidates) {
+    std::string best;
+    std::size_t best_d = SIZE_MAX;
+    for (auto c : candidates) {
+        const std::size_t d = editDistance(word, c);
+        if (d < best_d) {
+            best_d = d;
+            best = std::string(c);
+        }
+    }
+    if (best_d > std::max<std::size_t>(2, word.size() / 2))
+        return {};
+    return best;
+}
+
+std::vector<std::string_view> keysOf(std::string_view table) {
+    std::vector<std::string_view> out;
+    for (const auto& k : schema::keys())
+        if (k.table == table)
+            out.push_back(k.key);
+    return out;
+}
+
+std::string join(const std::vector<std::string_view>& v) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i)
+        s += (i ? ", " : "") + std::string(v[i]);
+    return s;
+}
+
+/// Where a value came from, for messages: "cases/x.toml:12" or "--set physics.alpha=0.05".
+class Origins {
+public:
+    explicit Origins(std::string file) : file_(std::move(file)) {}
+    std::string at(const toml::node& n) const {
+        auto it = overridden_.find(&n);
+        if (it != overridden_.end())
+            return it->second;
+        if (n.source().begin.line)
+            return fmt::format("{}:{}", file_, n.source().begin.line);
+        return file_;
+    }
+    void mark(const toml::node* n, std::string what) { overridden_[n] = std::move(what); }
+    const std::string& file() const { return file_; }
+
+private:
+    std::string file_;
+    std::map<const toml::node*, std::string> overridden_;
+};
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+    throw InputError(where + ": " + what);
+}
+
+std::string qualified(std::string_view table, std::string_view key) {
+    return std::string(table) + "." + std::string(key);
+}
+
+bool isNumber(const toml::node& n) {
+    return n.is_floating_point() || n.is_integer();
+}
+
+void checkType(const toml::node& n, const KeySpec& spec, const std::string& name,
+               const Origins& o) {
+    bool ok = false;
+    switch (spec.type) {
+    case Type::Float:
+        ok = isNumber(n);
+        break;
+    case Type::Int:
+        ok = n.is_integer();
+        break;
+    case Type::Bool:
+        ok = n.is_boolean();
+        break;
+    case Type::String:
+        ok = n.is_string();
+        break;
+    case Type::FloatPair:
+    case Type::FloatList: {
+        const auto* a = n.as_array();
+        ok =
+            a && std::all_of(a->begin(), a->end(), [](const toml::node& e) { return isNumber(e); });
+        if (ok && spec.type == Type::FloatPair)
+            ok = a->size() == 2;
+        break;
+    }
+    case Type::PointList: {
+        const auto* a = n.as_array();
+        ok = a && std::all_of(a->begin(), a->end(), [](const toml::node& e) {
+                 const auto* p = e.as_array();
+                 return p && p->size() == 2 && isNumber((*p)[0]) && isNumber((*p)[1]);
+             });
+        break;
+    }
+    }
+    if (!ok)
+        fail(o.at(n), fmt::format("key '{}' must be {}", name, schema::typeName(spec.type)));
+}
+
+void checkUnknownKeys(const toml::table& tbl, std::string_view schema_table,
+                      const std::string& prefix, const Origins& o) {
+    const auto valid = keysOf(schema_table);
+    for (auto&& [k, v] : tbl) {
+        const std::string_view key = k.str();
+        const KeySpec* spec = schema::find(schema_table, key);
+        if (!spec) {
+            const std::string near = nearest(key, valid);
+            fail(o.at(v),
+                 fmt::format("unknown key '{}{}'{}; valid keys in [{}]: {}", prefix, key,
+                             near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                             prefix.substr(0, prefix.size() - 1), join(valid)));
+        }
+        checkType(v, *spec, prefix + std::string(key), o);
+    }
+}
+
+void checkDocument(const toml::table& doc, const Origins& o) {
+    std::vector<std::string_view> tables;
+    for (auto t : schema::tableNames())
+        tables.push_back(t.ends_with("[]") ? t.substr(0, t.size() - 2) : t);
+    for (auto&& [k, v] : doc) {
+        const std::string name(k.str());
+        if (schema::isTable(name)) {
+            if (!v.is_table())
+                fail(o.at(v), fmt::format("'{}' must be a table ([{}])", name, name));
+            checkUnknownKeys(*v.as_table(), name, name + ".", o);
+        } else if (schema::isArrayTable(name)) {
+            const auto* arr = v.as_array();
+            if (!arr || !arr->is_array_of_tables())
+                fail(o.at(v), fmt::format("'{}' must be an array of tables ([[{}]])", name, name));
+            for (std::size_t i = 0; i < arr->size(); ++i)
+                checkUnknownKeys(*(*arr)[i].as_table(), name + "[]", fmt::format("{}.{}.", name, i),
+                                 o);
+        } else {
+            const std::string near = nearest(name, tables);
+            fail(o.at(v),
+                 fmt::format("unknown table or key '{}'{}; valid tables: {}", name,
+                             near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near),
+                             join(tables)));
+        }
+    }
+}
+
+toml::table parseToml(const std::string& text, const std::string& origin) {
+    try {
+        return toml::parse(text, origin);
+    } catch (const toml::parse_error& e) {
+        throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", origin,
+                                     e.source().begin.line, e.source().begin.column,
+                                     e.description()));
+    }
+}
+
+/// Inserts `value` (a node) at `key` in `tbl`, replacing what was there.
+void assign(toml::table& tbl, std::string_view key, const toml::node& value) {
+    value.visit([&](const auto& n) { tbl.insert_or_assign(key, n); });
+}
+
+void applyOverride(toml::table& doc, const Override& ov, Origins& o,
+                   std::vector<toml::table>& keep) {
+    const std::string where = fmt::format("--set {}={}", ov.key, ov.value);
+    std::vector<std::string> parts;
+    std::stringstream ss(ov.key);
+    for (std::string p; std::getline(ss, p, '.');)
+        parts.push_back(p);
+    std::vector<std::string_view> tables;
+    for (auto t : schema::tableNames())
+        tables.push_back(t.ends_with("[]") ? t.substr(0, t.size() - 2) : t);
+    if (parts.size() < 2)
+        fail(where, fmt::format("'{}' is not a dotted key like physics.alpha", ov.key));
+    const std::string& table = parts[0];
+    toml::table* target = nullptr;
+    std::string schema_table, key;
+    if (schema::isTable(table) && parts.size() == 2) {
+        if (!doc.contains(table))
+            doc.insert(table, toml::table{});
+        target = doc[table].as_table();
+        schema_table = table;
+        key = parts[1];
+    } else if (schema::isArrayTable(table) && parts.size() == 3) {
+        auto* arr = doc[table].as_array();
+        char* end = nullptr;
+        const long idx = std::strtol(parts[1].c_str(), &end, 10);
+        if (!arr || *end || idx < 0 || static_cast<std::size_t>(idx) >= arr->size())
+            fail(where, fmt::format("'{}.{}' does not exist: the case has {} [[{}]] entries "
+                                    "(indices from 0)",
+                                    table, parts[1], arr ? arr->size() : 0, table));
+        target = (*arr)[static_cast<std::size_t>(idx)].as_table();
+        schema_table = table + "[]";
+        key = parts[2];
+    } else {
+        const std::string near = nearest(table, tables);
+        fail(where,
+             fmt::format("unknown key '{}'{}; keys look like table.key (physics.alpha) or "
+                         "fluid.0.max for [[array]] entries",
+                         ov.key,
+                         near.empty() ? "" : fmt::format(" (did you mean table '{}'?)", near)));
+    }
+    const KeySpec* spec = schema::find(schema_table, key);
+    if (!spec) {
+        const std::string near = nearest(key, keysOf(schema_table));
+        fail(where,
+             fmt::format("unknown key '{}'{}; valid keys in [{}]: {}", ov.key,
+                         near.empty() ? "" : fmt::format(" (did you mean '{}.{}'?)", table, near),
+                         table, join(keysOf(schema_table))));
+    }
+    // Bare words are strings, so --set render.colormap=grey works without quotes.
+    toml::table parsed;
+    try {
+        parsed = toml::parse("v = " + ov.value);
+    } catch (const toml::parse_error&) {
+        if (spec->type != Type::String)
+            fail(where, fmt::format("value '{}' is not valid: key '{}' must be {}", ov.value,
+                                    ov.key, schema::typeName(spec->type)));
+        parsed = toml::table{};
+        parsed.insert("v", ov.value);
+    }
+    keep.push_back(std::move(parsed));
+    const toml::node& value = *keep.back().get("v");
+    checkType(value, *spec, ov.key, Origins(where));
+    assign(*target, key, value);
+    o.mark(target->get(key), where);
+}
+
+/// Effective settings: document values over defaults, with the origin of each for messages.
+class Settings {
+public:
+    Settings(toml::table& doc, Origins& o) : doc_(doc), o_(o) {}
+
+    const toml::node* user(std::string_view table, std::string_view key) const {
+        const auto* t = doc_.get_as<toml::table>(table);
+        return t ? t->get(key) : nullptr;
+    }
+    bool has(std::string_view table, std::string_view key) const { return user(table, key); }
+
+    /// The node for a key: the user's or the default's.
+    const toml::node& node(std::string_view table, std::string_view key) {
+        if (const toml::node* n = user(table, key))
+            return *n;
+        const KeySpec* spec = schema::find(table, key);
+        if (!spec || spec->default_toml.empty())
+            throw Error(fmt::format("internal: no value for {}.{}", table, key));
+        auto& t = defaults_[qualified(table, key)];
+        if (t.empty())
+            t = toml::parse("v = " + std::string(spec->default_toml));
+        return *t.get("v");
+    }
+    std::string where(std::string_view table, std::string_view key) const {
+        const toml::node* n = user(table, key);
+        return n ? o_.at(*n) : fmt::format("{} (default of {}.{})", o_.file(), table, key);
+    }
+
+    double num(std::string_view table, std::string_view key) {
+        const double v = node(table, key).value<double>().value();
+        checkRange(table, key, v);
+        return v;
+    }
+    int integer(std::string_view table, std::string_view key) {
+        const auto v = node(table, key).value<std::int64_t>().value();
+        checkRange(table, key, static_cast<double>(v));
+        return static_cast<int>(v);
+    }
+    bool boolean(std::string_view table, std::string_view key) {
+        return node(table, key).value<bool>().value();
+    }
+    std::string str(std::string_view table, std::string_view key) {
+        std::string v = node(table, key).value<std::string>().value();
+        const KeySpec* spec = schema::find(table, key);
+        if (!spec->choices.empty() &&
+            std::find(spec->choices.begin(), spec->choices.end(), v) == spec->choices.end()) {
+            const std::string near = nearest(v, spec->choices);
+            fail(where(table, key),
+                 fmt::format("{}.{} = \"{}\" is not allowed; allowed values: {}{}", table, key, v,
+                             join(spec->choices),
+                             near.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", near)));
+        }
+        return v;
+    }
+    std::vector<double> list(std::string_view table, std::string_view key) {
+        std::vector<double> out;
+        for (const auto& e : *node(table, key).as_array()) {
+            out.push_back(e.value<double>().value());
+            checkRange(table, key, out.back());
+        }
+        return out;
+    }
+    /// Sets a derived value, so the effective settings show it.
+    void derive(std::string_view table, std::string_view key, const toml::node& value) {
+        if (!doc_.contains(table))
+            doc_.insert(table, toml::table{});
+        assign(*doc_[table].as_table(), key, value);
+    }
+    void checkRange(std::string_view table, std::string_view key, double v) const {
+        const KeySpec* spec = schema::find(table, key);
+        const bool lo_bad = spec->lo_open ? !(v > spec->lo) : !(v >= spec->lo);
+        const bool hi_bad = spec->hi_open ? !(v < spec->hi) : !(v <= spec->hi);
+        if (lo_bad || hi_bad || !std::isfinite(v)) {
+            std::string range;
+            if (spec->lo > -1e299)
+                range += fmt::format("{} {}", spec->lo_open ? ">" : ">=", spec->lo);
+            if (spec->hi < 1e299)
+                range += fmt::format("{}{} {}", range.empty() ? "" : " and ",
+                                     spec->hi_open ? "<" : "<=", spec->hi);
+            fail(where(table, key),
+                 fmt::format("{}.{} = {} is out of range: it must be {}{}", table, key, v, range,
+                             spec->unit.empty() ? "" : fmt::format(" ({})", spec->unit)));
+        }
+    }
+    /// Every scalar table with defaults filled in (for run.json and reproducibility).
+    toml::table effective() {
+        toml::table out;
+        for (const auto& k : schema::keys()) {
+            if (k.table.ends_with("[]"))
+                continue;
+            if (!out.contains(k.table))
+                out.insert(k.table, toml::table{});
+            if (has(k.table, k.key) || !k.default_toml.empty())
+                assign(*out[k.table].as_table(), k.key, node(k.table, k.key));
+        }
+        for (auto&& [k, v] : doc_)
+            if (v.is_array())
+                assign(out, k.str(), v);
+        return out;
+    }
+
+private:
+    toml::table& doc_;
+    Origins& o_;
+    std::map<std::string, toml::table> defaults_;
+};
+
+std::vector<geometry::Vec2> points(const toml::node& n) {
+    std::vector<geometry::Vec2> out;
+    for (const auto& e : *n.as_array()) {
+        const auto& p = *e.as_array();
+        out.push_back({p[0].value<double>().value(), p[1].value<double>().value()});
+    }
+    return out;
+}
+
+std::array<double, 2> pair(const toml::node& n) {
+    const auto& a = *n.as_array();
+    return {a[0].value<double>().value(), a[1].value<double>().value()};
+}
+
+Scene build(toml::table doc, Origins& o, const std::string& default_name) {
+    checkDocument(doc, o);
+    Settings s(doc, o);
+    Scene sc;
+
+    sc.name = s.has("case", "name") ? s.str("case", "name") : default_name;
+    sc.title = s.str("case", "title");
+
+    SolverConfig& cfg = sc.solver;
+    cfg.dx = s.num("particles", "dx");
+    cfg.h_factor = s.num("particles", "h_factor");
+    cfg.boundary_spacing =
+        s.has("particles", "boundary_spacing") ? s.num("particles", "boundary_spacing") : cfg.dx;
+
+    // Fluid blocks first: the derived defaults need the water depth.
+    const auto* fluids = doc.get_as<toml::array>("fluid");
+    if (!fluids || fluids->empty())
+        fail(o.file(), "the case has no [[fluid]] block; add one, e.g. [[fluid]] min = [0, 0] "
+                       "max = [0.5, 0.5]");
+    struct Block {
+        double x0, y0, x1, y1;
+        std::size_t nx, ny;
+    };
+    std::vector<Block> blocks;
+    for (std::size_t b = 0; b < fluids->size(); ++b) {
+        const auto& t = *(*fluids)[b].as_table();
+        const std::string where = o.at((*fluids)[b]);
+        if (!t.contains("min") || !t.contains("max"))
+            fail(where, fmt::format("fluid.{} needs both 'min' and 'max' corners", b));
+        const auto lo = pair(*t.get("min")), hi = pair(*t.get("max"));
+        Block blk{lo[0], lo[1], hi[0], hi[1], 0, 0};
+        const double wx = (blk.x1 - blk.x0) / cfg.dx, wy = (blk.y1 - blk.y0) / cfg.dx;
+        if (!(wx >= 0.999) || !(wy >= 0.999))
+            fail(o.at(*t.get("max")), fmt::format("fluid.{}: max must exceed min by at least one "
+                                                  "particles.dx = {} in x and y",
+                                                  b, cfg.dx));
+        if (std::abs(wx - std::round(wx)) > 1e-6 || std::abs(wy - std::round(wy)) > 1e-6)
+            fail(o.at(*t.get("max")),
+                 fmt::format("fluid.{}: the block is {:.6g} x {:.6g} m, not a whole number of "
+                             "particles.dx = {} m; adjust max or dx",
+                             b, blk.x1 - blk.x0, blk.y1 - blk.y0, cfg.dx));
+        blk.nx = static_cast<std::size_t>(std::lround(wx));
+        blk.ny = static_cast<std::size_t>(std::lround(wy));
+        if (blk.nx * blk.ny > 20'000'000)
+            fail(where, fmt::format("fluid.{} would hold {} particles; more than 2e7 is not "
+                                    "supported (increase particles.dx)",
+                                    b, blk.nx * blk.ny));
+        blocks.push_back(blk);
+        sc.water_depth = std::max(sc.water_depth, blk.y1);
+    }
+
+    PhysicsParams& ph = cfg.physics;
+    ph.rho0 = s.num("physics", "rho0");
+    ph.gravity = s.num("physics", "gravity");
+    const double gH = std::max(ph.gravity, 1e-9) * sc.water_depth;
+    if (s.has("physics", "c0"))
+        ph.c0 = s.num("physics", "c0");
+    else {
+        ph.c0 = 10.0 * std::sqrt(gH);
+        if (!(ph.c0 > 0))
+            fail(s.where("physics", "c0"), "physics.c0 cannot be derived (no gravity or no water "
+                                           "depth); set physics.c0");
+        s.derive("physics", "c0", toml::value<double>(ph.c0));
+    }
+    const std::string kernel = s.str("physics", "kernel");
+    ph.kernel = kernel == "wendland_c2" ? KernelType::WendlandC2 : KernelType::CubicSpline;
+    ph.eos = s.str("physics", "eos") == "tait" ? EosType::Tait : EosType::Linear;
+    ph.tait_gamma = s.num("physics", "tait_gamma");
+    ph.alpha = s.num("physics", "alpha");
+    ph.beta = s.num("physics", "beta");
+    ph.delta = s.num("physics", "delta");
+    ph.delta_hydrostatic = s.boolean("physics", "delta_hydrostatic");
+    ph.boundary = s.str("physics", "boundary") == "lennard_jones" ? BoundaryModel::LennardJones
+                                                                  : BoundaryModel::TangMao;
+    ph.A = s.num("physics", "A");
+    ph.n = s.num("physics", "n");
+    ph.r0 = s.has("physics", "r0") ? s.num("physics", "r0") : cfg.dx;
+    ph.D = s.has("physics", "D") ? s.num("physics", "D") : 5.0 * gH;
+    ph.n1 = s.num("physics", "n1");
+    ph.n2 = s.num("physics", "n2");
+    if (ph.n2 >= ph.n1)
+        fail(s.where("physics", "n2"), fmt::format("physics.n2 = {} must be smaller than "
+                                                   "physics.n1 = {} (eq. 6 must repel)",
+                                                   ph.n2, ph.n1));
+    ph.energy = s.boolean("physics", "energy");
+    ph.density_guard = s.num("physics", "density_guard");
+    ph.max_lost_fraction = s.num("physics", "max_lost_fraction");
+    if (!s.has("particles", "boundary_spacing"))
+        s.derive("particles", "boundary_spacing", toml::value<double>(cfg.boundary_spacing));
+    if (!s.has("physics", "r0"))
+        s.derive("physics", "r0", toml::value<double>(ph.r0));
+    if (!s.has("physics", "D"))
+        s.derive("physics", "D", toml::value<double>(ph.D));
+
+    TimeParams& tp = cfg.time;
+    tp.end = s.num("time", "end");
+    tp.cfl = s.num("time", "cfl");
+    tp.force_factor = s.num("time", "force_factor");
+    tp.adaptive = s.boolean("time", "adaptive");
+    tp.dt = s.num("time", "dt");
+    tp.integrator = s.str("time", "integrator") == "leapfrog" ? IntegratorType::Leapfrog
+                                                              : IntegratorType::PredictorCorrector;
+
+    OutputPlan& op = sc.output;
+    op.times = s.list("output", "times");
+    for (double t : op.times)
+        if (t > tp.end + 1e-12)
+            fail(s.where("output", "times"), fmt::format("output.times has {} s, after time.end = "
+                                                         "{} s; raise time.end or drop the time",
+                                                         t, tp.end));
+    std::sort(op.times.begin(), op.times.end());
+    op.frame_interval = s.num("output", "frame_interval");
+    op.metrics_interval = s.num("output", "metrics_interval");
+    op.fps = s.integer("output", "fps");
+    op.movie = s.boolean("output", "movie");
+    op.gif = s.boolean("output", "gif");
+    op.frames = s.boolean("output", "frames");
+    op.figure = s.boolean("output", "figure");
+    op.vtk = s.boolean("output", "vtk");
+    op.figure_columns = s.integer("output", "figure_columns");
+    op.figure_width = s.integer("output", "figure_width");
+    op.crf = s.integer("output", "crf");
+
+    RenderSettings& rs = sc.render;
+    rs.width = s.integer("output", "width");
+    rs.height = s.integer("output", "height");
+    if ((op.movie || op.gif) && op.frame_interval > 0 && (rs.width % 2 || rs.height % 2))
+        fail(s.where("output", rs.width % 2 ? "width" : "height"),
+             fmt::format("output.width and output.height must be even for H.264 video (got {}x{})",
+                         rs.width, rs.height));
+    rs.style = s.str("render", "style");
+    rs.colormap = s.str("render", "colormap");
+    rs.color_by = s.str("render", "color_by");
+    auto range = [&](const char* key, std::array<double, 2> dflt) {
+        std::array<double, 2> r = dflt;
+        if (s.has("render", key)) {
+            r = pair(s.node("render", key));
+            s.checkRange("render", key, r[0]);
+            s.checkRange("render", key, r[1]);
+            if (!(r[1] > r[0]))
+                fail(s.where("render", key),
+                     fmt::format("render.{} = [{}, {}] must be increasing", key, r[0], r[1]));
+        } else {
+            toml::array a{r[0], r[1]};
+            s.derive("render", key, a);
+        }
+        return r;
+    };
+    const double hydro_p = ph.rho0 * gH;
+    const auto pr = range("pressure_range", {0.0, hydro_p});
+    const auto sr = range("speed_range", {0.0, 2.0 * std::sqrt(gH)});
+    const auto dr =
+        range("density_range", {0.99 * ph.rho0, 1.01 * ph.rho0 + hydro_p / (ph.c0 * ph.c0)});
+    const auto& chosen = rs.color_by == "speed" ? sr : rs.color_by == "density" ? dr : pr;
+    rs.range_min = chosen[0];
+    rs.range_max = chosen[1];
+    rs.boundary_color = s.str("render", "boundary_color");
+    rs.background = s.str("render", "background");
+    for (const char* key : {"boundary_color", "background"}) {
+        const std::string c = s.str("render", key);
+        if (c.size() != 7 || c[0] != '#' ||
+            c.find_first_not_of("0123456789abcdefABCDEF", 1) != std::string::npos)
+            fail(s.where("render", key), fmt::format("render.{} = \"{}\" is not a colour; write "
+                                                     "\"#rrggbb\", e.g. \"#8c5a3c\"",
+                                                     key, c));
+    }
+    rs.colorbar = s.boolean("render", "colorbar");
+    rs.time_label = s.boolean("render", "time_label");
+    rs.axes = s.boolean("render", "axes");
+    rs.title = s.str("render", "title");
+
+    MetricsSpec& ms = sc.metrics;
+    const std::string mk = s.str("metrics", "kind");
+    ms.kind = mk == "dam_break" ? MetricsSpec::Kind::DamBreak
+              : mk == "bore"    ? MetricsSpec::Kind::Bore
+                                : MetricsSpec::Kind::None;
+    ms.min_neighbours = s.integer("metrics", "min_neighbours");
+    ms.column_band = s.has("metrics", "column_band") ? s.num("metrics", "column_band") : 2 * cfg.dx;
+    ms.pond_depth = s.num("metrics", "pond_depth");
+    ms.bore_threshold = s.num("metrics", "bore_threshold");
+    const auto bw = s.list("metrics", "bore_window");
+    ms.bore_window_near = bw[0];
+    ms.bore_window_far = bw[1];
+
+    // Geometry -> particles. Fluid first, with hydrostatic density below each block's surface.
+    ParticleSet& ps = sc.particles;
+    std::vector<geometry::Vec2> fluid_pts;
+    std::vector<double> fluid_rho;
+    for (const Block& b : blocks) {
+        for (std::size_t j = 0; j < b.ny; ++j)
+            for (std::size_t i = 0; i < b.nx; ++i) {
+                const double x = b.x0 + (double(i) + 0.5) * cfg.dx;
+                const double y = b.y0 + (double(j) + 0.5) * cfg.dx;
+                fluid_pts.push_back({x, y});
+                fluid_rho.push_back(densityFromPressure(ph.rho0 * ph.gravity * (b.y1 - y), ph));
+            }
+        sc.fluid_blocks.push_back({b.x0, b.y0, b.x1, b.y1, b.nx, b.ny});
+    }
+    std::vector<geometry::Vec2> bnd;
+    if (const auto* walls = doc.get_as<toml::array>("wall")) {
+        for (std::size_t w = 0; w < walls->size(); ++w) {
+            const auto& t = *(*walls)[w].as_table();
+            if (!t.contains("points"))
+                fail(o.at((*walls)[w]), fmt::format("wall.{} needs 'points'", w));
+            const auto pts = points(*t.get("points"));
+            if (pts.size() < 2)
+                fail(o.at(*t.get("points")),
+                     fmt::format("wall.{}.points needs at least 2 points", w));
+            const double sp = t.contains("spacing") ? t.get("spacing")->value<double>().value()
+                                                    : cfg.boundary_spacing;
+            if (!(sp > 0))
+                fail(o.at(*t.get("spacing")), fmt::format("wall.{}.spacing must be > 0", w));
+            const auto before = bnd.size();
+            geometry::appendPolyline(bnd, pts, sp);
+            sc.n_wall_particles += bnd.size() - before;
+        }
+    }
+    if (const auto* obs = doc.get_as<toml::array>("obstacle")) {
+        for (std::size_t k = 0; k < obs->size(); ++k) {
+            const auto& t = *(*obs)[k].as_table();
+            if (!t.contains("vertices"))
+                fail(o.at((*obs)[k]), fmt::format("obstacle.{} needs 'vertices'", k));
+            const auto verts = points(*t.get("vertices"));
+            const std::string shape =
+                t.contains("shape") ? t.get("shape")->value<std::string>().value() : "polygon";
+            if (shape != "triangle" && shape != "polygon")
+                fail(o.at(*t.get("shape")),
+                     fmt::format("obstacle.{}.shape = \"{}\" is not allowed; "
+                                 "allowed values: triangle, polygon",
+                                 k, shape));
+            if ((shape == "triangle" && verts.size() != 3) || verts.size() < 3)
+                fail(o.at(*t.get("vertices")),
+                     fmt::format("obstacle.{}: a {} needs {} vertices, got {}", k, shape,
+                                 shape == "triangle" ? "3" : "at least 3", verts.size()));
+            const double sp = t.contains("spacing") ? t.get("spacing")->value<double>().value()
+                                                    : cfg.boundary_spacing;
+            const bool filled = t.contains("fill") ? t.get("fill")->value<bool>().value() : true;
+            const auto before = bnd.size();
+            geometry::appendPolygon(bnd, verts, sp, filled);
+            sc.n_obstacle_particles += bnd.size() - before;
+        }
+    }
+    geometry::removeDuplicates(bnd, 1e-3 * std::min(cfg.dx, cfg.boundary_spacing));
+    sc.n_wall_particles = std::min(sc.n_wall_particles, bnd.size());
+    sc.n_obstacle_particles = bnd.size() - sc.n_wall_particles;
+
+    // A fluid particle sitting on a boundary particle cannot be right: say which block.
+    const double min_gap = 0.5 * std::min(cfg.dx, cfg.boundary_spacing);
+    for (std::size_t i = 0; i < fluid_pts.size(); ++i)
+        for (const auto& b : bnd)
+            if (std::abs(fluid_pts[i].x - b.x) < min_gap &&
+                std::abs(fluid_pts[i].y - b.y) < min_gap)
+                fail(o.file(),
+                     fmt::format("a fluid particle at ({:.4f}, {:.4f}) m lies within {} m "
+                                 "of a boundary particle at ({:.4f}, {:.4f}) m: a [[fluid]] "
+                                 "block overlaps a [[wall]] or [[obstacle]]; move one of them",
+                                 fluid_pts[i].x, fluid_pts[i].y, min_gap, b.x, b.y));
+
+    ps.n_fluid = fluid_pts.size();
+    ps.resize(fluid_pts.size() + bnd.size());
+    Bounds box{1e300, 1e300, -1e300, -1e300};
+    auto grow = [&](double x, double y) {
+        box.xmin = std::min(box.xmin, x);
+        box.ymin = std::min(box.ymin, y);
+        box.xmax = std::max(box.xmax, x);
+        box.ymax = std::max(box.ymax, y);
+    };
+    for (std::size_t i = 0; i < fluid_pts.size(); ++i) {
+        ps.x[i] = fluid_pts[i].x;
+        ps.y[i] = fluid_pts[i].y;
+        ps.rho[i] = fluid_rho[i];
+        ps.kind[i] = ParticleKind::Fluid;
+        grow(ps.x[i], ps.y[i]);
+    }
+    for (std::size_t k = 0; k < bnd.size(); ++k) {
+        const std::size_t i = ps.n_fluid + k;
+        ps.x[i] = bnd[k].x;
+        ps.y[i] = bnd[k].y;
+        ps.rho[i] = ph.rho0;
+        ps.kind[i] = ParticleKind::Boundary;
+        grow(ps.x[i], ps.y[i]);
+    }
+    const double pad = 0.5 * std::max(cfg.dx, cfg.boundary_spacing);
+    sc.view = {box.xmin - pad, box.ymin - pad, box.xmax + pad, box.ymax + pad};
+    const double margin = 2.0 * std::max(cfg.dx, cfg.boundary_spacing);
+    sc.domain = {box.xmin - margin, box.ymin - margin, box.xmax + margin,
+                 box.ymax + std::max(margin, 0.5 * box.height())};
+
+    const toml::table eff = s.effective();
+    std::ostringstream t1, t2;
+    t1 << toml::toml_formatter{eff};
+    t2 << toml::json_formatter{eff};
+    sc.effective_toml = t1.str();
+    sc.effective_json = t2.str();
+    return sc;
+}
+
+} // namespace
+
+Override parseOverride(const std::string& text) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw InputError(
+            fmt::format("--set '{}': expected key=value, e.g. --set physics.alpha=0.05", text));
+    auto trim = [](std::string s) {
+        const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+        return a == std::string::npos ? std::string{} : s.substr(a, b - a + 1);
+    };
+    return {trim(text.substr(0, eq)), trim(text.substr(eq + 1))};
+}
+
+Scene loadSceneFromString(const std::string& text, const std::string& origin,
+                          const std::vector<Override>& overrides) {
+    Origins o(origin);
+    toml::table doc = parseToml(text, origin);
+    checkDocument(doc, o);
+    std::vector<toml::table> keep;
+    keep.reserve(overrides.size());
+    for (const auto& ov : overrides)
+        applyOverride(doc, ov, o, keep);
+    std::string stem = std::filesystem::path(origin).stem().string();
+    Scene sc = build(std::move(doc), o, stem.empty() ? "case" : stem);
+    sc.source = origin;
+    return sc;
+}
+
+Scene loadScene(const std::filesystem::path& path, const std::vector<Override>& overrides) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw InputError(
+            fmt::format("cannot open case file '{}': {}", path.string(),
+                        std::filesystem::exists(path) ? "permission denied" : "no such file"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return loadSceneFromString(ss.str(), path.string(), overrides);
+}
+
+std::string caseKeyReference() {
+    std::string out = "| key | type | default | range / values | unit | meaning |\n"
+                      "|---|---|---|---|---|---|\n";
+    for (const auto& k : schema::keys()) {
+        std::string range;
+        if (!k.choices.empty())
+            range = join(k.choices);
+        else if (k.type == Type::Float || k.type == Type::Int) {
+            if (k.lo > -1e299)
+                range += fmt::format("{} {}", k.lo_open ? ">" : ">=", k.lo);
+            if (k.hi < 1e299)
+                range +=
+                    fmt::format("{}{} {}", range.empty() ? "" : ", ", k.hi_open ? "<" : "<=", k.hi);
+        }
+        std::string table(k.table);
+        if (table.ends_with("[]"))
+            table = table.substr(0, table.size() - 2) + ".N";
+        out += fmt::format(
+            "| `{}.{}` | {} | {} | {} | {} | {} |\n", table, k.key, schema::typeName(k.type),
+            k.default_toml.empty() ? std::string(k.derived) : std::string(k.default_toml), range,
+            k.unit, k.help);
+    }
+    return out;
+}
+
+} // namespace sph

@@ -1,0 +1,150 @@
+#include "schema.hpp"
+
+#include <algorithm>
+
+namespace sph::schema {
+namespace {
+
+constexpr double kInf = 1e300;
+
+std::vector<KeySpec> makeKeys() {
+    using T = Type;
+    // clang-format off
+    return {
+        {"case", "name", T::String, "", "the case file's name without .toml", -kInf, kInf, false, false, {}, "", "short identifier used in file names"},
+        {"case", "title", T::String, "\"\"", "", -kInf, kInf, false, false, {}, "", "title drawn on figures"},
+
+        {"particles", "dx", T::Float, "0.01", "", 0, 1, true, false, {}, "m", "fluid lattice spacing; particle mass = rho0 dx^2"},
+        {"particles", "h_factor", T::Float, "1.3", "", 0.5, 4, false, false, {}, "", "smoothing length h = h_factor dx (support 2h)"},
+        {"particles", "boundary_spacing", T::Float, "", "particles.dx", 0, 1, true, false, {}, "m", "spacing of boundary particles along walls and obstacles"},
+
+        {"physics", "rho0", T::Float, "1000.0", "", 0, kInf, true, false, {}, "kg/m^3", "reference density"},
+        {"physics", "c0", T::Float, "", "10 sqrt(gravity H), H the deepest fluid block", 0, kInf, true, false, {}, "m/s", "reference sound speed of the weakly compressible EOS"},
+        {"physics", "gravity", T::Float, "9.81", "", 0, 1000, false, false, {}, "m/s^2", "gravity along -y"},
+        {"physics", "kernel", T::String, "\"cubic_spline\"", "", -kInf, kInf, false, false, {"cubic_spline", "wendland_c2"}, "", "smoothing kernel"},
+        {"physics", "eos", T::String, "\"linear\"", "", -kInf, kInf, false, false, {"linear", "tait"}, "", "equation of state: linear eq. (9) or Tait"},
+        {"physics", "tait_gamma", T::Float, "7.0", "", 1, 20, false, false, {}, "", "Tait exponent"},
+        {"physics", "alpha", T::Float, "0.1", "", 0, 10, false, false, {}, "", "artificial viscosity, linear coefficient"},
+        {"physics", "beta", T::Float, "0.0", "", 0, 10, false, false, {}, "", "artificial viscosity, quadratic coefficient"},
+        {"physics", "delta", T::Float, "0.1", "", 0, 1, false, false, {}, "", "density diffusion (delta-SPH) coefficient; 0 = off"},
+        {"physics", "delta_hydrostatic", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "diffuse only the dynamic part of the density"},
+        {"physics", "boundary", T::String, "\"tang_mao\"", "", -kInf, kInf, false, false, {"tang_mao", "lennard_jones"}, "", "boundary force: eq. (7) or eq. (6)"},
+        {"physics", "A", T::Float, "600.0", "", 0, kInf, true, false, {}, "m/s^2", "eq. (7) strength (force per unit mass)"},
+        {"physics", "n", T::Float, "4.0", "", 0, 16, true, false, {}, "", "eq. (7) exponent"},
+        {"physics", "r0", T::Float, "", "particles.dx (the initial particle spacing)", 0, 1, true, false, {}, "m", "boundary force cut-off"},
+        {"physics", "D", T::Float, "", "5 gravity H", 0, kInf, true, false, {}, "m^2/s^2", "eq. (6) strength"},
+        {"physics", "n1", T::Float, "12.0", "", 0, 32, true, false, {}, "", "eq. (6) repulsive exponent"},
+        {"physics", "n2", T::Float, "4.0", "", 0, 32, true, false, {}, "", "eq. (6) attractive exponent (< n1)"},
+        {"physics", "energy", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "integrate internal energy, eq. (3)"},
+        {"physics", "density_guard", T::Float, "0.25", "", 0, 1, true, false, {}, "", "stop when |rho/rho0 - 1| exceeds this"},
+        {"physics", "max_lost_fraction", T::Float, "0.01", "", 0, 1, false, false, {}, "", "stop when more than this fraction of fluid leaves the domain"},
+
+        {"time", "end", T::Float, "1.0", "", 0, 1e6, true, false, {}, "s", "simulated time to run"},
+        {"time", "cfl", T::Float, "0.2", "", 0, 2, true, false, {}, "", "dt <= cfl h / (c0 + |u|max)"},
+        {"time", "force_factor", T::Float, "0.25", "", 0, 2, true, false, {}, "", "dt <= factor sqrt(h/|a|max) and factor / sqrt(boundary stiffness)"},
+        {"time", "adaptive", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "adaptive step (else time.dt)"},
+        {"time", "dt", T::Float, "1e-4", "", 0, 1, true, false, {}, "s", "fixed step when time.adaptive = false"},
+        {"time", "integrator", T::String, "\"predictor_corrector\"", "", -kInf, kInf, false, false, {"predictor_corrector", "leapfrog"}, "", "time integrator"},
+
+        {"output", "times", T::FloatList, "[]", "", 0, 1e6, false, false, {}, "s", "figure panel times"},
+        {"output", "frame_interval", T::Float, "0.02", "", 0, 1e6, false, false, {}, "s", "simulated time between movie frames; 0 = no movie"},
+        {"output", "metrics_interval", T::Float, "0.01", "", 0, 1e6, true, false, {}, "s", "simulated time between metrics.csv rows"},
+        {"output", "fps", T::Int, "25", "", 1, 240, false, false, {}, "1/s", "movie frame rate"},
+        {"output", "width", T::Int, "1280", "", 16, 8192, false, false, {}, "px", "frame width"},
+        {"output", "height", T::Int, "720", "", 16, 8192, false, false, {}, "px", "frame height"},
+        {"output", "movie", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "write movie.mp4"},
+        {"output", "gif", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "write movie.gif"},
+        {"output", "frames", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "write frames/NNNNN.png"},
+        {"output", "figure", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "write figure.png from output.times"},
+        {"output", "vtk", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "write .vtp files and a .pvd series"},
+        {"output", "figure_columns", T::Int, "3", "", 1, 16, false, false, {}, "", "figure sheet columns"},
+        {"output", "figure_width", T::Int, "1800", "", 200, 16384, false, false, {}, "px", "figure sheet width"},
+        {"output", "crf", T::Int, "20", "", 0, 51, false, false, {}, "", "H.264 constant rate factor (lower = better)"},
+
+        {"render", "style", T::String, "\"color\"", "", -kInf, kInf, false, false, {"color", "paper"}, "", "colour map, or black on white like the paper"},
+        {"render", "colormap", T::String, "\"viridis\"", "", -kInf, kInf, false, false, {"viridis", "coolwarm", "grey"}, "", "fluid colour map"},
+        {"render", "color_by", T::String, "\"pressure\"", "", -kInf, kInf, false, false, {"pressure", "speed", "density", "type"}, "", "quantity the fluid is coloured by"},
+        {"render", "pressure_range", T::FloatPair, "", "[0, rho0 gravity H]", -1e12, 1e12, false, false, {}, "Pa", "colour range for pressure"},
+        {"render", "speed_range", T::FloatPair, "", "[0, 2 sqrt(gravity H)]", 0, 1e6, false, false, {}, "m/s", "colour range for speed"},
+        {"render", "density_range", T::FloatPair, "", "[0.99 rho0, 1.01 rho0 + rho0 gravity H / c0^2]", 0, 1e9, false, false, {}, "kg/m^3", "colour range for density"},
+        {"render", "boundary_color", T::String, "\"#8c5a3c\"", "", -kInf, kInf, false, false, {}, "", "boundary particle colour (#rrggbb)"},
+        {"render", "background", T::String, "\"#ffffff\"", "", -kInf, kInf, false, false, {}, "", "background colour (#rrggbb)"},
+        {"render", "colorbar", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "draw the colour bar"},
+        {"render", "time_label", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "draw the time label"},
+        {"render", "axes", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "draw axes in metres"},
+        {"render", "title", T::String, "\"\"", "", -kInf, kInf, false, false, {}, "", "title drawn on every frame"},
+
+        {"metrics", "kind", T::String, "\"none\"", "", -kInf, kInf, false, false, {"none", "dam_break", "bore"}, "", "case-specific columns of metrics.csv"},
+        {"metrics", "min_neighbours", T::Int, "2", "", 0, 100, false, false, {}, "", "fluid neighbours a particle needs to count for a front"},
+        {"metrics", "column_band", T::Float, "", "2 particles.dx", 0, 100, true, false, {}, "m", "dam: column height measured over 0 <= x < band"},
+        {"metrics", "pond_depth", T::Float, "0.1", "", 0, 100, false, false, {}, "m", "bore: still-water depth downstream"},
+        {"metrics", "bore_threshold", T::Float, "0.1", "", 0, 100, true, false, {}, "m", "bore: front = foremost surface above pond + this"},
+        {"metrics", "bore_window", T::FloatPair, "[0.1, 0.4]", "", 0, 100, false, false, {}, "m", "bore: height averaged this far behind the front"},
+
+        {"fluid[]", "min", T::FloatPair, "", "required", -1e6, 1e6, false, false, {}, "m", "lower-left corner of a fluid rectangle"},
+        {"fluid[]", "max", T::FloatPair, "", "required", -1e6, 1e6, false, false, {}, "m", "upper-right corner (a whole number of dx from min)"},
+        {"wall[]", "points", T::PointList, "", "required", -1e6, 1e6, false, false, {}, "m", "polyline the boundary particles are placed on"},
+        {"wall[]", "spacing", T::Float, "", "particles.boundary_spacing", 0, 1, true, false, {}, "m", "particle spacing along this wall"},
+        {"obstacle[]", "shape", T::String, "\"polygon\"", "", -kInf, kInf, false, false, {"triangle", "polygon"}, "", "obstacle shape"},
+        {"obstacle[]", "vertices", T::PointList, "", "required", -1e6, 1e6, false, false, {}, "m", "outline the boundary particles are placed on (counter-clockwise or not)"},
+        {"obstacle[]", "fill", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "fill the interior with boundary particles (a solid body)"},
+        {"obstacle[]", "spacing", T::Float, "", "particles.boundary_spacing", 0, 1, true, false, {}, "m", "particle spacing on and inside the obstacle"},
+    };
+    // clang-format on
+}
+
+} // namespace
+
+const std::vector<KeySpec>& keys() {
+    static const std::vector<KeySpec> k = makeKeys();
+    return k;
+}
+
+const KeySpec* find(std::string_view table, std::string_view key) {
+    for (const auto& k : keys())
+        if (k.table == table && k.key == key)
+            return &k;
+    return nullptr;
+}
+
+std::vector<std::string_view> tableNames() {
+    std::vector<std::string_view> names;
+    for (const auto& k : keys())
+        if (std::find(names.begin(), names.end(), k.table) == names.end())
+            names.push_back(k.table);
+    return names;
+}
+
+bool isTable(std::string_view table) {
+    const auto n = tableNames();
+    return !table.ends_with("[]") && std::find(n.begin(), n.end(), table) != n.end();
+}
+
+bool isArrayTable(std::string_view table) {
+    const auto n = tableNames();
+    return std::find_if(n.begin(), n.end(), [&](std::string_view t) {
+               return t.ends_with("[]") && t.substr(0, t.size() - 2) == table;
+           }) != n.end();
+}
+
+std::string_view typeName(Type t) {
+    switch (t) {
+    case Type::Float:
+        return "a number";
+    case Type::Int:
+        return "an integer";
+    case Type::Bool:
+        return "true or false";
+    case Type::String:
+        return "a string";
+    case Type::FloatPair:
+        return "an array of two numbers, e.g. [0.0, 1.0]";
+    case Type::FloatList:
+        return "an array of numbers, e.g. [0.1, 0.2]";
+    case Type::PointList:
+        return "an array of [x, y] points, e.g. [[0, 0], [1, 0]]";
+    }
+    return "?";
+}
+
+} // namespace sph::schema

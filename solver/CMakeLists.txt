@@ -1,0 +1,13 @@
+# sph_solver: particle state, kernels, neighbour grid, physics terms, integrators, time-step
+# control, stability guards, metrics, snapshot files, analytic references. No GL, PNG or video.
+add_library(sph_solver STATIC
+    src/analytic.cpp
+    src/integrator.cpp
+    src/metrics.cpp
+    src/neighbour_grid.cpp
+    src/rates.cpp
+    src/simulation.cpp
+    src/snapshot_io.cpp)
+target_include_directories(sph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sph_solver PUBLIC sph_common Eigen3::Eigen OpenMP::OpenMP_CXX
+                      PRIVATE fmt::fmt sph_warnings)

@@ -1,0 +1,39 @@
+#pragma once
+// Observed quantities of a run, one row per metrics interval: energies, extremes, and the
+// case-specific front measures the validation compares with experiment and theory.
+#include "sph/simulation.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sph {
+
+struct MetricsSpec {
+    enum class Kind { None, DamBreak, Bore };
+    Kind kind = Kind::None;
+    int min_neighbours = 2;        ///< a particle counts for a front only with this many fluid
+                                   ///< neighbours (lone droplets do not)
+    double column_band = 0.02;     ///< dam: column height measured over 0 <= x < band (m)
+    double pond_depth = 0.1;       ///< bore: still-water depth downstream (m)
+    double bore_threshold = 0.1;   ///< bore: front = foremost surface point above pond + this (m)
+    double bore_window_near = 0.1; ///< bore: height averaged from this far behind the front...
+    double bore_window_far = 0.4;  ///< ...to this far (m)
+};
+
+struct Metrics {
+    double t = 0, dt = 0;
+    std::int64_t steps = 0;
+    double ekin = 0, epot = 0, eint = 0; ///< J per metre of depth (2D)
+    double umax = 0, rho_min = 0, rho_max = 0;
+    std::size_t n_fluid_inside = 0;
+    double front_x = 0, column_height = 0; ///< dam break (m)
+    double bore_x = 0, bore_height = 0;    ///< bore (m; height above the pond's still surface)
+};
+
+Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec);
+
+/// CSV header and row for the columns `spec` asks for (fixed %.9g formatting).
+std::string metricsCsvHeader(const MetricsSpec& spec);
+std::string metricsCsvRow(const Metrics& m, const MetricsSpec& spec);
+
+} // namespace sph

@@ -1,0 +1,59 @@
+#pragma once
+// Cell-linked list for fixed-radius neighbour search. Cells are square with side = kernel support,
+// so every neighbour of a particle lies in the 3x3 block of cells around it. Particles are sorted
+// into cells by a stable counting sort, so the visiting order is fixed by the positions alone,
+// which keeps every gather loop bitwise reproducible for any thread count.
+#include "sph/snapshot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace sph {
+
+class NeighbourGrid {
+public:
+    /// Sorts the particles [0, n) into cells of side `cell` covering `box`. Particles outside the
+    /// box are clamped into its edge cells, which keeps the search exact (clamping never moves two
+    /// particles more than one cell apart if they were within one cell) but slower there.
+    /// Particles with skip[i] != 0 are left out (skip may be null).
+    void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+               double cell, const Bounds& box);
+
+    /// Calls f(j) for every particle j in the 3x3 cells around (px, py), including the particle
+    /// itself if it is in the grid. The caller does the distance test.
+    template <class F> void forEachCandidate(double px, double py, F&& f) const {
+        const int cx = cellX(px), cy = cellY(py);
+        const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
+        for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy) {
+            const std::uint32_t begin = start_[static_cast<std::size_t>(yy) * nx_ + x_lo];
+            const std::uint32_t end = start_[static_cast<std::size_t>(yy) * nx_ + x_hi + 1];
+            for (std::uint32_t k = begin; k < end; ++k)
+                f(static_cast<std::size_t>(sorted_[k]));
+        }
+    }
+
+    int nx() const { return nx_; }
+    int ny() const { return ny_; }
+    /// Particle indices in cell order (for locality-aware traversal).
+    const std::vector<std::uint32_t>& sorted() const { return sorted_; }
+
+private:
+    int cellX(double px) const {
+        const double c = std::floor((px - x0_) * inv_cell_);
+        return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
+    }
+    int cellY(double py) const {
+        const double c = std::floor((py - y0_) * inv_cell_);
+        return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
+    }
+
+    double x0_ = 0, y0_ = 0, inv_cell_ = 1;
+    int nx_ = 1, ny_ = 1;
+    std::vector<std::uint32_t> start_;  ///< nx*ny + 1 offsets into sorted_
+    std::vector<std::uint32_t> sorted_; ///< particle indices grouped by cell
+    std::vector<std::uint32_t> cell_of_;
+};
+
+} // namespace sph

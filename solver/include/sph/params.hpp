@@ -1,0 +1,54 @@
+#pragma once
+// Solver settings as plain data. Their defaults and allowed ranges live in the case schema
+// (cases/src/schema.cpp); the values here are only what a default-constructed struct holds.
+#include "sph/kernel.hpp"
+
+namespace sph {
+
+enum class EosType { Linear, Tait };
+enum class BoundaryModel { TangMao, LennardJones };
+enum class IntegratorType { PredictorCorrector, Leapfrog };
+
+struct PhysicsParams {
+    double rho0 = 1000.0;  ///< reference density (kg/m^3)
+    double c0 = 22.0;      ///< reference sound speed (m/s)
+    double gravity = 9.81; ///< magnitude, acting along -y (m/s^2)
+    KernelType kernel = KernelType::CubicSpline;
+    EosType eos = EosType::Linear;
+    double tait_gamma = 7.0;
+    double alpha = 0.1;            ///< artificial viscosity, linear term (dimensionless)
+    double beta = 0.0;             ///< artificial viscosity, quadratic term
+    double delta = 0.1;            ///< density diffusion coefficient (delta-SPH); 0 = off
+    bool delta_hydrostatic = true; ///< subtract the hydrostatic density difference in diffusion
+    BoundaryModel boundary = BoundaryModel::TangMao;
+    double A = 600.0;                ///< eq. (7) strength (m/s^2, force per unit mass)
+    double n = 4.0;                  ///< eq. (7) exponent
+    double r0 = 0.01;                ///< cut-off distance of the boundary force (m)
+    double D = 24.5;                 ///< eq. (6) strength (m^2/s^2)
+    double n1 = 12.0;                ///< eq. (6) repulsive exponent
+    double n2 = 4.0;                 ///< eq. (6) attractive exponent
+    bool energy = false;             ///< integrate eq. (3), internal energy per unit mass
+    double density_guard = 0.25;     ///< stop when |rho/rho0 - 1| exceeds this
+    double max_lost_fraction = 0.01; ///< stop when this fraction of fluid has left the domain
+};
+
+struct TimeParams {
+    double end = 1.0;           ///< s
+    double cfl = 0.2;           ///< dt <= cfl h / (c0 + |u|max)
+    double force_factor = 0.25; ///< dt <= force_factor sqrt(h / |a|max), and boundary stiffness
+    bool adaptive = true;
+    double dt = 1e-4; ///< fixed step when not adaptive (s)
+    IntegratorType integrator = IntegratorType::PredictorCorrector;
+};
+
+struct SolverConfig {
+    double dx = 0.01;      ///< fluid lattice spacing (m); particle mass = rho0 dx^2
+    double h_factor = 1.3; ///< h = h_factor dx
+    double boundary_spacing = 0.01;
+    PhysicsParams physics;
+    TimeParams time;
+    double h() const { return h_factor * dx; }
+    double mass() const { return physics.rho0 * dx * dx; }
+};
+
+} // namespace sph

@@ -1,0 +1,49 @@
+#pragma once
+// Particle state as a structure of arrays: one contiguous array per quantity, fluid particles
+// first ([0, n_fluid)), boundary particles after them. Boundary particles never move.
+#include "sph/snapshot.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace sph {
+
+struct ParticleSet {
+    std::size_t n_fluid = 0;
+    std::vector<double> x, y; ///< m
+    std::vector<double> u, v; ///< m/s
+    std::vector<double> rho;  ///< kg/m^3
+    std::vector<double> e;    ///< J/kg (only advanced when energy is on)
+    std::vector<ParticleKind> kind;
+    std::vector<std::uint8_t> lost; ///< 1 once a fluid particle has left the domain (frozen)
+
+    std::size_t size() const { return x.size(); }
+    std::size_t nBoundary() const { return size() - n_fluid; }
+    void resize(std::size_t n) {
+        x.resize(n);
+        y.resize(n);
+        u.resize(n);
+        v.resize(n);
+        rho.resize(n);
+        e.resize(n);
+        kind.resize(n, ParticleKind::Fluid);
+        lost.resize(n, 0);
+    }
+};
+
+/// Time derivatives of the moving (fluid) particles: indices [0, n_fluid).
+struct Rates {
+    std::vector<double> ax, ay;       ///< m/s^2
+    std::vector<double> drho;         ///< kg/m^3/s
+    std::vector<double> de;           ///< J/kg/s
+    double min_boundary_distance = 0; ///< closest fluid-boundary pair seen (m), for the step
+    void resize(std::size_t n) {
+        ax.assign(n, 0.0);
+        ay.assign(n, 0.0);
+        drho.assign(n, 0.0);
+        de.assign(n, 0.0);
+    }
+};
+
+} // namespace sph

@@ -1,0 +1,46 @@
+#pragma once
+// The right-hand side of the SPH equations: given positions, velocities and densities, the
+// density rate (eq. 1, plus optional diffusion), acceleration (eq. 8: pressure and viscosity over
+// fluid neighbours, boundary force eq. 7 or 6 over boundary neighbours, gravity) and, when asked,
+// the internal-energy rate (eq. 3). Evaluated as named, timed phases:
+//   neighbours -> pressure (EOS) -> fluid interactions -> boundary force.
+#include "sph/neighbour_grid.hpp"
+#include "sph/params.hpp"
+#include "sph/particles.hpp"
+
+#include <array>
+#include <string_view>
+
+namespace sph {
+
+/// Wall-clock seconds spent in each phase of the step, accumulated over the run.
+struct PhaseTimes {
+    enum Phase { Neighbours, Pressure, FluidForces, BoundaryForce, Integrate, Guards, Count };
+    std::array<double, Count> seconds{};
+    static constexpr std::array<std::string_view, Count> names = {
+        "neighbours", "pressure", "fluid_forces", "boundary_force", "integrate", "guards"};
+};
+
+class RateEvaluator {
+public:
+    /// `box` is the domain (walls included) the neighbour grids cover. The boundary particles'
+    /// grid is built here once: they never move.
+    RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial, const Bounds& box);
+
+    /// Fills `out` for the fluid particles of `s`. Lost particles get zero rates.
+    void evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times = nullptr);
+
+    /// Pressure of every fluid particle from the last evaluate() (Pa).
+    const std::vector<double>& pressure() const { return pressure_; }
+    const NeighbourGrid& fluidGrid() const { return fluid_grid_; }
+
+private:
+    SolverConfig cfg_;
+    Bounds box_;
+    NeighbourGrid fluid_grid_;
+    NeighbourGrid boundary_grid_;
+    std::vector<double> pressure_;
+    std::vector<double> min_dist_;
+};
+
+} // namespace sph

@@ -1,0 +1,83 @@
+#pragma once
+// The time loop: adaptive (or fixed) steps of the chosen integrator, stability guards after every
+// step, and plain snapshots for the outside world.
+#include "sph/params.hpp"
+#include "sph/particles.hpp"
+#include "sph/rates.hpp"
+#include "sph/snapshot.hpp"
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+
+namespace sph {
+
+/// Which criterion set the last step size.
+enum class StepLimit { Cfl, Force, Boundary, Fixed, Output };
+std::string_view stepLimitName(StepLimit l);
+
+class Simulation {
+public:
+    /// `domain` bounds the case (walls included); fluid particles that leave it sideways or
+    /// below are counted as lost and frozen.
+    Simulation(const SolverConfig& cfg, ParticleSet initial, const Bounds& domain,
+               std::string case_name = {}, std::string title = {});
+
+    double time() const { return time_; }
+    std::int64_t steps() const { return steps_; }
+    double lastDt() const { return last_dt_; }
+    StepLimit lastLimit() const { return last_limit_; }
+    /// Steps limited by each criterion so far (indexed by StepLimit).
+    const std::array<std::int64_t, 5>& limitCounts() const { return limit_counts_; }
+
+    /// The step size the criteria allow now (before clamping to an output time).
+    double allowedDt(StepLimit* limit = nullptr) const;
+
+    /// One step that does not pass t_limit (and lands on it exactly when it would).
+    /// Throws InstabilityError when a guard trips.
+    void step(double t_limit = std::numeric_limits<double>::infinity());
+
+    /// Steps until time() == t_target exactly (the last step is shortened to land on it).
+    template <class OnStep> void advanceTo(double t_target, OnStep&& on_step) {
+        while (time_ < t_target) {
+            step(t_target);
+            on_step(*this);
+        }
+    }
+    void advanceTo(double t_target) {
+        advanceTo(t_target, [](const Simulation&) {});
+    }
+
+    const ParticleSet& particles() const { return state_; }
+    const Rates& rates() const { return rates_; }
+    const SolverConfig& config() const { return cfg_; }
+    const Bounds& domain() const { return domain_; }
+    const PhaseTimes& phaseTimes() const { return times_; }
+    std::size_t lostCount() const { return lost_count_; }
+    /// Pressure of each fluid particle at the current state (Pa).
+    const std::vector<double>& pressure() const { return evaluator_.pressure(); }
+    const NeighbourGrid& fluidGrid() const { return evaluator_.fluidGrid(); }
+
+    Snapshot snapshot() const;
+
+private:
+    void checkGuards();
+
+    SolverConfig cfg_;
+    ParticleSet state_;
+    Bounds domain_;
+    std::string case_name_, title_;
+    RateEvaluator evaluator_;
+    Rates rates_;
+    PhaseTimes times_;
+    double time_ = 0;
+    std::int64_t steps_ = 0;
+    double last_dt_ = 0;
+    StepLimit last_limit_ = StepLimit::Cfl;
+    std::array<std::int64_t, 5> limit_counts_{};
+    std::size_t lost_count_ = 0;
+};
+
+} // namespace sph

@@ -1,0 +1,121 @@
+#include "sph/metrics.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+namespace sph {
+namespace {
+
+/// Number of fluid neighbours of fluid particle i within the kernel support.
+int fluidNeighbours(const Simulation& sim, std::size_t i) {
+    const ParticleSet& s = sim.particles();
+    const double support = 2.0 * sim.config().h();
+    const double r2max = support * support;
+    int count = 0;
+    sim.fluidGrid().forEachCandidate(s.x[i], s.y[i], [&](std::size_t j) {
+        if (j == i)
+            return;
+        const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+        if (dx * dx + dy * dy < r2max)
+            ++count;
+    });
+    return count;
+}
+
+} // namespace
+
+Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
+    const ParticleSet& s = sim.particles();
+    const SolverConfig& cfg = sim.config();
+    const double m = cfg.mass(), g = cfg.physics.gravity, half = 0.5 * cfg.dx;
+    Metrics out;
+    out.t = sim.time();
+    out.dt = sim.lastDt();
+    out.steps = sim.steps();
+    out.rho_min = std::numeric_limits<double>::infinity();
+    out.rho_max = -out.rho_min;
+    double umax2 = 0;
+    for (std::size_t i = 0; i < s.n_fluid; ++i) {
+        if (s.lost[i])
+            continue;
+        const double u2 = s.u[i] * s.u[i] + s.v[i] * s.v[i];
+        out.ekin += 0.5 * m * u2;
+        out.epot += m * g * s.y[i];
+        out.eint += m * s.e[i];
+        umax2 = std::max(umax2, u2);
+        out.rho_min = std::min(out.rho_min, s.rho[i]);
+        out.rho_max = std::max(out.rho_max, s.rho[i]);
+        ++out.n_fluid_inside;
+    }
+    out.umax = std::sqrt(umax2);
+    if (spec.kind == MetricsSpec::Kind::DamBreak) {
+        double front = -std::numeric_limits<double>::infinity(), column = 0;
+        for (std::size_t i = 0; i < s.n_fluid; ++i) {
+            if (s.lost[i])
+                continue;
+            const bool in_band = s.x[i] < spec.column_band;
+            if ((s.x[i] > front || (in_band && s.y[i] + half > column)) &&
+                fluidNeighbours(sim, i) >= spec.min_neighbours) {
+                if (s.x[i] > front)
+                    front = s.x[i];
+                if (in_band)
+                    column = std::max(column, s.y[i] + half);
+            }
+        }
+        out.front_x = front + half; // the fluid's edge lies half a spacing beyond the centre
+        out.column_height = column;
+    } else if (spec.kind == MetricsSpec::Kind::Bore) {
+        // Surface elevation per column of width dx (highest connected particle's top edge).
+        const Bounds& d = sim.domain();
+        const auto ncol = static_cast<std::size_t>(std::ceil(d.width() / cfg.dx)) + 1;
+        std::vector<double> eta(ncol, -1.0);
+        for (std::size_t i = 0; i < s.n_fluid; ++i) {
+            if (s.lost[i])
+                continue;
+            const auto c = static_cast<std::size_t>(
+                std::clamp(std::floor((s.x[i] - d.xmin) / cfg.dx), 0.0, double(ncol - 1)));
+            if (s.y[i] + half > eta[c] && fluidNeighbours(sim, i) >= spec.min_neighbours)
+                eta[c] = s.y[i] + half;
+        }
+        double front = d.xmin;
+        for (std::size_t c = 0; c < ncol; ++c)
+            if (eta[c] > spec.pond_depth + spec.bore_threshold)
+                front = d.xmin + (double(c) + 1.0) * cfg.dx;
+        out.bore_x = front;
+        double sum = 0;
+        int cnt = 0;
+        for (std::size_t c = 0; c < ncol; ++c) {
+            const double xc = d.xmin + (double(c) + 0.5) * cfg.dx;
+            if (eta[c] > 0 && xc >= front - spec.bore_window_far &&
+                xc <= front - spec.bore_window_near) {
+                sum += eta[c];
+                ++cnt;
+            }
+        }
+        out.bore_height = cnt ? sum / cnt - spec.pond_depth : 0.0;
+    }
+    return out;
+}
+
+std::string metricsCsvHeader(const MetricsSpec& spec) {
+    std::string h = "t,dt,steps,ekin,epot,eint,umax,rho_min,rho_max,n_fluid_inside";
+    if (spec.kind == MetricsSpec::Kind::DamBreak)
+        h += ",front_x,column_height";
+    else if (spec.kind == MetricsSpec::Kind::Bore)
+        h += ",bore_x,bore_height";
+    return h;
+}
+
+std::string metricsCsvRow(const Metrics& m, const MetricsSpec& spec) {
+    std::string r = fmt::format("{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}",
+                                m.t, m.dt, m.steps, m.ekin, m.epot, m.eint, m.umax, m.rho_min,
+                                m.rho_max, m.n_fluid_inside);
+    if (spec.kind == MetricsSpec::Kind::DamBreak)
+        r += fmt::format(",{:.9g},{:.9g}", m.front_x, m.column_height);
+    else if (spec.kind == MetricsSpec::Kind::Bore)
+        r += fmt::format(",{:.9g},{:.9g}", m.bore_x, m.bore_height);
+    return r;
+}
+
+} // namespace sph

@@ -1,0 +1,181 @@
+#include "sph/simulation.hpp"
+
+#include "sph/error.hpp"
+#include "sph/integrator.hpp"
+#include "sph/physics.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace sph {
+
+std::string_view stepLimitName(StepLimit l) {
+    switch (l) {
+    case StepLimit::Cfl:
+        return "cfl";
+    case StepLimit::Force:
+        return "force";
+    case StepLimit::Boundary:
+        return "boundary";
+    case StepLimit::Fixed:
+        return "fixed";
+    case StepLimit::Output:
+        return "output";
+    }
+    return "?";
+}
+
+Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bounds& domain,
+                       std::string case_name, std::string title)
+    : cfg_(cfg), state_(std::move(initial)), domain_(domain), case_name_(std::move(case_name)),
+      title_(std::move(title)), evaluator_(cfg_, state_, domain_) {
+    state_.lost.resize(state_.size(), 0);
+    evaluator_.evaluate(state_, rates_, &times_);
+}
+
+double Simulation::allowedDt(StepLimit* limit) const {
+    if (!cfg_.time.adaptive) {
+        if (limit)
+            *limit = StepLimit::Fixed;
+        return cfg_.time.dt;
+    }
+    const double h = cfg_.h();
+    double umax2 = 0, amax2 = 0;
+    for (std::size_t i = 0; i < state_.n_fluid; ++i) {
+        if (state_.lost[i])
+            continue;
+        umax2 = std::max(umax2, state_.u[i] * state_.u[i] + state_.v[i] * state_.v[i]);
+        amax2 = std::max(amax2, rates_.ax[i] * rates_.ax[i] + rates_.ay[i] * rates_.ay[i]);
+    }
+    double dt = cfg_.time.cfl * h / (cfg_.physics.c0 + std::sqrt(umax2));
+    StepLimit lim = StepLimit::Cfl;
+    if (amax2 > 0) {
+        const double dt_force = cfg_.time.force_factor * std::sqrt(h / std::sqrt(amax2));
+        if (dt_force < dt) {
+            dt = dt_force;
+            lim = StepLimit::Force;
+        }
+    }
+    if (rates_.min_boundary_distance < cfg_.physics.r0) {
+        const double k = boundaryStiffness(rates_.min_boundary_distance, cfg_.physics);
+        const double dt_b = cfg_.time.force_factor / std::sqrt(k);
+        if (dt_b < dt) {
+            dt = dt_b;
+            lim = StepLimit::Boundary;
+        }
+    }
+    if (limit)
+        *limit = lim;
+    return dt;
+}
+
+void Simulation::step(double t_limit) {
+    StepLimit lim;
+    double dt = allowedDt(&lim);
+    const double dt_cap = t_limit - time_;
+    // Land exactly on t_limit (an output time); avoid leaving a sliver step just before it.
+    bool lands = false;
+    if (dt_cap <= dt) {
+        dt = dt_cap;
+        lim = StepLimit::Output;
+        lands = true;
+    } else if (dt_cap < 1.5 * dt) {
+        dt = 0.5 * dt_cap;
+    }
+    const RateFunction f = [this](const ParticleSet& s, Rates& r) {
+        evaluator_.evaluate(s, r, &times_);
+    };
+    double rate_s_before = 0;
+    for (int p = PhaseTimes::Neighbours; p <= PhaseTimes::BoundaryForce; ++p)
+        rate_s_before += times_.seconds[p];
+    const auto t0 = std::chrono::steady_clock::now();
+    integratorStep(cfg_.time.integrator, state_, rates_, dt, f, cfg_.physics.energy);
+    const double step_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double rate_s_after = 0;
+    for (int p = PhaseTimes::Neighbours; p <= PhaseTimes::BoundaryForce; ++p)
+        rate_s_after += times_.seconds[p];
+    // The integrate phase is the whole step minus the rate phases it called.
+    times_.seconds[PhaseTimes::Integrate] += step_s - (rate_s_after - rate_s_before);
+    time_ = lands ? t_limit : time_ + dt;
+    ++steps_;
+    last_dt_ = dt;
+    last_limit_ = lim;
+    ++limit_counts_[static_cast<std::size_t>(lim)];
+    const auto g0 = std::chrono::steady_clock::now();
+    checkGuards();
+    times_.seconds[PhaseTimes::Guards] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+}
+
+void Simulation::checkGuards() {
+    const PhysicsParams& ph = cfg_.physics;
+    const std::size_t n = state_.n_fluid;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (state_.lost[i])
+            continue;
+        const double vals[5] = {state_.x[i], state_.y[i], state_.u[i], state_.v[i], state_.rho[i]};
+        static constexpr const char* names[5] = {"x", "y", "u", "v", "density"};
+        for (int q = 0; q < 5; ++q) {
+            if (!std::isfinite(vals[q]))
+                throw InstabilityError(fmt::format(
+                    "unstable at step {}, t = {:.6f} s: fluid particle {} has {} = {} (last dt "
+                    "{:.3g} s, limited by {}). Try a smaller time.cfl, a larger physics.alpha "
+                    "or physics.delta > 0.",
+                    steps_, time_, i, names[q], vals[q], last_dt_, stepLimitName(last_limit_)));
+        }
+        const double dev = state_.rho[i] / ph.rho0 - 1.0;
+        if (std::abs(dev) > ph.density_guard)
+            throw InstabilityError(fmt::format(
+                "unstable at step {}, t = {:.6f} s: fluid particle {} at ({:.4f}, {:.4f}) m has "
+                "density {:.1f} kg/m^3 (|rho/rho0 - 1| = {:.3f} > physics.density_guard = {}). "
+                "Try a larger physics.c0, physics.delta > 0, a larger physics.alpha or a smaller "
+                "time.cfl.",
+                steps_, time_, i, state_.x[i], state_.y[i], state_.rho[i], std::abs(dev),
+                ph.density_guard));
+        const bool outside =
+            state_.x[i] < domain_.xmin || state_.x[i] > domain_.xmax || state_.y[i] < domain_.ymin;
+        if (outside) {
+            state_.lost[i] = 1;
+            ++lost_count_;
+            const double speed = std::hypot(state_.u[i], state_.v[i]);
+            state_.u[i] = state_.v[i] = 0;
+            if (static_cast<double>(lost_count_) > ph.max_lost_fraction * static_cast<double>(n))
+                throw InstabilityError(fmt::format(
+                    "unstable at step {}, t = {:.6f} s: {} of {} fluid particles have left the "
+                    "domain (more than physics.max_lost_fraction = {}); the latest, particle {}, "
+                    "left at ({:.4f}, {:.4f}) m with speed {:.2f} m/s. Particles leaking through "
+                    "a wall: try a smaller particles.boundary_spacing, a larger physics.A or a "
+                    "smaller time.cfl.",
+                    steps_, time_, lost_count_, n, ph.max_lost_fraction, i, state_.x[i],
+                    state_.y[i], speed));
+        }
+    }
+}
+
+Snapshot Simulation::snapshot() const {
+    Snapshot s;
+    s.case_name = case_name_;
+    s.title = title_;
+    s.time = time_;
+    s.step = steps_;
+    s.dx = cfg_.dx;
+    s.boundary_spacing = cfg_.boundary_spacing;
+    s.rho0 = cfg_.physics.rho0;
+    s.bounds = domain_;
+    const std::size_t n = state_.size();
+    s.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        s.x[i] = state_.x[i];
+        s.y[i] = state_.y[i];
+        s.u[i] = state_.u[i];
+        s.v[i] = state_.v[i];
+        s.rho[i] = state_.rho[i];
+        s.kind[i] = state_.kind[i];
+        s.p[i] = i < state_.n_fluid ? pressureFromDensity(state_.rho[i], cfg_.physics) : 0.0;
+    }
+    return s;
+}
+
+} // namespace sph
