@@ -15,6 +15,37 @@ bool sameShape(const Image& a, const Image& b) {
 }
 
 // Marks in `flags` every pixel of `a` whose value is outside the range of `b` around it.
+// Box-filtered copy (per channel mean over a (2r+1)^2 window, clipped at the border), as ints.
+std::vector<int> boxMean(const Image& img, int r) {
+    const int w = img.width, h = img.height, ch = img.channels;
+    std::vector<int> out(img.pixels.size());
+    // Summed-area table with a zero row/column.
+    std::vector<long long> sat(static_cast<std::size_t>(w + 1) * (h + 1) * ch, 0);
+    auto S = [&](int x, int y, int c) -> long long& {
+        return sat[(static_cast<std::size_t>(y) * (w + 1) + x) * ch + c];
+    };
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            for (int c = 0; c < ch; ++c) {
+                S(x + 1, y + 1, c) = img.at(x, y)[c] + S(x, y + 1, c) + S(x + 1, y, c) - S(x, y, c);
+            }
+        }
+    }
+    for (int y = 0; y < h; ++y) {
+        const int y0 = std::max(0, y - r), y1 = std::min(h, y + r + 1);
+        for (int x = 0; x < w; ++x) {
+            const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1);
+            const long long n = static_cast<long long>(x1 - x0) * (y1 - y0);
+            for (int c = 0; c < ch; ++c) {
+                const long long sum = S(x1, y1, c) - S(x0, y1, c) - S(x1, y0, c) + S(x0, y0, c);
+                out[(static_cast<std::size_t>(y) * w + x) * ch + c] =
+                    static_cast<int>((sum + n / 2) / n);
+            }
+        }
+    }
+    return out;
+}
+
 void markUnexplained(const Image& a, const Image& b, const CompareOptions& opt,
                      std::vector<std::uint8_t>& flags) {
     const int w = a.width, h = a.height, ch = a.channels, r = std::max(0, opt.radius);
@@ -58,6 +89,25 @@ std::vector<std::uint8_t> differingMask(const Image& a, const Image& b, const Co
     std::vector<std::uint8_t> flags(static_cast<std::size_t>(a.width) * a.height, 0);
     markUnexplained(a, b, o, flags);
     markUnexplained(b, a, o, flags);
+    if (o.mean_radius > 0) {
+        // Second chance: a pixel whose neighbourhood mean is unchanged is resampling, not a
+        // change (sub-pixel shifts of patterns finer than the range test can follow).
+        const auto ma = boxMean(a, o.mean_radius), mb = boxMean(b, o.mean_radius);
+        const int t = std::clamp(o.channel_threshold, 0, 255);
+        const int ch = a.channels;
+        for (std::size_t i = 0; i < flags.size(); ++i) {
+            if (!flags[i]) {
+                continue;
+            }
+            bool close = true;
+            for (int c = 0; c < ch; ++c) {
+                close = close && std::abs(ma[i * ch + c] - mb[i * ch + c]) <= t;
+            }
+            if (close) {
+                flags[i] = 0;
+            }
+        }
+    }
     return flags;
 }
 

@@ -5,7 +5,7 @@
 
 #include "sph/snapshot.hpp"
 
-namespace sph::testing {
+namespace sph::synth {
 
 /// A dam-break-like scene: a tank `width` x `height` metres with walls of `layers` boundary
 /// particle rows, a water column `col_w` x `col_h` at the left (fluid on a dx lattice), a
@@ -89,4 +89,4 @@ inline Snapshot makeLattice(std::size_t n, double aspect = 16.0 / 9.0) {
     return s;
 }
 
-} // namespace sph::testing
+} // namespace sph::synth

@@ -12,7 +12,11 @@
 // with T = CompareOptions::channel_threshold (default 16 of 255). The same test is run from B to
 // A, and a pixel position counts as differing when it is unexplained in either direction.
 // Because an anti-aliased or sub-pixel-shifted edge pixel is a blend of its neighbours, its value
-// lies inside the neighbourhood's range and is explained.
+// lies inside the neighbourhood's range and is explained. Patterns finer than the neighbourhood
+// (the gaps of a particle lattice a few pixels across) resample non-linearly under sub-pixel
+// shifts, so a pixel unexplained by the range test is still forgiven when the per-channel means
+// over the (2m+1)x(2m+1) window around it (m = CompareOptions::mean_radius, default 2) agree
+// within T in A and B: a shift preserves local mean brightness, a real change does not.
 //
 //   metric = differing_pixels / (width * height)    in [0, 1]
 //   metric = 1 when sizes or channel counts differ (differing_pixels = -1 then).
@@ -34,6 +38,7 @@ namespace sph::media {
 struct CompareOptions {
     int channel_threshold = 16; ///< per-channel tolerance T (0..255) beyond the neighbourhood range
     int radius = 1;             ///< neighbourhood radius r in pixels (1 = 3x3)
+    int mean_radius = 2; ///< box-mean window radius m for the second test (0 = no second test)
 };
 
 struct CompareResult {

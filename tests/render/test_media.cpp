@@ -1,0 +1,232 @@
+// PNG round trips, MP4 and GIF files read back with libavformat.
+#include <gtest/gtest.h>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+}
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "sph/error.hpp"
+#include "sph/media/gif.hpp"
+#include "sph/media/png.hpp"
+#include "sph/media/video.hpp"
+
+namespace fs = std::filesystem;
+using sph::Image;
+using namespace sph::media;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir =
+        fs::temp_directory_path() / ("sph_test_media_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    return dir / name;
+}
+
+Image gradient(int w, int h, int channels, int phase = 0) {
+    Image img(w, h, channels);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            std::uint8_t* p = img.at(x, y);
+            p[0] = static_cast<std::uint8_t>((x * 255) / std::max(1, w - 1));
+            p[1] = static_cast<std::uint8_t>((y * 255) / std::max(1, h - 1));
+            p[2] = static_cast<std::uint8_t>(((x + y + phase * 8) * 3) & 0xFF);
+            if (channels == 4) {
+                p[3] = static_cast<std::uint8_t>((x * 7 + y) & 0xFF);
+            }
+        }
+    }
+    // A moving square so successive frames differ.
+    for (int y = 10; y < 30 && y < h; ++y) {
+        for (int x = 10 + phase * 4; x < 30 + phase * 4 && x < w; ++x) {
+            std::uint8_t* p = img.at(x, y);
+            p[0] = p[1] = p[2] = 0;
+        }
+    }
+    return img;
+}
+
+struct StreamInfo {
+    AVCodecID codec = AV_CODEC_ID_NONE;
+    int width = 0, height = 0;
+    int packets = 0;
+    double duration_s = 0;
+};
+
+StreamInfo probe(const std::string& path) {
+    AVFormatContext* fmt = nullptr;
+    StreamInfo info;
+    if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) {
+        ADD_FAILURE() << "libavformat cannot open " << path;
+        return info;
+    }
+    avformat_find_stream_info(fmt, nullptr);
+    const int idx = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    if (idx < 0) {
+        ADD_FAILURE() << "no video stream in " << path;
+        avformat_close_input(&fmt);
+        return info;
+    }
+    const AVStream* st = fmt->streams[idx];
+    info.codec = st->codecpar->codec_id;
+    info.width = st->codecpar->width;
+    info.height = st->codecpar->height;
+    AVPacket* pkt = av_packet_alloc();
+    while (av_read_frame(fmt, pkt) >= 0) {
+        if (pkt->stream_index == idx) {
+            ++info.packets;
+        }
+        av_packet_unref(pkt);
+    }
+    av_packet_free(&pkt);
+    if (fmt->duration != AV_NOPTS_VALUE) {
+        info.duration_s = static_cast<double>(fmt->duration) / AV_TIME_BASE;
+    }
+    avformat_close_input(&fmt);
+    return info;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+} // namespace
+
+TEST(Png, RoundTripRgb) {
+    const Image img = gradient(97, 53, 3);
+    const auto path = scratch("rgb.png").string();
+    writePng(path, img);
+    EXPECT_FALSE(fs::exists(path + ".tmp"));
+    const Image back = readPng(path);
+    EXPECT_EQ(back, img);
+}
+
+TEST(Png, RoundTripRgba) {
+    const Image img = gradient(64, 40, 4);
+    const auto path = scratch("rgba.png").string();
+    writePng(path, img);
+    const Image back = readPng(path);
+    EXPECT_EQ(back.channels, 4);
+    EXPECT_EQ(back, img);
+}
+
+TEST(Png, ErrorsNameThePath) {
+    const std::string missing = "/nonexistent_dir_sph/x.png";
+    try {
+        writePng(missing, gradient(8, 8, 3));
+        FAIL() << "expected sph::IoError";
+    } catch (const sph::IoError& e) {
+        EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
+    }
+    EXPECT_THROW(readPng(missing), sph::IoError);
+    const auto junk = scratch("junk.png");
+    std::ofstream(junk) << "not a png";
+    EXPECT_THROW(readPng(junk.string()), sph::IoError);
+    EXPECT_THROW(writePng(scratch("bad.png").string(), Image(4, 4, 2)), sph::InputError);
+}
+
+TEST(Video, Mp4HasCodecSizeAndFrameCount) {
+    const auto path = scratch("movie.mp4").string();
+    const int frames = 12;
+    std::string codec;
+    {
+        VideoWriter w(path, 320, 240, 24, 23);
+        codec = w.codecName();
+        for (int i = 0; i < frames; ++i) {
+            w.addFrame(gradient(320, 240, 3, i));
+        }
+        EXPECT_FALSE(fs::exists(path)); // only the temp file until finish()
+        w.finish();
+        EXPECT_EQ(w.frameCount(), frames);
+        if (w.isFallback()) {
+            std::printf("note: no H.264 encoder, MPEG-4 part 2 fallback (%s)\n", codec.c_str());
+        }
+    }
+    ASSERT_TRUE(fs::exists(path));
+    EXPECT_FALSE(fs::exists(path + ".tmp"));
+    const StreamInfo info = probe(path);
+    EXPECT_EQ(info.codec, codec == "mpeg4" ? AV_CODEC_ID_MPEG4 : AV_CODEC_ID_H264);
+    EXPECT_EQ(info.width, 320);
+    EXPECT_EQ(info.height, 240);
+    EXPECT_EQ(info.packets, frames);
+    EXPECT_NEAR(info.duration_s, frames / 24.0, 0.05);
+}
+
+TEST(Video, RgbaFramesAccepted) {
+    const auto path = scratch("rgba.mp4").string();
+    VideoWriter w(path, 64, 48, 10);
+    for (int i = 0; i < 3; ++i) {
+        w.addFrame(gradient(64, 48, 4, i));
+    }
+    w.finish();
+    EXPECT_EQ(probe(path).packets, 3);
+}
+
+TEST(Video, OddSizeRejected) {
+    try {
+        VideoWriter w(scratch("odd.mp4").string(), 321, 240, 30);
+        FAIL() << "expected sph::InputError";
+    } catch (const sph::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("even"), std::string::npos);
+    }
+}
+
+TEST(Video, WrongFrameSizeRejectedAndNoFileLeft) {
+    const auto path = scratch("abandoned.mp4").string();
+    {
+        VideoWriter w(path, 64, 48, 10);
+        EXPECT_THROW(w.addFrame(gradient(32, 48, 3)), sph::InputError);
+    } // destroyed without finish()
+    EXPECT_FALSE(fs::exists(path));
+    EXPECT_FALSE(fs::exists(path + ".tmp"));
+}
+
+TEST(Gif, ReadsBackWithFrameCount) {
+    const auto path = scratch("movie.gif").string();
+    const int frames = 5;
+    {
+        GifWriter g(path, 120, 80, 4);
+        for (int i = 0; i < frames; ++i) {
+            g.addFrame(gradient(120, 80, 3, i));
+        }
+        g.finish();
+        EXPECT_EQ(g.frameCount(), frames);
+    }
+    const StreamInfo info = probe(path);
+    EXPECT_EQ(info.codec, AV_CODEC_ID_GIF);
+    EXPECT_EQ(info.width, 120);
+    EXPECT_EQ(info.height, 80);
+    EXPECT_EQ(info.packets, frames);
+}
+
+TEST(Gif, Deterministic) {
+    const auto a = scratch("a.gif"), b = scratch("b.gif");
+    for (const auto& p : {a, b}) {
+        GifWriter g(p.string(), 60, 40, 10);
+        for (int i = 0; i < 3; ++i) {
+            g.addFrame(gradient(60, 40, 3, i));
+        }
+        g.finish();
+    }
+    EXPECT_EQ(slurp(a), slurp(b));
+}
+
+TEST(Gif, QuantizerKeepsFewColoursExact) {
+    Image img(16, 16, 3, 255);
+    for (int x = 0; x < 8; ++x) {
+        img.at(x, 3)[0] = 10;
+    }
+    std::vector<std::uint8_t> idx;
+    std::vector<std::uint32_t> pal;
+    quantizeImage(img, idx, pal);
+    ASSERT_EQ(pal.size(), 2u);
+    EXPECT_EQ(pal[idx[0]], 0xFFFFFFu);
+    EXPECT_EQ(pal[idx[3 * 16]], 0x0AFFFFu);
+}

@@ -1,0 +1,388 @@
+// Renderer geometry, colours, overlays, styles, figure sheets and thread-count determinism.
+#include <gtest/gtest.h>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+
+#include "sph/error.hpp"
+#include "sph/media/compare.hpp"
+#include "sph/media/png.hpp"
+#include "sph/render/colormap.hpp"
+#include "sph/render/figure.hpp"
+#include "sph/render/renderer.hpp"
+#include "synthetic_snapshot.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using namespace sph;
+using namespace sph::render;
+
+namespace {
+
+Renderer& renderer() {
+    static Renderer r(320, 240);
+    return r;
+}
+
+RenderSettings bare() {
+    RenderSettings s;
+    s.colorbar = false;
+    s.time_label = false;
+    s.axes = false;
+    s.range_min = 0;
+    s.range_max = 1;
+    s.background = "#ffffff";
+    return s;
+}
+
+Snapshot unitBox(double dx) {
+    Snapshot s;
+    s.dx = dx;
+    s.boundary_spacing = dx;
+    s.bounds = {0, 0, 1, 1};
+    return s;
+}
+
+void addParticle(Snapshot& s, double x, double y, double p, ParticleKind k = ParticleKind::Fluid) {
+    s.x.push_back(x);
+    s.y.push_back(y);
+    s.u.push_back(0);
+    s.v.push_back(0);
+    s.p.push_back(p);
+    s.rho.push_back(1000);
+    s.kind.push_back(k);
+}
+
+Rgb pixel(const Image& img, int x, int y) {
+    const std::uint8_t* p = img.at(x, y);
+    return {p[0], p[1], p[2]};
+}
+
+int maxDiff(const Rgb& a, const Rgb& b) {
+    int d = 0;
+    for (int c = 0; c < 3; ++c) {
+        d = std::max(d, std::abs(a[c] - b[c]));
+    }
+    return d;
+}
+
+bool isDark(const Rgb& c) {
+    return c[0] < 128 && c[1] < 128 && c[2] < 128;
+}
+
+fs::path outDir() {
+    const fs::path d = fs::current_path() / "render_gallery";
+    fs::create_directories(d);
+    return d;
+}
+
+} // namespace
+
+TEST(Renderer, ContextIsCoreProfile) {
+    EXPECT_TRUE(renderer().context().isCoreProfile()) << renderer().context().description();
+    EXPECT_NE(renderer().context().description().find("OSMesa"), std::string::npos);
+}
+
+TEST(Renderer, ParticleLandsOnKnownPixel) {
+    Snapshot s = unitBox(0.03);
+    addParticle(s, 0.2, 0.8, 1.0); // top left, yellow
+    addParticle(s, 0.8, 0.2, 0.0); // bottom right, purple
+    const RenderSettings st = bare();
+    const Image img = renderer().draw(s, st);
+    const FrameLayout L = renderer().layout(s, st);
+    ASSERT_EQ(img.width, 320);
+    ASSERT_EQ(img.height, 240);
+    // Equal metres per pixel in x and y, the domain centred in the frame.
+    const int ax = static_cast<int>(std::floor(L.camera.px(0.2)));
+    const int ay = static_cast<int>(std::floor(L.camera.py(0.8)));
+    const int bx = static_cast<int>(std::floor(L.camera.px(0.8)));
+    const int by = static_cast<int>(std::floor(L.camera.py(0.2)));
+    EXPECT_LT(ax, 160);
+    EXPECT_LT(ay, 120); // y up in metres -> smaller row index (image top first)
+    EXPECT_GT(bx, 160);
+    EXPECT_GT(by, 120);
+    EXPECT_EQ(pixel(img, ax, ay), mapColor("viridis", 1.0));
+    EXPECT_EQ(pixel(img, bx, by), mapColor("viridis", 0.0));
+    EXPECT_EQ(pixel(img, (ax + bx) / 2, (ay + by) / 2), (Rgb{255, 255, 255}));
+    // Closed-form camera: 240 px tall frame, 5 px padding each side, bounds grown by dx/2, 2%.
+    const double mpp = (1.0 + 0.03) / (240 - 10) * 1.02;
+    EXPECT_NEAR(L.camera.metres_per_pixel, mpp, 1e-12);
+    EXPECT_NEAR(L.camera.px(0.5), 160.0, 1e-9);
+    EXPECT_NEAR(L.camera.py(0.5), 120.0, 1e-9);
+}
+
+TEST(Renderer, DiscDiameterMatchesDx) {
+    for (double dx : {0.05, 0.12, 0.3}) {
+        Snapshot s = unitBox(dx);
+        addParticle(s, 0.5, 0.5, 0.0);
+        const RenderSettings st = bare();
+        const Image img = renderer().draw(s, st);
+        const FrameLayout L = renderer().layout(s, st);
+        const double expected = dx / L.camera.metres_per_pixel;
+        const int cy = static_cast<int>(std::floor(L.camera.py(0.5)));
+        const int cx = static_cast<int>(std::floor(L.camera.px(0.5)));
+        int row = 0, col = 0;
+        const Rgb white{255, 255, 255};
+        const Rgb ink = mapColor("viridis", 0.0);
+        const int half = maxDiff(white, ink) / 2;
+        for (int x = 0; x < img.width; ++x) {
+            row += maxDiff(pixel(img, x, cy), white) > half;
+        }
+        for (int y = 0; y < img.height; ++y) {
+            col += maxDiff(pixel(img, cx, y), white) > half;
+        }
+        EXPECT_NEAR(row, expected, 1.0) << "dx = " << dx;
+        EXPECT_NEAR(col, expected, 1.0) << "dx = " << dx;
+    }
+}
+
+TEST(Renderer, BoundaryParticlesUseBoundaryColourAndSpacing) {
+    Snapshot s = unitBox(0.02);
+    s.boundary_spacing = 0.1;
+    addParticle(s, 0.5, 0.5, 0.0, ParticleKind::Boundary);
+    RenderSettings st = bare();
+    st.boundary_color = "#336699";
+    const Image img = renderer().draw(s, st);
+    const FrameLayout L = renderer().layout(s, st);
+    const int cx = static_cast<int>(std::floor(L.camera.px(0.5)));
+    const int cy = static_cast<int>(std::floor(L.camera.py(0.5)));
+    EXPECT_EQ(pixel(img, cx, cy), parseHexColor("#336699"));
+    const int r = static_cast<int>(0.04 / L.camera.metres_per_pixel);
+    EXPECT_EQ(pixel(img, cx + r, cy), parseHexColor("#336699"));
+}
+
+TEST(Renderer, ColourBarShowsTheGradient) {
+    const Snapshot s = synth::makeDamBreak(0.02);
+    RenderSettings st = bare();
+    st.colorbar = true;
+    st.range_max = 5886;
+    const Image img = renderer().draw(s, st);
+    const FrameLayout L = renderer().layout(s, st);
+    const PixelRect& bar = L.colorbar;
+    ASSERT_FALSE(bar.empty());
+    ASSERT_GT(bar.height(), 40);
+    EXPECT_GT(bar.x0, L.domain.x1); // right of the domain
+    const int x = (bar.x0 + bar.x1) / 2;
+    const int h = bar.height();
+    for (int row = 2; row < h - 2; ++row) {
+        const double t = (h - 1 - row + 0.5) / h;
+        EXPECT_LE(maxDiff(pixel(img, x, bar.y0 + row), mapColor("viridis", t)), 2) << "row " << row;
+    }
+    EXPECT_LE(maxDiff(pixel(img, x, bar.y1 - 3), mapColor("viridis", 0.0)), 12);
+    EXPECT_LE(maxDiff(pixel(img, x, bar.y0 + 2), mapColor("viridis", 1.0)), 12);
+    // Tick labels: dark text pixels right of the bar.
+    int dark = 0;
+    for (int y = bar.y0; y < bar.y1; ++y) {
+        for (int xx = bar.x1 + 2; xx < img.width; ++xx) {
+            dark += isDark(pixel(img, xx, y));
+        }
+    }
+    EXPECT_GT(dark, 30);
+}
+
+TEST(Renderer, TimeLabelAndTitleAreDrawn) {
+    const Snapshot s = synth::makeDamBreak(0.02);
+    RenderSettings st = bare();
+    auto darkInTopBand = [&](const Image& img, int band) {
+        int n = 0;
+        for (int y = 0; y < band; ++y) {
+            for (int x = 0; x < img.width; ++x) {
+                n += isDark(pixel(img, x, y));
+            }
+        }
+        return n;
+    };
+    st.time_label = true;
+    const FrameLayout L = renderer().layout(s, st);
+    const Image with = renderer().draw(s, st);
+    st.time_label = false;
+    const Image without = renderer().draw(s, st);
+    EXPECT_GT(darkInTopBand(with, L.plot.y0), 20);
+    EXPECT_EQ(darkInTopBand(without, L.plot.y0), 0);
+    EXPECT_EQ(timeLabel(0.3), "t = 0.30 s");
+}
+
+TEST(Renderer, PaperStyleIsBlackOnWhite) {
+    const Snapshot s = synth::makeDamBreak(0.02);
+    RenderSettings st;
+    st.style = "paper";
+    st.axes = true;
+    const Image img = renderer().draw(s, st);
+    int black = 0;
+    for (int y = 0; y < img.height; ++y) {
+        for (int x = 0; x < img.width; ++x) {
+            const Rgb c = pixel(img, x, y);
+            ASSERT_TRUE(c[0] == c[1] && c[1] == c[2]) << "colour at " << x << "," << y;
+            black += c[0] == 0;
+        }
+    }
+    EXPECT_GT(black, 1000);
+    EXPECT_EQ(pixel(img, 0, 0), (Rgb{255, 255, 255}));
+}
+
+TEST(Renderer, SubPixelAndOnePixelShiftsAreInvisible) {
+    Renderer r(640, 360);
+    Snapshot s = synth::makeDamBreak(0.01);
+    RenderSettings st;
+    st.range_max = 5886;
+    const Image a = r.draw(s, st);
+    const double mpp = r.layout(s, st).camera.metres_per_pixel;
+    for (double shift : {0.5, 1.0}) {
+        Snapshot t = s;
+        for (double& x : t.x) {
+            x += shift * mpp;
+        }
+        const auto res = media::compareImages(a, r.draw(t, st));
+        EXPECT_LE(res.metric, media::kInvisible) << "shift " << shift << " px";
+    }
+    Snapshot moved = s;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+        if (moved.kind[i] == ParticleKind::Fluid) {
+            moved.x[i] += 0.1; // the whole column moves 10 dx
+        }
+    }
+    EXPECT_GT(media::compareImages(a, r.draw(moved, st)).metric, media::kInvisible);
+}
+
+TEST(Renderer, RejectsBadInput) {
+    Snapshot s = unitBox(0.1);
+    addParticle(s, 0.5, 0.5, 0);
+    RenderSettings st = bare();
+    st.color_by = "vorticity";
+    EXPECT_THROW(renderer().draw(s, st), InputError);
+    st = bare();
+    st.style = "neon";
+    EXPECT_THROW(renderer().draw(s, st), InputError);
+    st = bare();
+    st.colormap = "jet";
+    EXPECT_THROW(renderer().draw(s, st), InputError);
+    s.p.pop_back();
+    EXPECT_THROW(renderer().draw(s, bare()), InputError);
+}
+
+TEST(Renderer, EqualRangeFallsBackToUnitRange) {
+    RenderSettings st = bare();
+    st.range_min = st.range_max = 5;
+    const ColorScale cs = colorScale(st);
+    EXPECT_TRUE(cs.defaulted);
+    EXPECT_EQ(cs.min, 0);
+    EXPECT_EQ(cs.max, 1);
+    st.color_by = "density";
+    EXPECT_EQ(colorScale(st).label, "ρ (kg/m³)");
+}
+
+TEST(Figure, SheetIsPrintWideWithPanelsAndSharedColourBar) {
+    std::vector<Snapshot> panels;
+    for (int i = 0; i < 4; ++i) {
+        panels.push_back(synth::makeDamBreak(0.02, 1.6, 0.8, 0.6, 0.6, 3, 0.1 * i));
+    }
+    RenderSettings st;
+    st.range_max = 5886;
+    const Image fig = composeFigure(renderer(), panels, st, "Dam break", 2, 1200);
+    EXPECT_GE(fig.width, 1800);
+    EXPECT_GT(fig.height, 400);
+    media::writePng((outDir() / "figure.png").string(), fig);
+    // Every panel contributes wall-coloured pixels in its quadrant.
+    const Rgb wall = parseHexColor(st.boundary_color);
+    int quadrants[2][2] = {{0, 0}, {0, 0}};
+    for (int y = 0; y < fig.height; ++y) {
+        for (int x = 0; x < fig.width * 3 / 4; ++x) {
+            if (maxDiff(pixel(fig, x, y), wall) <= 30) {
+                ++quadrants[y * 2 / fig.height][x * 2 * 4 / (fig.width * 3)];
+            }
+        }
+    }
+    for (auto& row : quadrants) {
+        for (int q : row) {
+            EXPECT_GT(q, 100);
+        }
+    }
+    EXPECT_THROW(composeFigure(renderer(), {}, st, "", 2, 1800), InputError);
+}
+
+TEST(Renderer, Gallery) {
+    // Example frames for people to look at (written next to the test binary).
+    Renderer r(1280, 720);
+    const Snapshot s = synth::makeDamBreak(0.01);
+    RenderSettings st;
+    st.range_max = 5886;
+    st.title = "Dam break (synthetic)";
+    media::writePng((outDir() / "pressure.png").string(), r.draw(s, st));
+    st.color_by = "speed";
+    st.range_max = 2.5;
+    st.colormap = "coolwarm";
+    st.axes = true;
+    media::writePng((outDir() / "speed_axes.png").string(), r.draw(s, st));
+    st.style = "paper";
+    st.title.clear();
+    media::writePng((outDir() / "paper.png").string(), r.draw(synth::makeDamBreak(0.02), st));
+}
+
+// ---------------------------------------------------------------- determinism across threads
+
+// Child half: runs only when the parent test sets SPH_RENDER_CHILD_OUT.
+TEST(DeterminismChild, Render) {
+    const char* out = std::getenv("SPH_RENDER_CHILD_OUT");
+    if (!out) {
+        GTEST_SKIP() << "helper for Determinism.SameBytesForAnyThreadCount";
+    }
+    Renderer r(640, 360);
+    RenderSettings st;
+    st.range_max = 5886;
+    st.axes = true;
+    st.title = "determinism";
+    const Image img = r.draw(synth::makeDamBreak(0.005), st);
+    std::ofstream f(out, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(img.pixels.data()),
+            static_cast<std::streamsize>(img.pixels.size()));
+}
+
+TEST(Determinism, SameBytesForAnyThreadCount) {
+    // llvmpipe reads LP_NUM_THREADS once per process, so each thread count gets a fresh child.
+    auto run = [](const std::string& threads) {
+        const fs::path out =
+            fs::temp_directory_path() / ("sph_det_" + threads + "_" + std::to_string(getpid()));
+        std::vector<std::string> env_strings;
+        for (char** e = environ; *e; ++e) {
+            const std::string kv = *e;
+            if (kv.rfind("LP_NUM_THREADS=", 0) != 0 && kv.rfind("SPH_RENDER_CHILD_OUT=", 0) != 0 &&
+                kv.rfind("GTEST_", 0) != 0) {
+                env_strings.push_back(kv);
+            }
+        }
+        env_strings.push_back("LP_NUM_THREADS=" + threads);
+        env_strings.push_back("SPH_RENDER_CHILD_OUT=" + out.string());
+        std::vector<char*> envp;
+        for (auto& kv : env_strings) {
+            envp.push_back(kv.data());
+        }
+        envp.push_back(nullptr);
+        std::string exe = fs::read_symlink("/proc/self/exe").string();
+        std::string filter = "--gtest_filter=DeterminismChild.Render";
+        char* argv[] = {exe.data(), filter.data(), nullptr};
+        pid_t pid = 0;
+        EXPECT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv, envp.data()), 0);
+        int status = 0;
+        waitpid(pid, &status, 0);
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+        std::ifstream in(out, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        fs::remove(out);
+        return bytes;
+    };
+    const std::string one = run("1");
+    const std::string four = run("4");
+    ASSERT_EQ(one.size(), 640u * 360u * 3u);
+    EXPECT_TRUE(one == four) << "llvmpipe output differs between LP_NUM_THREADS=1 and 4";
+    const std::string zero = run("0"); // 0 = rasterise on the calling thread
+    EXPECT_TRUE(one == zero);
+}
