@@ -10,6 +10,7 @@ extern "C" {
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <numeric>
@@ -54,41 +55,65 @@ void quantizeImage(const Image& img, std::vector<std::uint8_t>& indices,
             used.push_back(b);
         }
     }
-    // Most frequent bins first; equal counts in bin order, so the result is fully determined.
-    std::stable_sort(used.begin(), used.end(), [&](int a, int b) { return count[a] > count[b]; });
-    const std::size_t k = std::min<std::size_t>(used.size(), 256);
-    palette.assign(k, 0);
-    std::vector<std::array<int, 3>> pal_rgb(k);
-    std::vector<int> bin_index(kBins, -1);
-    for (std::size_t j = 0; j < k; ++j) {
+    // Palette by greedy farthest-point selection: start from the most frequent colour, then
+    // repeatedly add the colour bin with the largest sqrt(count) * (squared distance to the
+    // nearest palette entry). Frequent colours come in first, but a rare colour far from all
+    // others (a colour-bar row, a thin label) still gets its own entry. Ties go to the lower
+    // bin index, so the result is fully determined by the image.
+    const std::size_t u = used.size();
+    std::vector<std::array<int, 3>> mean(u);
+    std::vector<double> weight(u);
+    for (std::size_t j = 0; j < u; ++j) {
         const int b = used[j];
         for (int c = 0; c < 3; ++c) {
-            pal_rgb[j][c] = static_cast<int>((sum[b][c] + count[b] / 2) / count[b]);
+            mean[j][c] = static_cast<int>((sum[b][c] + count[b] / 2) / count[b]);
         }
+        weight[j] = std::sqrt(static_cast<double>(count[b]));
+    }
+    auto dist = [](const std::array<int, 3>& a, const std::array<int, 3>& b) {
+        const int dr = a[0] - b[0], dg = a[1] - b[1], db = a[2] - b[2];
+        return 2 * dr * dr + 4 * dg * dg + 3 * db * db;
+    };
+    const std::size_t k = std::min<std::size_t>(u, 256);
+    std::vector<int> nearest_d(u, 1 << 30), nearest(u, 0);
+    std::vector<std::array<int, 3>> pal_rgb;
+    std::size_t pick = 0;
+    for (std::size_t j = 1; j < u; ++j) {
+        if (count[used[j]] > count[used[pick]]) {
+            pick = j;
+        }
+    }
+    while (pal_rgb.size() < k) {
+        const int id = static_cast<int>(pal_rgb.size());
+        pal_rgb.push_back(mean[pick]);
+        for (std::size_t j = 0; j < u; ++j) {
+            const int d = dist(mean[j], mean[pick]);
+            if (d < nearest_d[j]) {
+                nearest_d[j] = d;
+                nearest[j] = id;
+            }
+        }
+        double best = 0;
+        for (std::size_t j = 0; j < u; ++j) {
+            const double score = weight[j] * nearest_d[j];
+            if (score > best) {
+                best = score;
+                pick = j;
+            }
+        }
+        if (best <= 0) {
+            break; // every colour is already exact
+        }
+    }
+    palette.assign(pal_rgb.size(), 0);
+    for (std::size_t j = 0; j < pal_rgb.size(); ++j) {
         palette[j] = (static_cast<std::uint32_t>(pal_rgb[j][0]) << 16) |
                      (static_cast<std::uint32_t>(pal_rgb[j][1]) << 8) |
                      static_cast<std::uint32_t>(pal_rgb[j][2]);
-        bin_index[b] = static_cast<int>(j);
     }
-    // Bins that did not make the palette map to the nearest entry (by their mean colour).
-    for (std::size_t u = k; u < used.size(); ++u) {
-        const int b = used[u];
-        std::array<int, 3> c;
-        for (int q = 0; q < 3; ++q) {
-            c[q] = static_cast<int>((sum[b][q] + count[b] / 2) / count[b]);
-        }
-        int best = 0;
-        int best_d = 1 << 30;
-        for (std::size_t j = 0; j < k; ++j) {
-            const int dr = c[0] - pal_rgb[j][0], dg = c[1] - pal_rgb[j][1],
-                      db = c[2] - pal_rgb[j][2];
-            const int d = 2 * dr * dr + 4 * dg * dg + 3 * db * db;
-            if (d < best_d) {
-                best_d = d;
-                best = static_cast<int>(j);
-            }
-        }
-        bin_index[b] = best;
+    std::vector<int> bin_index(kBins, 0);
+    for (std::size_t j = 0; j < u; ++j) {
+        bin_index[used[j]] = nearest[j];
     }
     indices.resize(n);
     for (std::size_t i = 0; i < n; ++i) {

@@ -31,6 +31,8 @@ void writePng(const std::string& path, const Image& img) {
     png.width = static_cast<png_uint_32>(img.width);
     png.height = static_cast<png_uint_32>(img.height);
     png.format = img.channels == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
+    // Frames are written by the hundred: favour speed (filter heuristics off, faster deflate).
+    png.flags |= PNG_IMAGE_FLAG_FAST;
 
     FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) {

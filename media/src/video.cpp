@@ -185,6 +185,10 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
         throw InputError("video " + path + ": crf = " + std::to_string(crf) +
                          " must be between 0 and 51 (lower = better quality)");
     }
+    // libx264 prints its statistics at AV_LOG_INFO; keep a default-configured process quiet.
+    if (av_log_get_level() == AV_LOG_INFO) {
+        av_log_set_level(AV_LOG_ERROR);
+    }
     m.tmp = path + ".tmp";
     // The container follows the final name's extension (.mp4 -> mp4); the temp name would not.
     const AVOutputFormat* ofmt = av_guess_format(nullptr, path.c_str(), nullptr);

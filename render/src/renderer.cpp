@@ -264,8 +264,9 @@ void drawColorbar(Image& img, TextRenderer& text, const PixelRect& bar, const Re
         text.draw(img, formatTick(v, step), bar.x1 + tick_len + f / 3, yc, f, kText, HAlign::Left,
                   VAlign::Middle);
     }
-    text.draw(img, cs.label, bar.x0 + bar.width() / 2, bar.y0 - f / 2, f, kText, HAlign::Left,
-              VAlign::Bottom);
+    // Caption above the bar, left-aligned with it, pulled left if it would leave the image.
+    const int cap_x = std::min(bar.x0, img.width - 2 - text.width(cs.label, f));
+    text.draw(img, cs.label, cap_x, bar.y0 - f / 2, f, kText, HAlign::Left, VAlign::Bottom);
 }
 
 namespace {

@@ -10,10 +10,11 @@
 namespace sph::media {
 
 /// Writes an endlessly looping animated GIF. Each frame gets its own 256-colour palette chosen
-/// deterministically from the frame (most frequent colours on a 5-bit-per-channel grid, ties
-/// broken by colour value; every pixel mapped to the nearest palette entry, no dithering), so
-/// the same frames always give the same bytes. Flat-shaded renderings with a colour map survive
-/// this well; photographs would band. Written to `path + ".tmp"` and renamed by finish().
+/// deterministically from the frame (colours binned on a 5-bit-per-channel grid, palette picked
+/// by greedy farthest-point selection weighted by frequency, every pixel mapped to the nearest
+/// palette entry, no dithering), so the same frames always give the same bytes. Flat-shaded
+/// renderings with a colour map survive this well; photographs would band. Written to `path +
+/// ".tmp"` and renamed by finish().
 class GifWriter {
 public:
     /// `delay_cs` = display time of each frame in hundredths of a second (>= 2; browsers clamp

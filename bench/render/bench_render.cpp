@@ -1,0 +1,88 @@
+// Rendering and media throughput. Reported times are per frame (Google Benchmark's "Time").
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <unistd.h>
+
+#include "sph/media/png.hpp"
+#include "sph/media/video.hpp"
+#include "sph/render/renderer.hpp"
+#include "synthetic_snapshot.hpp"
+
+namespace {
+
+sph::RenderSettings settings() {
+    sph::RenderSettings s;
+    s.range_min = 0;
+    s.range_max = 9810;
+    s.title = "benchmark";
+    return s;
+}
+
+std::string scratch(const std::string& name) {
+    return (std::filesystem::temp_directory_path() /
+            ("sph_bench_" + std::to_string(::getpid()) + "_" + name))
+        .string();
+}
+
+// args: width, height, particles
+void BM_Draw(benchmark::State& state) {
+    const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+    sph::render::Renderer r(w, h);
+    const sph::Snapshot snap = sph::synth::makeLattice(static_cast<std::size_t>(state.range(2)));
+    const auto st = settings();
+    for (auto _ : state) {
+        sph::Image img = r.draw(snap, st);
+        benchmark::DoNotOptimize(img.pixels.data());
+    }
+    state.counters["particles"] = static_cast<double>(snap.size());
+}
+BENCHMARK(BM_Draw)
+    ->Args({1280, 720, 6000})
+    ->Args({1280, 720, 100000})
+    ->Args({1920, 1080, 6000})
+    ->Args({1920, 1080, 100000})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_WritePng(benchmark::State& state) {
+    sph::render::Renderer r(1280, 720);
+    const sph::Image img = r.draw(sph::synth::makeLattice(6000), settings());
+    const std::string path = scratch("frame.png");
+    for (auto _ : state) {
+        sph::media::writePng(path, img);
+    }
+    state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(path));
+    std::filesystem::remove(path);
+}
+BENCHMARK(BM_WritePng)->Unit(benchmark::kMillisecond);
+
+// Encoding cost per frame at 1280x720 (includes RGB->YUV conversion; the flush at the end is
+// outside the timed loop, so frames still queued in x264's look-ahead are not counted).
+void BM_VideoFrame(benchmark::State& state) {
+    sph::render::Renderer r(1280, 720);
+    sph::Snapshot snap = sph::synth::makeLattice(6000);
+    const auto st = settings();
+    std::vector<sph::Image> frames;
+    for (int i = 0; i < 8; ++i) {
+        for (double& x : snap.x) {
+            x += 0.002;
+        }
+        frames.push_back(r.draw(snap, st));
+    }
+    const std::string path = scratch("movie.mp4");
+    auto writer = std::make_unique<sph::media::VideoWriter>(path, 1280, 720, 30, 20);
+    std::size_t i = 0;
+    for (auto _ : state) {
+        writer->addFrame(frames[i++ % frames.size()]);
+    }
+    state.SetLabel(writer->codecName());
+    writer->finish();
+    std::filesystem::remove(path);
+}
+BENCHMARK(BM_VideoFrame)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+} // namespace
+
+BENCHMARK_MAIN();
