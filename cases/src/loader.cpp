@@ -388,6 +388,9 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
 
     sc.name = s.has("case", "name") ? s.str("case", "name") : default_name;
     sc.title = s.str("case", "title");
+    sc.reference = s.str("case", "reference");
+    sc.reference_particles = s.integer("case", "reference_particles");
+    sc.reference_boundary = s.integer("case", "reference_boundary");
 
     SolverConfig& cfg = sc.solver;
     cfg.dx = s.num("particles", "dx");

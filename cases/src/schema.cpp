@@ -13,6 +13,9 @@ std::vector<KeySpec> makeKeys() {
     return {
         {"case", "name", T::String, "", "the case file's name without .toml", -kInf, kInf, false, false, {}, "", "short identifier used in file names"},
         {"case", "title", T::String, "\"\"", "", -kInf, kInf, false, false, {}, "", "title drawn on figures"},
+        {"case", "reference", T::String, "\"\"", "", -kInf, kInf, false, false, {}, "", "publication the case reproduces (printed beside the particle counts)"},
+        {"case", "reference_particles", T::Int, "0", "", 0, 1e9, false, false, {}, "", "total particle count the reference reports (0 = none)"},
+        {"case", "reference_boundary", T::Int, "0", "", 0, 1e9, false, false, {}, "", "boundary particle count the reference reports (0 = none)"},
 
         {"particles", "dx", T::Float, "0.01", "", 0, 1, true, false, {}, "m", "fluid lattice spacing; particle mass = rho0 dx^2"},
         {"particles", "h_factor", T::Float, "1.3", "", 0.5, 4, false, false, {}, "", "smoothing length h = h_factor dx (support 2h)"},

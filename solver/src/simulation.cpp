@@ -28,7 +28,7 @@ std::string_view stepLimitName(StepLimit l) {
 
 Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bounds& domain,
                        std::string case_name, std::string title)
-    : cfg_(cfg), state_(std::move(initial)), domain_(domain), case_name_(std::move(case_name)),
+    : cfg_(cfg), state_(std::move(initial)), domain_(domain), view_(domain), case_name_(std::move(case_name)),
       title_(std::move(title)), evaluator_(cfg_, state_, domain_) {
     state_.lost.resize(state_.size(), 0);
     evaluator_.evaluate(state_, rates_, &times_);
@@ -163,7 +163,7 @@ Snapshot Simulation::snapshot() const {
     s.dx = cfg_.dx;
     s.boundary_spacing = cfg_.boundary_spacing;
     s.rho0 = cfg_.physics.rho0;
-    s.bounds = domain_;
+    s.bounds = view_;
     const std::size_t n = state_.size();
     s.resize(n);
     for (std::size_t i = 0; i < n; ++i) {

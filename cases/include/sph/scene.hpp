@@ -20,6 +20,9 @@ struct FluidBlockInfo {
 struct Scene {
     std::filesystem::path source; ///< the case file
     std::string name, title;
+    std::string reference;             ///< publication reproduced, for messages
+    long reference_particles = 0;      ///< its total particle count (0 = unknown)
+    long reference_boundary = 0;       ///< its boundary particle count (0 = unknown)
     SolverConfig solver;
     ParticleSet particles; ///< initial state, fluid first
     Bounds domain;         ///< walls and fluid, with a margin (lost-particle box)

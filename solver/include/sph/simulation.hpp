@@ -60,6 +60,9 @@ public:
     const std::vector<double>& pressure() const { return evaluator_.pressure(); }
     const NeighbourGrid& fluidGrid() const { return evaluator_.fluidGrid(); }
 
+    /// The region pictures show (Snapshot::bounds); the domain unless set.
+    void setViewBounds(const Bounds& view) { view_ = view; }
+
     Snapshot snapshot() const;
 
 private:
@@ -68,6 +71,7 @@ private:
     SolverConfig cfg_;
     ParticleSet state_;
     Bounds domain_;
+    Bounds view_;
     std::string case_name_, title_;
     RateEvaluator evaluator_;
     Rates rates_;

@@ -1,0 +1,75 @@
+// sphmovie command line: the only place that wires solver, cases, render and media together,
+// and the only place that turns exceptions into messages and exit codes.
+//   exit 0 success; 1 (diff) images differ; 2 bad input; 3 simulation unstable; 4 I/O error.
+#include "run_command.hpp"
+#include "sph/error.hpp"
+#include "sph/scene.hpp"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#ifndef SPH_VERSION
+#define SPH_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+    CLI::App app{"sphmovie: 2D free-surface SPH (Tang & Mao boundary force) rendered headless "
+                 "into figures, PNG sequences and movies"};
+    app.set_version_flag("--version", std::string("sphmovie ") + SPH_VERSION);
+    app.require_subcommand(1);
+
+    sph::app::RunOptions run;
+    auto* run_cmd = app.add_subcommand("run", "simulate a case file and write its outputs");
+    run_cmd->add_option("case", run.case_file, "case file (TOML), e.g. cases/dam_break.toml")
+        ->required();
+    run_cmd->add_option("-o,--out", run.out_dir, "output directory (default out/<case name>)");
+    run_cmd->add_option("--set", run.sets,
+                        "override a case key, e.g. --set physics.alpha=0.05 (repeatable)");
+    run_cmd->add_flag("-q,--quiet", run.quiet, "no progress or summary");
+    run_cmd->add_option("-j,--threads", run.threads, "OpenMP threads (default: all cores)");
+
+    sph::app::RenderOptions ren;
+    auto* ren_cmd = app.add_subcommand(
+        "render", "remake frames, movie and figure from a run's stored snapshots");
+    ren_cmd->add_option("run_dir", ren.run_dir, "a directory written by `sphmovie run`")
+        ->required();
+    ren_cmd->add_option("-o,--out", ren.out_dir, "where to write (default: the run directory)");
+    ren_cmd->add_option("--set", ren.sets,
+                        "override a key, e.g. --set render.colormap=grey (repeatable)");
+    ren_cmd->add_flag("-q,--quiet", ren.quiet, "no summary");
+
+    auto* keys_cmd = app.add_subcommand("keys", "print every case-file key with its default");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    try {
+        if (*run_cmd)
+            return sph::app::runCommand(run);
+        if (*ren_cmd)
+            return sph::app::renderCommand(ren);
+        if (*keys_cmd) {
+            std::printf("%s", sph::caseKeyReference().c_str());
+            return 0;
+        }
+    } catch (const sph::InputError& e) {
+        std::fprintf(stderr, "sphmovie: error: %s\n", e.what());
+        return 2;
+    } catch (const sph::InstabilityError& e) {
+        std::fprintf(stderr, "\nsphmovie: simulation stopped: %s\n", e.what());
+        return 3;
+    } catch (const sph::IoError& e) {
+        std::fprintf(stderr, "sphmovie: I/O error: %s\n", e.what());
+        return 4;
+    } catch (const sph::Error& e) {
+        std::fprintf(stderr, "sphmovie: error: %s\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "sphmovie: internal error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,92 @@
+#include "output_sink.hpp"
+
+#include "sph/media/gif.hpp"
+#include "sph/media/png.hpp"
+#include "sph/media/video.hpp"
+#include "sph/render/figure.hpp"
+
+#include <chrono>
+#include <fmt/format.h>
+
+namespace sph::app {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+} // namespace
+
+OutputSink::OutputSink(std::filesystem::path dir, const OutputPlan& plan,
+                       const RenderSettings& settings, std::string title)
+    : dir_(std::move(dir)), plan_(plan), settings_(settings), title_(std::move(title)) {
+    const bool any_frames = plan_.frame_interval > 0 && (plan_.movie || plan_.gif || plan_.frames);
+    if (any_frames || (plan_.figure && !plan_.times.empty()))
+        renderer_ = std::make_unique<render::Renderer>(settings_.width, settings_.height);
+    if (plan_.frame_interval > 0 && plan_.movie) {
+        video_ = std::make_unique<media::VideoWriter>(
+            (dir_ / "movie.mp4").string(), settings_.width, settings_.height, plan_.fps, plan_.crf);
+        codec_ = video_->codecName();
+    }
+    if (plan_.frame_interval > 0 && plan_.gif) {
+        // GIF: at most 640 px wide keeps the file small enough for a web page.
+        gif_ = std::make_unique<media::GifWriter>((dir_ / "movie.gif").string(), settings_.width,
+                                                  settings_.height,
+                                                  std::max(2, 100 / std::max(1, plan_.fps)));
+    }
+    if (plan_.frame_interval > 0 && plan_.frames)
+        std::filesystem::create_directories(dir_ / "frames");
+}
+
+OutputSink::~OutputSink() = default;
+
+void OutputSink::frame(const Snapshot& s) {
+    if (!renderer_ || !(video_ || gif_ || plan_.frames))
+        return;
+    auto t0 = Clock::now();
+    const Image img = renderer_->draw(s, settings_);
+    times_.draw += since(t0);
+    if (plan_.frames) {
+        t0 = Clock::now();
+        const auto path = dir_ / "frames" / fmt::format("{:05d}.png", frame_index_);
+        media::writePng(path.string(), img);
+        times_.png += since(t0);
+    }
+    t0 = Clock::now();
+    if (video_)
+        video_->addFrame(img);
+    if (gif_)
+        gif_->addFrame(img);
+    times_.encode += since(t0);
+    ++frame_index_;
+}
+
+void OutputSink::panel(const Snapshot& s) {
+    if (plan_.figure)
+        panels_.push_back(s);
+}
+
+std::vector<std::filesystem::path> OutputSink::finish() {
+    auto t0 = Clock::now();
+    if (video_) {
+        video_->finish();
+        written_.push_back(dir_ / "movie.mp4");
+    }
+    if (gif_) {
+        gif_->finish();
+        written_.push_back(dir_ / "movie.gif");
+    }
+    times_.encode += since(t0);
+    if (plan_.frames && frame_index_ > 0)
+        written_.push_back(dir_ / "frames");
+    if (plan_.figure && !panels_.empty() && renderer_) {
+        t0 = Clock::now();
+        const Image fig = render::composeFigure(*renderer_, panels_, settings_, title_,
+                                                plan_.figure_columns, plan_.figure_width);
+        media::writePng((dir_ / "figure.png").string(), fig);
+        written_.push_back(dir_ / "figure.png");
+        times_.figure += since(t0);
+    }
+    return written_;
+}
+
+} // namespace sph::app

@@ -1,0 +1,56 @@
+#pragma once
+// Turns a stream of snapshots into the run's pictures: PNG frames, movie (MP4, GIF) and the
+// figure sheet. `sphmovie run` feeds it while simulating; `sphmovie render` feeds it stored
+// snapshots. The only place render/ and media/ meet.
+#include "sph/render/renderer.hpp"
+#include "sph/render_settings.hpp"
+#include "sph/snapshot.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sph::media {
+class VideoWriter;
+class GifWriter;
+} // namespace sph::media
+
+namespace sph::app {
+
+struct SinkTimes {
+    double draw = 0, png = 0, encode = 0, figure = 0; ///< wall seconds
+};
+
+class OutputSink {
+public:
+    OutputSink(std::filesystem::path dir, const OutputPlan& plan, const RenderSettings& settings,
+               std::string title);
+    ~OutputSink();
+
+    /// A movie frame (drawn once, then written as PNG / encoded as requested).
+    void frame(const Snapshot& s);
+    /// A figure panel (kept until finish()).
+    void panel(const Snapshot& s);
+    /// Closes the movie files and writes figure.png. Lists the files written.
+    std::vector<std::filesystem::path> finish();
+
+    const SinkTimes& times() const { return times_; }
+    std::string videoCodec() const { return codec_; }
+
+private:
+    std::filesystem::path dir_;
+    OutputPlan plan_;
+    RenderSettings settings_;
+    std::string title_;
+    std::unique_ptr<render::Renderer> renderer_;
+    std::unique_ptr<media::VideoWriter> video_;
+    std::unique_ptr<media::GifWriter> gif_;
+    std::vector<Snapshot> panels_;
+    int frame_index_ = 0;
+    SinkTimes times_;
+    std::string codec_;
+    std::vector<std::filesystem::path> written_;
+};
+
+} // namespace sph::app

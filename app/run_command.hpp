@@ -1,0 +1,34 @@
+#pragma once
+#include "sph/scene.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sph::app {
+
+struct RunOptions {
+    std::filesystem::path case_file;
+    std::filesystem::path out_dir; ///< empty = out/<case name>
+    std::vector<std::string> sets;
+    bool quiet = false;
+    int threads = 0; ///< 0 = OpenMP default
+};
+
+/// `sphmovie run`: simulate a case, writing metrics, snapshots, VTK, frames, movie and figure.
+int runCommand(const RunOptions& opt);
+
+struct RenderOptions {
+    std::filesystem::path run_dir;
+    std::filesystem::path out_dir; ///< empty = run_dir
+    std::vector<std::string> sets;
+    bool quiet = false;
+};
+
+/// `sphmovie render`: remake frames, movie and figure from a run's stored snapshots.
+int renderCommand(const RenderOptions& opt);
+
+/// SHA-256 of a file as lowercase hex.
+std::string sha256File(const std::filesystem::path& path);
+
+} // namespace sph::app
