@@ -528,7 +528,8 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
     if (!L.colorbar.empty()) {
         drawColorbar(img, *text_, L.colorbar, s, f);
     }
-    const int band_mid = L.plot.y0 / 2;
+    // Time label and title sit on a line just above the domain (the top band guarantees room).
+    const int band_mid = std::max(f, L.domain.y0 - (s.axes ? f : (f * 4) / 5));
     if (s.time_label) {
         text_->draw(img, timeLabel(snap.time), L.domain.x0, band_mid, f, kText, HAlign::Left,
                     VAlign::Middle);

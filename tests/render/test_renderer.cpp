@@ -206,8 +206,8 @@ TEST(Renderer, TimeLabelAndTitleAreDrawn) {
     const Image with = renderer().draw(s, st);
     st.time_label = false;
     const Image without = renderer().draw(s, st);
-    EXPECT_GT(darkInTopBand(with, L.plot.y0), 20);
-    EXPECT_EQ(darkInTopBand(without, L.plot.y0), 0);
+    EXPECT_GT(darkInTopBand(with, L.domain.y0), 20);
+    EXPECT_EQ(darkInTopBand(without, L.domain.y0), 0);
     EXPECT_EQ(timeLabel(0.3), "t = 0.30 s");
 }
 
