@@ -316,6 +316,8 @@ struct Renderer::Gl {
     int fbo_w = 0, fbo_h = 0;
     std::vector<DiscInstance> instances;
     std::vector<std::uint8_t> readback;
+    std::vector<Rgb> lut; ///< colour map sampled for the fluid colours
+    std::string lut_name;
 
     void init() {
         GLuint vs = compileShader(GL_VERTEX_SHADER, kVertexShader);
@@ -447,33 +449,51 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
     const double r_fluid =
         std::max(0.5, 0.5 * snap.dx * (paper ? 0.75 : 1.0) / cam.metres_per_pixel);
     const double r_wall = std::max(0.5, 0.5 * snap.boundary_spacing / cam.metres_per_pixel);
+    // Colour look-up table: 4096 steps across the range, well below one 8-bit level apart.
+    constexpr int kLut = 4096;
+    auto& lut = gl_->lut;
+    if (gl_->lut_name != s.colormap) {
+        lut.resize(kLut);
+        for (int i = 0; i < kLut; ++i) {
+            lut[i] = cmap(static_cast<double>(i) / (kLut - 1));
+        }
+        gl_->lut_name = s.colormap;
+    }
+    enum class Q {
+        Pressure,
+        Speed,
+        Density,
+        Type
+    } q = cs.quantity == "pressure"  ? Q::Pressure
+          : cs.quantity == "speed"   ? Q::Speed
+          : cs.quantity == "density" ? Q::Density
+                                     : Q::Type;
+    auto fluidColor = [&](std::size_t i) -> Rgb {
+        if (paper) {
+            return kBlack;
+        }
+        if (q == Q::Type) {
+            return type_fluid;
+        }
+        const double value = q == Q::Pressure ? snap.p[i]
+                             : q == Q::Speed
+                                 ? std::sqrt(snap.u[i] * snap.u[i] + snap.v[i] * snap.v[i])
+                                 : snap.rho[i];
+        double t = (value - cs.min) * inv_range;
+        t = t > 0 ? (t < 1 ? t : 1) : 0; // also maps NaN to 0
+        return lut[static_cast<std::size_t>(t * (kLut - 1) + 0.5)];
+    };
     for (int pass = 0; pass < 2; ++pass) {
         const ParticleKind want = pass == 0 ? ParticleKind::Boundary : ParticleKind::Fluid;
+        const auto radius = static_cast<float>(want == ParticleKind::Boundary ? r_wall : r_fluid);
         for (std::size_t i = 0; i < snap.size(); ++i) {
             if (snap.kind[i] != want) {
                 continue;
             }
-            Rgb c;
-            if (want == ParticleKind::Boundary) {
-                c = wall;
-            } else if (paper) {
-                c = kBlack;
-            } else if (cs.quantity == "type") {
-                c = type_fluid;
-            } else {
-                double q = 0;
-                if (cs.quantity == "pressure") {
-                    q = snap.p[i];
-                } else if (cs.quantity == "speed") {
-                    q = std::hypot(snap.u[i], snap.v[i]);
-                } else {
-                    q = snap.rho[i];
-                }
-                c = cmap((q - cs.min) * inv_range);
-            }
+            const Rgb c = want == ParticleKind::Boundary ? wall : fluidColor(i);
             inst.push_back({static_cast<float>(cam.px(snap.x[i])),
                             static_cast<float>(cam.py(snap.y[i])),
-                            static_cast<float>(want == ParticleKind::Boundary ? r_wall : r_fluid),
+                            radius,
                             {c[0], c[1], c[2], 255}});
         }
     }
