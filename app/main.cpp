@@ -1,6 +1,7 @@
 // sphmovie command line: the only place that wires solver, cases, render and media together,
 // and the only place that turns exceptions into messages and exit codes.
 //   exit 0 success; 1 (diff) images differ; 2 bad input; 3 simulation unstable; 4 I/O error.
+#include "diff_command.hpp"
 #include "run_command.hpp"
 #include "sph/error.hpp"
 #include "sph/scene.hpp"
@@ -38,6 +39,14 @@ int main(int argc, char** argv) {
                         "override a key, e.g. --set render.colormap=grey (repeatable)");
     ren_cmd->add_flag("-q,--quiet", ren.quiet, "no summary");
 
+    sph::app::DiffOptions dif;
+    auto* diff_cmd = app.add_subcommand("diff", sph::app::diffHelp());
+    diff_cmd->add_option("a", dif.a, "first PNG")->required();
+    diff_cmd->add_option("b", dif.b, "second PNG")->required();
+    diff_cmd->add_option("--threshold", dif.threshold, "largest metric that still counts as same");
+    diff_cmd->add_option("--out", dif.out, "write a diff image here");
+    diff_cmd->add_flag("-q,--quiet", dif.quiet, "print nothing, only the exit code");
+
     auto* keys_cmd = app.add_subcommand("keys", "print every case-file key with its default");
 
     try {
@@ -51,6 +60,8 @@ int main(int argc, char** argv) {
             return sph::app::runCommand(run);
         if (*ren_cmd)
             return sph::app::renderCommand(ren);
+        if (*diff_cmd)
+            return sph::app::diffCommand(dif);
         if (*keys_cmd) {
             std::printf("%s", sph::caseKeyReference().c_str());
             return 0;

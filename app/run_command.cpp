@@ -139,7 +139,8 @@ int runCommand(const RunOptions& opt) {
         std::filesystem::create_directories(dir / "vtk");
     writeFileAtomic(dir / "case.toml", sc.effective_toml);
 
-    const std::size_t nf = sc.particles.n_fluid, nb = sc.particles.nBoundary();
+    const std::size_t nf = sc.particles.n_fluid,
+                      nb = sc.particles.nBoundary() - sc.n_gate_particles;
     say(opt.quiet,
         fmt::format("sphmovie {}: case '{}' ({})", SPH_VERSION, sc.name, opt.case_file.string()));
     std::string counts = fmt::format("  particles: {} fluid + {} boundary ({} wall, {} obstacle) "
@@ -157,6 +158,16 @@ int runCommand(const RunOptions& opt) {
     const auto wall0 = Clock::now();
     Simulation sim(sc.solver, sc.particles, sc.domain, sc.name, sc.title);
     sim.setViewBounds(sc.view);
+    if (sc.solver.time.relax > 0 || sc.n_gate_particles > 0) {
+        sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau);
+        say(opt.quiet, fmt::format("  relaxed {} s ({} steps, residual speed {:.2g} m/s){}",
+                                   sc.solver.time.relax, sim.relaxSteps(),
+                                   sim.relaxResidualSpeed(),
+                                   sc.n_gate_particles
+                                       ? fmt::format("; removed the gate ({} particles)",
+                                                     sc.n_gate_particles)
+                                       : std::string()));
+    }
     OutputSink sink(dir, sc.output, sc.render, sc.title);
     std::string csv = metricsCsvHeader(sc.metrics) + "\n";
     std::string index = "file,t,step,frame,panel\n";
@@ -215,6 +226,8 @@ int runCommand(const RunOptions& opt) {
     j["n_boundary"] = nb;
     j["n_wall"] = sc.n_wall_particles;
     j["n_obstacle"] = sc.n_obstacle_particles;
+    j["n_gate"] = sc.n_gate_particles;
+    j["relax_steps"] = sim.relaxSteps();
     j["steps"] = sim.steps();
     j["t_end"] = sim.time();
     j["wall_s"] = wall;

@@ -55,17 +55,22 @@ void appendPolygon(std::vector<Vec2>& out, const std::vector<Vec2>& verts, doubl
         }
 }
 
-void removeDuplicates(std::vector<Vec2>& pts, double tol) {
+std::vector<std::size_t> removeDuplicates(std::vector<Vec2>& pts, double tol) {
     std::vector<Vec2> kept;
+    std::vector<std::size_t> index;
     kept.reserve(pts.size());
-    for (const auto& p : pts) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Vec2 p = pts[i];
         const bool dup = std::any_of(kept.begin(), kept.end(), [&](const Vec2& q) {
             return std::abs(p.x - q.x) < tol && std::abs(p.y - q.y) < tol;
         });
-        if (!dup)
+        if (!dup) {
             kept.push_back(p);
+            index.push_back(i);
+        }
     }
     pts.swap(kept);
+    return index;
 }
 
 bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly) {

@@ -1,5 +1,6 @@
 #pragma once
 // Geometry builders: boundary particles along polylines and on/in polygons.
+#include <cstddef>
 #include <vector>
 
 namespace sph::geometry {
@@ -17,8 +18,9 @@ void appendPolyline(std::vector<Vec2>& out, const std::vector<Vec2>& pts, double
 void appendPolygon(std::vector<Vec2>& out, const std::vector<Vec2>& verts, double spacing,
                    bool filled);
 
-/// Removes later points closer than `tol` to an earlier one (shared corners of walls).
-void removeDuplicates(std::vector<Vec2>& pts, double tol);
+/// Removes later points closer than `tol` to an earlier one (shared corners of walls); returns
+/// the original indices of the points kept.
+std::vector<std::size_t> removeDuplicates(std::vector<Vec2>& pts, double tol);
 
 bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly);
 double distanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b);

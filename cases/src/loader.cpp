@@ -484,6 +484,8 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     tp.force_factor = s.num("time", "force_factor");
     tp.adaptive = s.boolean("time", "adaptive");
     tp.dt = s.num("time", "dt");
+    tp.relax = s.num("time", "relax");
+    tp.relax_tau = s.num("time", "relax_tau");
     tp.integrator = s.str("time", "integrator") == "leapfrog" ? IntegratorType::Leapfrog
                                                               : IntegratorType::PredictorCorrector;
 
@@ -582,7 +584,9 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             }
         sc.fluid_blocks.push_back({b.x0, b.y0, b.x1, b.y1, b.nx, b.ny});
     }
-    std::vector<geometry::Vec2> bnd;
+    // Walls first, then obstacles, then gates: where a gate shares a point with a wall the
+    // wall's particle is the one kept, so removing the gate leaves the wall whole.
+    std::vector<geometry::Vec2> bnd, gates;
     if (const auto* walls = doc.get_as<toml::array>("wall")) {
         for (std::size_t w = 0; w < walls->size(); ++w) {
             const auto& t = *(*walls)[w].as_table();
@@ -594,11 +598,14 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                      fmt::format("wall.{}.points needs at least 2 points", w));
             const double sp = t.contains("spacing") ? t.get("spacing")->value<double>().value()
                                                     : cfg.boundary_spacing;
-            if (!(sp > 0))
-                fail(o.at(*t.get("spacing")), fmt::format("wall.{}.spacing must be > 0", w));
-            const auto before = bnd.size();
-            geometry::appendPolyline(bnd, pts, sp);
-            sc.n_wall_particles += bnd.size() - before;
+            const bool gate = t.contains("gate") && t.get("gate")->value<bool>().value();
+            if (gate) {
+                geometry::appendPolyline(gates, pts, sp);
+            } else {
+                const auto before = bnd.size();
+                geometry::appendPolyline(bnd, pts, sp);
+                sc.n_wall_particles += bnd.size() - before;
+            }
         }
     }
     if (const auto* obs = doc.get_as<toml::array>("obstacle")) {
@@ -626,9 +633,25 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             sc.n_obstacle_particles += bnd.size() - before;
         }
     }
-    geometry::removeDuplicates(bnd, 1e-3 * std::min(cfg.dx, cfg.boundary_spacing));
-    sc.n_wall_particles = std::min(sc.n_wall_particles, bnd.size());
-    sc.n_obstacle_particles = bnd.size() - sc.n_wall_particles;
+    const std::size_t n_fixed = bnd.size();
+    bnd.insert(bnd.end(), gates.begin(), gates.end());
+    const auto kept = geometry::removeDuplicates(bnd, 1e-3 * std::min(cfg.dx, cfg.boundary_spacing));
+    std::vector<std::uint8_t> is_gate(bnd.size(), 0);
+    std::size_t n_kept_fixed = 0;
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+        is_gate[k] = kept[k] >= n_fixed;
+        n_kept_fixed += !is_gate[k];
+    }
+    std::size_t n_kept_walls = 0;
+    for (std::size_t k = 0; k < kept.size(); ++k)
+        n_kept_walls += kept[k] < sc.n_wall_particles;
+    sc.n_wall_particles = n_kept_walls;
+    sc.n_obstacle_particles = n_kept_fixed - n_kept_walls;
+    sc.n_gate_particles = bnd.size() - n_kept_fixed;
+    if (sc.n_gate_particles > 0 && !(tp.relax > 0))
+        fail(s.where("time", "relax"),
+             "the case has a [[wall]] with gate = true but time.relax = 0: a gate only stands "
+             "during the relaxation; set time.relax (e.g. 0.2) or drop the gate");
 
     // A fluid particle sitting on a boundary particle cannot be right: say which block.
     const double min_gap = 0.5 * std::min(cfg.dx, cfg.boundary_spacing);
@@ -664,6 +687,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
         ps.y[i] = bnd[k].y;
         ps.rho[i] = ph.rho0;
         ps.kind[i] = ParticleKind::Boundary;
+        ps.gate[i] = is_gate[k];
         grow(ps.x[i], ps.y[i]);
     }
     const double pad = 0.5 * std::max(cfg.dx, cfg.boundary_spacing);

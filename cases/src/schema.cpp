@@ -47,6 +47,8 @@ std::vector<KeySpec> makeKeys() {
         {"time", "force_factor", T::Float, "0.25", "", 0, 2, true, false, {}, "", "dt <= factor sqrt(h/|a|max) and factor / sqrt(boundary stiffness)"},
         {"time", "adaptive", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "adaptive step (else time.dt)"},
         {"time", "dt", T::Float, "1e-4", "", 0, 1, true, false, {}, "s", "fixed step when time.adaptive = false"},
+        {"time", "relax", T::Float, "0.0", "", 0, 100, false, false, {}, "s", "damped settling before t = 0, with the [[wall]] gates in place (0 = none)"},
+        {"time", "relax_tau", T::Float, "0.01", "", 0, 100, true, false, {}, "s", "velocity damping time during the relaxation"},
         {"time", "integrator", T::String, "\"predictor_corrector\"", "", -kInf, kInf, false, false, {"predictor_corrector", "leapfrog"}, "", "time integrator"},
 
         {"output", "times", T::FloatList, "[]", "", 0, 1e6, false, false, {}, "s", "figure panel times"},
@@ -87,6 +89,7 @@ std::vector<KeySpec> makeKeys() {
         {"fluid[]", "min", T::FloatPair, "", "required", -1e6, 1e6, false, false, {}, "m", "lower-left corner of a fluid rectangle"},
         {"fluid[]", "max", T::FloatPair, "", "required", -1e6, 1e6, false, false, {}, "m", "upper-right corner (a whole number of dx from min)"},
         {"wall[]", "points", T::PointList, "", "required", -1e6, 1e6, false, false, {}, "m", "polyline the boundary particles are placed on"},
+        {"wall[]", "gate", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "a gate: holds the fluid during time.relax, removed at t = 0"},
         {"wall[]", "spacing", T::Float, "", "particles.boundary_spacing", 0, 1, true, false, {}, "m", "particle spacing along this wall"},
         {"obstacle[]", "shape", T::String, "\"polygon\"", "", -kInf, kInf, false, false, {"triangle", "polygon"}, "", "obstacle shape"},
         {"obstacle[]", "vertices", T::PointList, "", "required", -1e6, 1e6, false, false, {}, "m", "outline the boundary particles are placed on (counter-clockwise or not)"},

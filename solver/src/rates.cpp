@@ -56,7 +56,9 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             if (r2 >= support2 || j == i)
                 return;
             const double r = std::sqrt(r2);
-            const double f = kernel.dWdr(r) / r; // grad W = f * (dx, dy)
+            // grad W = f * (dx, dy). dW/dr vanishes linearly at r = 0, so f stays finite as
+            // r -> 0; two coinciding particles (r == 0) have no direction and no force.
+            const double f = r > 0.0 ? kernel.dWdr(r) / r : 0.0;
             const double rhoj = s.rho[j];
             const double du = ui - s.u[j], dv = vi - s.v[j];
             const double vgrad = (du * dx + dv * dy) * f; // (u_i - u_j) . grad W
@@ -146,17 +148,19 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const Neighbou
 
 } // namespace
 
-RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial, const Bounds& box)
+RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial,
+                             const Bounds& box)
     : cfg_(cfg), box_(box) {
-    const std::size_t nb = initial.nBoundary();
-    // The boundary grid holds boundary particles only, indexed into the full arrays: build over
-    // the full arrays and skip the fluid ones.
-    std::vector<std::uint8_t> skip(initial.size(), 0);
-    for (std::size_t i = 0; i < initial.n_fluid; ++i)
-        skip[i] = 1;
-    const double cell = std::max(cfg.physics.r0, 1e-12);
-    boundary_grid_.build(initial.x.data(), initial.y.data(), initial.size(),
-                         nb ? skip.data() : skip.data(), cell, box);
+    rebuildBoundaryGrid(initial);
+}
+
+void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
+    // The boundary grid holds the active boundary particles only, indexed into the full arrays.
+    std::vector<std::uint8_t> skip(s.size(), 0);
+    for (std::size_t i = 0; i < s.size(); ++i)
+        skip[i] = i < s.n_fluid || s.lost[i];
+    const double cell = std::max(cfg_.physics.r0, 1e-12);
+    boundary_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), cell, box_);
 }
 
 void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times) {

@@ -109,6 +109,40 @@ void Simulation::step(double t_limit) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
 }
 
+void Simulation::relax(double duration, double tau) {
+    const std::size_t nf = state_.n_fluid;
+    if (duration > 0) {
+        time_ = -duration;
+        while (time_ < 0.0) {
+            step(0.0);
+            const double damp = std::exp(-last_dt_ / tau);
+            for (std::size_t i = 0; i < nf; ++i) {
+                state_.u[i] *= damp;
+                state_.v[i] *= damp;
+            }
+        }
+        relax_steps_ = steps_;
+        double umax2 = 0;
+        for (std::size_t i = 0; i < nf; ++i)
+            umax2 = std::max(umax2, state_.u[i] * state_.u[i] + state_.v[i] * state_.v[i]);
+        relax_residual_ = std::sqrt(umax2);
+    }
+    bool gates = false;
+    for (std::size_t i = nf; i < state_.size(); ++i)
+        if (state_.gate[i]) {
+            state_.lost[i] = 1;
+            gates = true;
+        }
+    if (gates)
+        evaluator_.rebuildBoundaryGrid(state_);
+    for (std::size_t i = 0; i < nf; ++i)
+        state_.u[i] = state_.v[i] = 0.0;
+    time_ = 0.0;
+    steps_ = 0;
+    limit_counts_ = {};
+    evaluator_.evaluate(state_, rates_, &times_);
+}
+
 void Simulation::checkGuards() {
     const PhysicsParams& ph = cfg_.physics;
     const std::size_t n = state_.n_fluid;
@@ -164,16 +198,23 @@ Snapshot Simulation::snapshot() const {
     s.boundary_spacing = cfg_.boundary_spacing;
     s.rho0 = cfg_.physics.rho0;
     s.bounds = view_;
-    const std::size_t n = state_.size();
+    // Removed gate particles are not part of the picture; lost fluid stays (frozen where it left).
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < state_.size(); ++i)
+        n += !(i >= state_.n_fluid && state_.lost[i]);
     s.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        s.x[i] = state_.x[i];
-        s.y[i] = state_.y[i];
-        s.u[i] = state_.u[i];
-        s.v[i] = state_.v[i];
-        s.rho[i] = state_.rho[i];
-        s.kind[i] = state_.kind[i];
-        s.p[i] = i < state_.n_fluid ? pressureFromDensity(state_.rho[i], cfg_.physics) : 0.0;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < state_.size(); ++i) {
+        if (i >= state_.n_fluid && state_.lost[i])
+            continue;
+        s.x[k] = state_.x[i];
+        s.y[k] = state_.y[i];
+        s.u[k] = state_.u[i];
+        s.v[k] = state_.v[i];
+        s.rho[k] = state_.rho[i];
+        s.kind[k] = state_.kind[i];
+        s.p[k] = i < state_.n_fluid ? pressureFromDensity(state_.rho[i], cfg_.physics) : 0.0;
+        ++k;
     }
     return s;
 }

@@ -37,7 +37,7 @@ TEST(Cases, DamBreakCounts) {
 
 TEST(Cases, BoreCounts) {
     const auto sc = sph::loadScene(kCases + "bore.toml");
-    EXPECT_EQ(sc.particles.n_fluid, 5600u); // 40 x 100 + 160 x 10
+    EXPECT_EQ(sc.particles.n_fluid, 5590u); // 40 x 100 + 159 x 10 (a column left for the gate)
     EXPECT_EQ(sc.reference_boundary, 565);
 }
 

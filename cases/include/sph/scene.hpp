@@ -33,6 +33,7 @@ struct Scene {
     double water_depth = 0; ///< deepest fluid block's top (m), for the derived defaults
     std::vector<FluidBlockInfo> fluid_blocks;
     std::size_t n_wall_particles = 0, n_obstacle_particles = 0;
+    std::size_t n_gate_particles = 0; ///< removed at t = 0 (not counted as boundary)
     std::string effective_toml; ///< every setting after defaults and overrides, as TOML
     std::string effective_json; ///< the same as JSON (for run.json)
 };

@@ -41,12 +41,18 @@ public:
 
 private:
     int cellX(double px) const {
+        // NaN compares false both ways and lands in cell 0: the guards report it after the step.
         const double c = std::floor((px - x0_) * inv_cell_);
-        return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
+        if (!(c > 0.0))
+            return 0;
+        return c < double(nx_ - 1) ? static_cast<int>(c) : nx_ - 1;
     }
     int cellY(double py) const {
+        // NaN compares false both ways and lands in cell 0: the guards report it after the step.
         const double c = std::floor((py - y0_) * inv_cell_);
-        return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
+        if (!(c > 0.0))
+            return 0;
+        return c < double(ny_ - 1) ? static_cast<int>(c) : ny_ - 1;
     }
 
     double x0_ = 0, y0_ = 0, inv_cell_ = 1;

@@ -39,6 +39,8 @@ struct TimeParams {
     bool adaptive = true;
     double dt = 1e-4; ///< fixed step when not adaptive (s)
     IntegratorType integrator = IntegratorType::PredictorCorrector;
+    double relax = 0.0;      ///< damped settling time before t = 0 (s)
+    double relax_tau = 0.01; ///< velocity damping time during it (s)
 };
 
 struct SolverConfig {

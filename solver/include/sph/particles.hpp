@@ -16,7 +16,11 @@ struct ParticleSet {
     std::vector<double> rho;  ///< kg/m^3
     std::vector<double> e;    ///< J/kg (only advanced when energy is on)
     std::vector<ParticleKind> kind;
-    std::vector<std::uint8_t> lost; ///< 1 once a fluid particle has left the domain (frozen)
+    /// 1 = inactive: a fluid particle that has left the domain (frozen), or a boundary particle
+    /// of a gate that has been removed. Inactive particles take no part in any sum.
+    std::vector<std::uint8_t> lost;
+    /// 1 = a boundary particle of a gate: present during relaxation, removed at t = 0.
+    std::vector<std::uint8_t> gate;
 
     std::size_t size() const { return x.size(); }
     std::size_t nBoundary() const { return size() - n_fluid; }
@@ -29,6 +33,7 @@ struct ParticleSet {
         e.resize(n);
         kind.resize(n, ParticleKind::Fluid);
         lost.resize(n, 0);
+        gate.resize(n, 0);
     }
 };
 

@@ -27,6 +27,9 @@ public:
     /// grid is built here once: they never move.
     RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial, const Bounds& box);
 
+    /// Re-sorts the active boundary particles (after a gate is removed).
+    void rebuildBoundaryGrid(const ParticleSet& s);
+
     /// Fills `out` for the fluid particles of `s`. Lost particles get zero rates.
     void evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times = nullptr);
 

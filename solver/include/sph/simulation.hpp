@@ -60,6 +60,15 @@ public:
     const std::vector<double>& pressure() const { return evaluator_.pressure(); }
     const NeighbourGrid& fluidGrid() const { return evaluator_.fluidGrid(); }
 
+    /// Settles the initial state before t = 0: `duration` seconds of steps with velocities
+    /// damped by exp(-dt / tau) each step, gates in place; then removes the gates, zeroes the
+    /// velocities and restarts the clock at t = 0. Needed because a boundary-force wall only
+    /// carries the fluid's pressure once the wall layers have moved into the force's range.
+    void relax(double duration, double tau);
+    std::int64_t relaxSteps() const { return relax_steps_; }
+    /// Largest speed left just before the relaxation ended (m/s).
+    double relaxResidualSpeed() const { return relax_residual_; }
+
     /// The region pictures show (Snapshot::bounds); the domain unless set.
     void setViewBounds(const Bounds& view) { view_ = view; }
 
@@ -82,6 +91,8 @@ private:
     StepLimit last_limit_ = StepLimit::Cfl;
     std::array<std::int64_t, 5> limit_counts_{};
     std::size_t lost_count_ = 0;
+    std::int64_t relax_steps_ = 0;
+    double relax_residual_ = 0;
 };
 
 } // namespace sph

@@ -1,0 +1,1 @@
+# image and metrics regression tests (see tests/regression/README.md)
