@@ -1,0 +1,37 @@
+// Determinism: the dam break run for 0.2 s (after its relaxation) on 1 and on 2 OpenMP threads
+// gives bitwise identical particle states (reference: the gather loops write only their own
+// particle and visit neighbours in an order fixed by positions alone).
+#include "sph/scene.hpp"
+#include "sph/simulation.hpp"
+
+#include <cstring>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+namespace {
+
+sph::ParticleSet runOn(int threads) {
+    omp_set_num_threads(threads);
+    const auto sc = sph::loadScene(std::string(SPH_SOURCE_DIR) + "/cases/dam_break.toml",
+                                   {sph::parseOverride("time.relax=0.1")});
+    sph::Simulation sim(sc.solver, sc.particles, sc.domain);
+    sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau);
+    sim.advanceTo(0.2);
+    return sim.particles();
+}
+
+bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
+    const auto a = runOn(1);
+    const auto b = runOn(2);
+    EXPECT_TRUE(sameBits(a.x, b.x));
+    EXPECT_TRUE(sameBits(a.y, b.y));
+    EXPECT_TRUE(sameBits(a.u, b.u));
+    EXPECT_TRUE(sameBits(a.v, b.v));
+    EXPECT_TRUE(sameBits(a.rho, b.rho));
+}
+
+} // namespace
