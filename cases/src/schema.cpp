@@ -49,7 +49,7 @@ std::vector<KeySpec> makeKeys() {
         {"time", "dt", T::Float, "1e-4", "", 0, 1, true, false, {}, "s", "fixed step when time.adaptive = false"},
         {"time", "relax", T::Float, "0.0", "", 0, 100, false, false, {}, "s", "damped settling before t = 0, with the [[wall]] gates in place (0 = none)"},
         {"time", "relax_tau", T::Float, "0.01", "", 0, 100, true, false, {}, "s", "velocity damping time during the relaxation"},
-        {"time", "integrator", T::String, "\"predictor_corrector\"", "", -kInf, kInf, false, false, {"predictor_corrector", "leapfrog"}, "", "time integrator"},
+        {"time", "integrator", T::String, "\"leapfrog\"", "", -kInf, kInf, false, false, {"predictor_corrector", "leapfrog"}, "", "time integrator"},
 
         {"output", "times", T::FloatList, "[]", "", 0, 1e6, false, false, {}, "s", "figure panel times"},
         {"output", "frame_interval", T::Float, "0.02", "", 0, 1e6, false, false, {}, "s", "simulated time between movie frames; 0 = no movie"},

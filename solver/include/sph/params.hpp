@@ -38,7 +38,7 @@ struct TimeParams {
     double force_factor = 0.25; ///< dt <= force_factor sqrt(h / |a|max), and boundary stiffness
     bool adaptive = true;
     double dt = 1e-4; ///< fixed step when not adaptive (s)
-    IntegratorType integrator = IntegratorType::PredictorCorrector;
+    IntegratorType integrator = IntegratorType::Leapfrog;
     double relax = 0.0;      ///< damped settling time before t = 0 (s)
     double relax_tau = 0.01; ///< velocity damping time during it (s)
 };
