@@ -91,7 +91,10 @@ struct VideoWriter::Impl {
         AVDictionary* opts = nullptr;
         if (codec->id == AV_CODEC_ID_H264) {
             av_dict_set(&opts, "crf", std::to_string(crf).c_str(), 0);
-            av_dict_set(&opts, "preset", "medium", 0);
+            // "veryfast": particle frames are flat colour regions that compress well anyway; at
+            // 1280x720 it encodes ~3x faster than "medium" for a file ~1.3x larger, which keeps
+            // encoding a small share of a run next to the solver.
+            av_dict_set(&opts, "preset", "veryfast", 0);
         } else {
             // MPEG-4 part 2 has no CRF: map it onto a fixed quantiser (crf 20 -> q 3).
             const int q = std::clamp(1 + (crf - 14) / 3, 1, 31);
