@@ -28,7 +28,6 @@ OutputSink::OutputSink(std::filesystem::path dir, const OutputPlan& plan,
         codec_ = video_->codecName();
     }
     if (plan_.frame_interval > 0 && plan_.gif) {
-        // GIF: at most 640 px wide keeps the file small enough for a web page.
         gif_ = std::make_unique<media::GifWriter>((dir_ / "movie.gif").string(), settings_.width,
                                                   settings_.height,
                                                   std::max(2, 100 / std::max(1, plan_.fps)));

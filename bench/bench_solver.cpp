@@ -1,0 +1,115 @@
+// Solver cost: one full time step of each shipped case at the paper's resolution, one rate
+// evaluation, and the particle-layout question (one array per coordinate vs an array of
+// Eigen::Vector2d) on the same neighbour loop.
+#include "sph/kernel.hpp"
+#include "sph/neighbour_grid.hpp"
+#include "sph/scene.hpp"
+#include "sph/simulation.hpp"
+
+#include <Eigen/Core>
+#include <benchmark/benchmark.h>
+#include <memory>
+
+namespace {
+
+const std::string kCases = std::string(SPH_SOURCE_DIR) + "/cases/";
+
+/// A case relaxed briefly and run to t = 0.1 s, so the step is measured on a moving flow.
+std::unique_ptr<sph::Simulation> movingCase(const std::string& name) {
+    const auto sc =
+        sph::loadScene(kCases + name + ".toml", {sph::parseOverride("time.relax=0.05")});
+    auto sim = std::make_unique<sph::Simulation>(sc.solver, sc.particles, sc.domain);
+    sim->relax(sc.solver.time.relax, sc.solver.time.relax_tau);
+    sim->advanceTo(0.1);
+    return sim;
+}
+
+void BM_Step(benchmark::State& state, const std::string& name) {
+    auto sim = movingCase(name);
+    for (auto _ : state)
+        sim->step();
+    state.counters["particles"] = double(sim->particles().size());
+    state.counters["steps/s"] =
+        benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_Step, dam_break, std::string("dam_break"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Step, bore, std::string("bore"))->Unit(benchmark::kMillisecond);
+
+// Layout comparison on the continuity sum of the dam at t = 0.1 s: identical arithmetic, only
+// the memory layout of positions and velocities differs.
+struct LayoutFixture {
+    std::vector<double> x, y, u, v;
+    std::vector<Eigen::Vector2d> pos, vel;
+    sph::NeighbourGrid grid;
+    std::size_t n = 0;
+    double support = 0;
+    LayoutFixture() {
+        auto sim = movingCase("dam_break");
+        const auto& s = sim->particles();
+        n = s.n_fluid;
+        x.assign(s.x.begin(), s.x.begin() + n);
+        y.assign(s.y.begin(), s.y.begin() + n);
+        u.assign(s.u.begin(), s.u.begin() + n);
+        v.assign(s.v.begin(), s.v.begin() + n);
+        for (std::size_t i = 0; i < n; ++i) {
+            pos.emplace_back(x[i], y[i]);
+            vel.emplace_back(u[i], v[i]);
+        }
+        support = 2.0 * sim->config().h();
+        grid.build(x.data(), y.data(), n, nullptr, support, sim->domain());
+    }
+};
+
+LayoutFixture& fixture() {
+    static LayoutFixture f;
+    return f;
+}
+
+void BM_Layout_SoA(benchmark::State& state) {
+    auto& f = fixture();
+    const sph::CubicSplineKernel k(f.support / 2);
+    std::vector<double> out(f.n);
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < f.n; ++i) {
+            double acc = 0;
+            f.grid.forEachCandidate(f.x[i], f.y[i], [&](std::size_t j) {
+                const double dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j];
+                const double r2 = dx * dx + dy * dy;
+                if (r2 >= f.support * f.support || j == i)
+                    return;
+                const double r = std::sqrt(r2);
+                acc += ((f.u[i] - f.u[j]) * dx + (f.v[i] - f.v[j]) * dy) * k.dWdr(r) / r;
+            });
+            out[i] = acc;
+        }
+        benchmark::DoNotOptimize(out.data());
+    }
+}
+BENCHMARK(BM_Layout_SoA)->Unit(benchmark::kMicrosecond);
+
+void BM_Layout_EigenVector2d(benchmark::State& state) {
+    auto& f = fixture();
+    const sph::CubicSplineKernel k(f.support / 2);
+    std::vector<double> out(f.n);
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < f.n; ++i) {
+            double acc = 0;
+            const Eigen::Vector2d pi = f.pos[i], vi = f.vel[i];
+            f.grid.forEachCandidate(pi.x(), pi.y(), [&](std::size_t j) {
+                const Eigen::Vector2d d = pi - f.pos[j];
+                const double r2 = d.squaredNorm();
+                if (r2 >= f.support * f.support || j == i)
+                    return;
+                const double r = std::sqrt(r2);
+                acc += (vi - f.vel[j]).dot(d) * k.dWdr(r) / r;
+            });
+            out[i] = acc;
+        }
+        benchmark::DoNotOptimize(out.data());
+    }
+}
+BENCHMARK(BM_Layout_EigenVector2d)->Unit(benchmark::kMicrosecond);
+
+} // namespace
+
+BENCHMARK_MAIN();
