@@ -648,10 +648,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     sc.n_wall_particles = n_kept_walls;
     sc.n_obstacle_particles = n_kept_fixed - n_kept_walls;
     sc.n_gate_particles = bnd.size() - n_kept_fixed;
-    if (sc.n_gate_particles > 0 && !(tp.relax > 0))
-        fail(s.where("time", "relax"),
-             "the case has a [[wall]] with gate = true but time.relax = 0: a gate only stands "
-             "during the relaxation; set time.relax (e.g. 0.2) or drop the gate");
+    // A gate with time.relax = 0 is removed at t = 0 straight away: a cold start.
 
     // A fluid particle sitting on a boundary particle cannot be right: say which block.
     const double min_gap = 0.5 * std::min(cfg.dx, cfg.boundary_spacing);
