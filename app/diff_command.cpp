@@ -1,11 +1,102 @@
 #include "diff_command.hpp"
 
 #include "sph/error.hpp"
+#include "sph/media/compare.hpp"
+#include "sph/media/png.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
 
 namespace sph::app {
+namespace {
 
-// Placeholder until the image-regression work lands: refuses rather than pretending.
-int diffCommand(const DiffOptions&) { throw Error("sphmovie diff is not implemented yet"); }
-std::string diffHelp() { return "compare two PNG images"; }
+std::string describe(const Image& img) {
+    return fmt::format("{} x {} {}", img.width, img.height,
+                       img.channels == 4 ? "RGBA" : (img.channels == 3 ? "RGB" : "?"));
+}
+
+} // namespace
+
+Image readPngForDiff(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+        throw InputError(fmt::format("'{}': no such file", path));
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError(fmt::format("'{}' is a directory, not a PNG file", path));
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw InputError(fmt::format("'{}': cannot open the file", path));
+    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char head[8] = {};
+    in.read(reinterpret_cast<char*>(head), sizeof head);
+    if (in.gcount() != sizeof head || !std::equal(head, head + 8, kSignature))
+        throw InputError(fmt::format("'{}' is not a PNG file (no PNG signature)", path));
+    try {
+        return media::readPng(path);
+    } catch (const Error& e) {
+        throw InputError(fmt::format("'{}' is not a readable PNG file: {}", path, e.what()));
+    }
+}
+
+int diffCommand(const DiffOptions& opt) {
+    double threshold = opt.threshold < 0 ? media::kInvisible : opt.threshold;
+    if (!std::isfinite(opt.threshold) || threshold > 1)
+        throw InputError(fmt::format("--threshold {}: must lie in [0, 1] (the metric's range; "
+                                     "default {})",
+                                     opt.threshold, media::kInvisible));
+    const Image a = readPngForDiff(opt.a);
+    const Image b = readPngForDiff(opt.b);
+    if (a.width != b.width || a.height != b.height)
+        throw InputError(fmt::format("image sizes differ: '{}' is {}, '{}' is {} (metric 1)", opt.a,
+                                     describe(a), opt.b, describe(b)));
+    if (a.channels != b.channels)
+        throw InputError(fmt::format("channel counts differ: '{}' is {}, '{}' is {} (metric 1)",
+                                     opt.a, describe(a), opt.b, describe(b)));
+
+    const media::CompareResult r = media::compareImages(a, b);
+    const bool same = r.metric <= threshold;
+    if (!opt.out.empty())
+        media::writePng(opt.out, media::diffImage(a, b));
+    if (!opt.quiet) {
+        const long total = long(a.width) * a.height;
+        std::printf("metric %.3g (threshold %.3g): %s\n", r.metric, threshold,
+                    same ? "same within tolerance" : "images differ");
+        std::printf("differing pixels: %d of %ld (%s)\n", r.differing_pixels, total,
+                    describe(a).c_str());
+        if (r.differing_pixels > 0)
+            std::printf("bounding box: x %d..%d, y %d..%d (%d x %d px, top-left origin)\n", r.x0,
+                        r.x1 - 1, r.y0, r.y1 - 1, r.x1 - r.x0, r.y1 - r.y0);
+        else
+            std::printf("bounding box: none\n");
+        std::printf("plain difference: max %d of 255 per channel, mean %.3g\n", r.max_channel_diff,
+                    r.mean_abs_diff);
+        if (!opt.out.empty())
+            std::printf("wrote %s (A in faded grey, differing pixels in red)\n", opt.out.c_str());
+    }
+    return same ? 0 : 1;
+}
+
+std::string diffHelp() {
+    return fmt::format(
+        R"(compare two PNG images; exit 0 same, 1 different, 2 bad input
+Metric = fraction of pixels that differ (media::compareImages). A pixel differs
+when a channel lies > 16/255 outside the other image's 3x3 neighbourhood range
+and the 5x5 local means disagree by > 16/255, so anti-aliasing noise and edges
+shifted by <= 1 px do not count. Scale:
+  0          identical up to anti-aliasing noise and <= 1 px edge shifts
+  <= {:<8g}invisible (default --threshold): ~92 scattered pixels of a
+             1280x720 frame, 12 of a 400x300 one; the same picture
+  > {:<9g}a visible change: one particle moved by its diameter, a changed
+             colour (e.g. 0.016 for a 20 px disc moved in a 200x200 image;
+             another colour map or frame time ~0.01..0.5)
+  1          different sizes or channel counts (bad input, exit 2)
+On small images check the differing-pixel count too. Exit 2 also for a missing
+file or one that is not a PNG. --out writes A in faded grey, differences red.)",
+        media::kInvisible, media::kInvisible);
+}
 
 } // namespace sph::app

@@ -1,0 +1,62 @@
+// Rendering regression: frames of short coarse runs of both cases against the PNGs in
+// tests/reference/. Each test renders one picture and checks it with matchesReferenceImage:
+// compareImages metric <= kImageThreshold = 3e-5, i.e. at most 3 differing pixels of a 400x300
+// frame. Why that threshold: one fluid particle moved by one spacing changes 9..20 pixels here
+// and must fail, while anti-aliasing noise and sub-pixel edge shifts (what differs between Mesa
+// versions, compilers and CPUs) score 0 (ImageControls.* measure both sides). On one build the
+// runs are bitwise deterministic, so every metric is exactly 0.
+// The references follow the case defaults: UPDATE_REFERENCES=1 ctest -L render rewrites them
+// (tests/regression/README.md says when that is right and how to review it).
+#include <gtest/gtest.h>
+
+#include "regression.hpp"
+
+using namespace sph;
+using namespace sph::regress;
+
+namespace {
+
+std::string frameName(const RunSpec& spec, double t) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s_t%.2f", spec.name.c_str(), t);
+    return buf;
+}
+
+void checkFrame(const RunSpec& spec, double t) {
+    const RunResult& run = cachedRun(spec);
+    EXPECT_TRUE(matchesReferenceImage(frameName(spec, t), renderFrame(run, run.at(t))));
+}
+
+} // namespace
+
+// Initial state after the relaxation (t = 0, gate just removed): the geometry, the particle
+// lattice, the hydrostatic pressure colours, colour bar and time label.
+TEST(ReferenceImages, DamBreakInitial) {
+    checkFrame(damBreak(), 0.0);
+}
+// The collapsing column before the surge reaches the obstacle (t = 0.1 s, 449 steps).
+TEST(ReferenceImages, DamBreakT010) {
+    checkFrame(damBreak(), 0.1);
+}
+// The surge at the triangular obstacle (t = 0.3 s, ~1400 steps): the most history-dependent
+// frame, so a solver change anywhere in the run shows here first.
+TEST(ReferenceImages, DamBreakT030) {
+    checkFrame(damBreak(), 0.3);
+}
+// Bore: the column behind the lifted gate and the still pond.
+TEST(ReferenceImages, BoreInitial) {
+    checkFrame(bore(), 0.0);
+}
+// Bore: the released column running into the pond (t = 0.2 s).
+TEST(ReferenceImages, BoreT020) {
+    checkFrame(bore(), 0.2);
+}
+
+// Figure sheet of the dam break at 0, 0.1 and 0.3 s: panel layout, shared colour bar, panel
+// labels and the title (1800 x 352 px, the sheet's minimum width). Same threshold, 3e-5 of its
+// 633600 pixels = 19 px: about one fluid particle's disc (~6 px across on these panels).
+TEST(ReferenceImages, DamBreakFigure) {
+    const RunResult& run = cachedRun(damBreak());
+    EXPECT_TRUE(matchesReferenceImage("dam_break_figure",
+                                      renderFigure(run, {run.at(0.0), run.at(0.1), run.at(0.3)})));
+}
