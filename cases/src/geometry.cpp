@@ -73,6 +73,59 @@ std::vector<std::size_t> removeDuplicates(std::vector<Vec2>& pts, double tol) {
     return index;
 }
 
+namespace {
+
+Vec2 rightNormal(const Vec2& a, const Vec2& b) {
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    if (len == 0)
+        return {0, 0};
+    return {(b.y - a.y) / len, -(b.x - a.x) / len};
+}
+
+/// Offset of a vertex between two edges with (unit) normals n1, n2.
+Vec2 miter(const Vec2& n1, const Vec2& n2, double offset) {
+    Vec2 m{n1.x + n2.x, n1.y + n2.y};
+    const double len = std::hypot(m.x, m.y);
+    if (len < 1e-12) // a reversal: fall back to the first edge's normal
+        return {n1.x * offset, n1.y * offset};
+    m = {m.x / len, m.y / len};
+    const double c = std::max(m.x * n1.x + m.y * n1.y, 0.5); // cap the miter at 2 offset
+    return {m.x * offset / c, m.y * offset / c};
+}
+
+} // namespace
+
+std::vector<Vec2> offsetPolyline(const std::vector<Vec2>& pts, double offset) {
+    const std::size_t n = pts.size();
+    std::vector<Vec2> out(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 n1 = i > 0 ? rightNormal(pts[i - 1], pts[i]) : rightNormal(pts[0], pts[1]);
+        const Vec2 n2 = i + 1 < n ? rightNormal(pts[i], pts[i + 1]) : n1;
+        const Vec2 m = miter(n1, n2, offset);
+        out[i] = {pts[i].x + m.x, pts[i].y + m.y};
+    }
+    return out;
+}
+
+std::vector<Vec2> offsetPolygon(const std::vector<Vec2>& verts, double offset) {
+    double area2 = 0;
+    const std::size_t n = verts.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 a = verts[i], b = verts[(i + 1) % n];
+        area2 += a.x * b.y - b.x * a.y;
+    }
+    // Counter-clockwise: outward is the right of travel; clockwise: the left.
+    const double sign = area2 > 0 ? 1.0 : -1.0;
+    std::vector<Vec2> out(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 n1 = rightNormal(verts[(i + n - 1) % n], verts[i]);
+        const Vec2 n2 = rightNormal(verts[i], verts[(i + 1) % n]);
+        const Vec2 m = miter(n1, n2, sign * offset);
+        out[i] = {verts[i].x + m.x, verts[i].y + m.y};
+    }
+    return out;
+}
+
 bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly) {
     bool inside = false;
     for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {

@@ -22,6 +22,14 @@ void appendPolygon(std::vector<Vec2>& out, const std::vector<Vec2>& verts, doubl
 /// the original indices of the points kept.
 std::vector<std::size_t> removeDuplicates(std::vector<Vec2>& pts, double tol);
 
+/// The polyline moved sideways by `offset` to the right of its direction of travel (mitred
+/// corners, the miter capped at 2 offset). Walls are given with the fluid on their left, so this
+/// places the particle line outside the fluid.
+std::vector<Vec2> offsetPolyline(const std::vector<Vec2>& pts, double offset);
+
+/// The closed polygon grown outward by `offset` (either vertex order), same corner rule.
+std::vector<Vec2> offsetPolygon(const std::vector<Vec2>& verts, double offset);
+
 bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly);
 double distanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b);
 

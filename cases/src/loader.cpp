@@ -135,6 +135,30 @@ void checkType(const toml::node& n, const KeySpec& spec, const std::string& name
         fail(o.at(n), fmt::format("key '{}' must be {}", name, schema::typeName(spec.type)));
 }
 
+/// Range check of a numeric entry (or of each number in a list) of an [[array]] table.
+void checkEntryRange(const toml::node& n, const KeySpec& spec, const std::string& name,
+                     const Origins& o) {
+    auto check = [&](double v) {
+        const bool lo_bad = spec.lo_open ? !(v > spec.lo) : !(v >= spec.lo);
+        const bool hi_bad = spec.hi_open ? !(v < spec.hi) : !(v <= spec.hi);
+        if (lo_bad || hi_bad)
+            fail(o.at(n),
+                 fmt::format("{} = {} is out of range: it must be {} {} and {} {}{}", name, v,
+                             spec.lo_open ? ">" : ">=", spec.lo, spec.hi_open ? "<" : "<=", spec.hi,
+                             spec.unit.empty() ? "" : fmt::format(" ({})", spec.unit)));
+    };
+    if (n.is_floating_point() || n.is_integer())
+        check(n.value<double>().value());
+    else if (const auto* a = n.as_array())
+        for (const auto& e : *a) {
+            if (e.is_floating_point() || e.is_integer())
+                check(e.value<double>().value());
+            else if (const auto* p = e.as_array())
+                for (const auto& q : *p)
+                    check(q.value<double>().value());
+        }
+}
+
 void checkUnknownKeys(const toml::table& tbl, std::string_view schema_table,
                       const std::string& prefix, const Origins& o) {
     const auto valid = keysOf(schema_table);
@@ -149,6 +173,8 @@ void checkUnknownKeys(const toml::table& tbl, std::string_view schema_table,
                              prefix.substr(0, prefix.size() - 1), join(valid)));
         }
         checkType(v, *spec, prefix + std::string(key), o);
+        if (schema_table.ends_with("[]"))
+            checkEntryRange(v, *spec, prefix + std::string(key), o);
     }
 }
 
@@ -395,8 +421,11 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     SolverConfig& cfg = sc.solver;
     cfg.dx = s.num("particles", "dx");
     cfg.h_factor = s.num("particles", "h_factor");
-    cfg.boundary_spacing =
-        s.has("particles", "boundary_spacing") ? s.num("particles", "boundary_spacing") : cfg.dx;
+    // dx/2 by default: at spacing dx the wall is rough on the scale of the force's range r0 = dx
+    // and carries fluid weight by friction (README, "Boundary spacing").
+    cfg.boundary_spacing = s.has("particles", "boundary_spacing")
+                               ? s.num("particles", "boundary_spacing")
+                               : 0.5 * cfg.dx;
 
     // Fluid blocks first: the derived defaults need the water depth.
     const auto* fluids = doc.get_as<toml::array>("fluid");
@@ -592,10 +621,13 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             const auto& t = *(*walls)[w].as_table();
             if (!t.contains("points"))
                 fail(o.at((*walls)[w]), fmt::format("wall.{} needs 'points'", w));
-            const auto pts = points(*t.get("points"));
-            if (pts.size() < 2)
+            const double off =
+                t.contains("offset") ? t.get("offset")->value<double>().value() : 0.5 * cfg.dx;
+            const auto face = points(*t.get("points"));
+            if (face.size() < 2)
                 fail(o.at(*t.get("points")),
                      fmt::format("wall.{}.points needs at least 2 points", w));
+            const auto pts = geometry::offsetPolyline(face, off);
             const double sp = t.contains("spacing") ? t.get("spacing")->value<double>().value()
                                                     : cfg.boundary_spacing;
             const bool gate = t.contains("gate") && t.get("gate")->value<bool>().value();
@@ -613,7 +645,9 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             const auto& t = *(*obs)[k].as_table();
             if (!t.contains("vertices"))
                 fail(o.at((*obs)[k]), fmt::format("obstacle.{} needs 'vertices'", k));
-            const auto verts = points(*t.get("vertices"));
+            const double off =
+                t.contains("offset") ? t.get("offset")->value<double>().value() : 0.5 * cfg.dx;
+            const auto verts = geometry::offsetPolygon(points(*t.get("vertices")), off);
             const std::string shape =
                 t.contains("shape") ? t.get("shape")->value<std::string>().value() : "polygon";
             if (shape != "triangle" && shape != "polygon")
@@ -635,7 +669,8 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     }
     const std::size_t n_fixed = bnd.size();
     bnd.insert(bnd.end(), gates.begin(), gates.end());
-    const auto kept = geometry::removeDuplicates(bnd, 1e-3 * std::min(cfg.dx, cfg.boundary_spacing));
+    const auto kept =
+        geometry::removeDuplicates(bnd, 1e-3 * std::min(cfg.dx, cfg.boundary_spacing));
     std::vector<std::uint8_t> is_gate(bnd.size(), 0);
     std::size_t n_kept_fixed = 0;
     for (std::size_t k = 0; k < kept.size(); ++k) {

@@ -19,7 +19,7 @@ std::vector<KeySpec> makeKeys() {
 
         {"particles", "dx", T::Float, "0.01", "", 0, 1, true, false, {}, "m", "fluid lattice spacing; particle mass = rho0 dx^2"},
         {"particles", "h_factor", T::Float, "1.3", "", 0.5, 4, false, false, {}, "", "smoothing length h = h_factor dx (support 2h)"},
-        {"particles", "boundary_spacing", T::Float, "", "particles.dx", 0, 1, true, false, {}, "m", "spacing of boundary particles along walls and obstacles"},
+        {"particles", "boundary_spacing", T::Float, "", "particles.dx / 2", 0, 1, true, false, {}, "m", "spacing of boundary particles along walls and obstacles"},
 
         {"physics", "rho0", T::Float, "1000.0", "", 0, kInf, true, false, {}, "kg/m^3", "reference density"},
         {"physics", "c0", T::Float, "", "10 sqrt(gravity H), H the deepest fluid block", 0, kInf, true, false, {}, "m/s", "reference sound speed of the weakly compressible EOS"},
@@ -88,11 +88,13 @@ std::vector<KeySpec> makeKeys() {
 
         {"fluid[]", "min", T::FloatPair, "", "required", -1e6, 1e6, false, false, {}, "m", "lower-left corner of a fluid rectangle"},
         {"fluid[]", "max", T::FloatPair, "", "required", -1e6, 1e6, false, false, {}, "m", "upper-right corner (a whole number of dx from min)"},
-        {"wall[]", "points", T::PointList, "", "required", -1e6, 1e6, false, false, {}, "m", "polyline the boundary particles are placed on"},
+        {"wall[]", "points", T::PointList, "", "required", -1e6, 1e6, false, false, {}, "m", "the wall's face, with the fluid on the left of its direction (e.g. down the left wall, along the floor, up the right wall)"},
+        {"wall[]", "offset", T::Float, "", "particles.dx / 2", -1, 1, false, false, {}, "m", "the particle line lies this far outside the face (so the first fluid layer is dx from it)"},
         {"wall[]", "gate", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "a gate: holds the fluid during time.relax, removed at t = 0"},
         {"wall[]", "spacing", T::Float, "", "particles.boundary_spacing", 0, 1, true, false, {}, "m", "particle spacing along this wall"},
         {"obstacle[]", "shape", T::String, "\"polygon\"", "", -kInf, kInf, false, false, {"triangle", "polygon"}, "", "obstacle shape"},
-        {"obstacle[]", "vertices", T::PointList, "", "required", -1e6, 1e6, false, false, {}, "m", "outline the boundary particles are placed on (counter-clockwise or not)"},
+        {"obstacle[]", "vertices", T::PointList, "", "required", -1e6, 1e6, false, false, {}, "m", "the obstacle's outline (either vertex order)"},
+        {"obstacle[]", "offset", T::Float, "", "particles.dx / 2", -1, 1, false, false, {}, "m", "the outline of particles lies this far outside the given one"},
         {"obstacle[]", "fill", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "fill the interior with boundary particles (a solid body)"},
         {"obstacle[]", "spacing", T::Float, "", "particles.boundary_spacing", 0, 1, true, false, {}, "m", "particle spacing on and inside the obstacle"},
     };

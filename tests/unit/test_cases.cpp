@@ -24,7 +24,7 @@ name = "mini"
 min = [0.0, 0.0]
 max = [0.1, 0.1]
 [[wall]]
-points = [[-0.005, 0.2], [-0.005, -0.005], [0.205, -0.005]]
+points = [[0.0, 0.2], [0.0, 0.0], [0.2, 0.0]]
 )";
 
 TEST(Cases, DamBreakCounts) {
@@ -117,7 +117,7 @@ TEST(Cases, FluidOverlappingAWall) {
 min = [0.0, 0.0]
 max = [0.1, 0.1]
 [[wall]]
-points = [[0.005, 0.2], [0.005, -0.005]]
+points = [[0.01, 0.2], [0.01, 0.0]]
 )");
     EXPECT_NE(msg.find("overlaps"), std::string::npos) << msg;
 }

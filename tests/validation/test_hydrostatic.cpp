@@ -12,7 +12,6 @@ const std::string kTank = R"(
 name = "tank"
 [particles]
 dx = 0.01
-boundary_spacing = 0.005
 [time]
 end = 2.0
 relax = 0.3
@@ -22,7 +21,7 @@ metrics_interval = 0.05
 min = [0.0, 0.0]
 max = [0.5, 0.5]
 [[wall]]
-points = [[-0.005, 0.6], [-0.005, -0.005], [0.505, -0.005], [0.505, 0.6]]
+points = [[0.0, 0.6], [0.0, 0.0], [0.5, 0.0], [0.5, 0.6]]
 )";
 
 TEST(Hydrostatic, TankStaysAtRest) {
