@@ -14,9 +14,19 @@ function(sph_add_gtest name)
                          DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# A command-line test: runs sphmovie with ARGN, checks the exit code and a text in its output.
+function(sph_cli_test name label expect_rc expect_text)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:sphmovie> "-DARGS=${ARGN}"
+                     -DEXPECT=${expect_rc} "-DTEXT=${expect_text}"
+                     -P ${PROJECT_SOURCE_DIR}/tests/check_exit.cmake)
+    set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 120)
+endfunction()
+
 add_subdirectory(unit)
 add_subdirectory(validation)
 if(SPH_BUILD_RENDER)
     add_subdirectory(render)
     add_subdirectory(regression)
+    add_subdirectory(cli)
 endif()

@@ -19,21 +19,14 @@ sph_add_gtest(regression_tests LABEL render TIMEOUT 300
 
 # `sphmovie diff` through the real command line: exit codes 0 / 1 / 2 as main() maps them.
 set(_ref ${PROJECT_SOURCE_DIR}/tests/reference)
-function(sph_cli_test name expect_rc expect_text)
-    add_test(NAME ${name}
-             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:sphmovie> "-DARGS=${ARGN}"
-                     -DEXPECT=${expect_rc} "-DTEXT=${expect_text}"
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exit.cmake)
-    set_tests_properties(${name} PROPERTIES LABELS render TIMEOUT 60)
-endfunction()
-sph_cli_test(DiffCli.SameImage 0 "metric 0 "
+sph_cli_test(DiffCli.SameImage render 0 "metric 0 "
              diff ${_ref}/dam_break_t0.30.png ${_ref}/dam_break_t0.30.png)
-sph_cli_test(DiffCli.OtherFrame 1 "images differ"
+sph_cli_test(DiffCli.OtherFrame render 1 "images differ"
              diff ${_ref}/dam_break_t0.10.png ${_ref}/dam_break_t0.30.png
              --out ${CMAKE_CURRENT_BINARY_DIR}/output/cli_diff.png)
-sph_cli_test(DiffCli.MissingFile 2 "no such file"
+sph_cli_test(DiffCli.MissingFile render 2 "no such file"
              diff ${_ref}/dam_break_t0.30.png ${_ref}/no_such_image.png)
-sph_cli_test(DiffCli.NotAPng 2 "not a PNG"
+sph_cli_test(DiffCli.NotAPng render 2 "not a PNG"
              diff ${_ref}/dam_break_metrics.csv ${_ref}/dam_break_t0.30.png)
-sph_cli_test(DiffCli.SizesDiffer 2 "sizes differ"
+sph_cli_test(DiffCli.SizesDiffer render 2 "sizes differ"
              diff ${_ref}/dam_break_figure.png ${_ref}/dam_break_t0.30.png)
