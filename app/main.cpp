@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
     ren_cmd->add_flag("-q,--quiet", ren.quiet, "no summary");
 
     sph::app::DiffOptions dif;
-    auto* diff_cmd = app.add_subcommand("diff", sph::app::diffHelp());
+    auto* diff_cmd = app.add_subcommand(
+        "diff", "compare two PNG images (exit 0 same, 1 different, 2 bad input)");
+    diff_cmd->footer(sph::app::diffHelp());
     diff_cmd->add_option("a", dif.a, "first PNG")->required();
     diff_cmd->add_option("b", dif.b, "second PNG")->required();
     diff_cmd->add_option("--threshold", dif.threshold, "largest metric that still counts as same");
