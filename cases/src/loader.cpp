@@ -135,27 +135,42 @@ void checkType(const toml::node& n, const KeySpec& spec, const std::string& name
         fail(o.at(n), fmt::format("key '{}' must be {}", name, schema::typeName(spec.type)));
 }
 
+/// The range rule of a key as text ("> 0 and <= 1 (m)"), for messages.
+std::string rangeText(const KeySpec& spec) {
+    std::string range;
+    if (spec.lo > -1e299)
+        range += fmt::format("{} {}", spec.lo_open ? ">" : ">=", spec.lo);
+    if (spec.hi < 1e299)
+        range += fmt::format("{}{} {}", range.empty() ? "" : " and ",
+                             spec.hi_open ? "<" : "<=", spec.hi);
+    return range + (spec.unit.empty() ? "" : fmt::format(" ({})", spec.unit));
+}
+
+/// Throws the out-of-range error for `name` = v (at `where`) when v breaks the key's range.
+void checkValueRange(double v, const KeySpec& spec, const std::string& name,
+                     const std::string& where) {
+    const bool lo_bad = spec.lo_open ? !(v > spec.lo) : !(v >= spec.lo);
+    const bool hi_bad = spec.hi_open ? !(v < spec.hi) : !(v <= spec.hi);
+    if (lo_bad || hi_bad || !std::isfinite(v))
+        fail(where,
+             fmt::format("{} = {} is out of range: it must be {}", name, v, rangeText(spec)));
+}
+
 /// Range check of a numeric entry (or of each number in a list) of an [[array]] table.
 void checkEntryRange(const toml::node& n, const KeySpec& spec, const std::string& name,
                      const Origins& o) {
-    auto check = [&](double v) {
-        const bool lo_bad = spec.lo_open ? !(v > spec.lo) : !(v >= spec.lo);
-        const bool hi_bad = spec.hi_open ? !(v < spec.hi) : !(v <= spec.hi);
-        if (lo_bad || hi_bad)
-            fail(o.at(n),
-                 fmt::format("{} = {} is out of range: it must be {} {} and {} {}{}", name, v,
-                             spec.lo_open ? ">" : ">=", spec.lo, spec.hi_open ? "<" : "<=", spec.hi,
-                             spec.unit.empty() ? "" : fmt::format(" ({})", spec.unit)));
+    auto check = [&](const toml::node& e) {
+        checkValueRange(e.value<double>().value(), spec, name, o.at(n));
     };
     if (n.is_floating_point() || n.is_integer())
-        check(n.value<double>().value());
+        check(n);
     else if (const auto* a = n.as_array())
         for (const auto& e : *a) {
             if (e.is_floating_point() || e.is_integer())
-                check(e.value<double>().value());
+                check(e);
             else if (const auto* p = e.as_array())
                 for (const auto& q : *p)
-                    check(q.value<double>().value());
+                    check(q);
         }
 }
 
@@ -355,20 +370,7 @@ public:
         assign(*doc_[table].as_table(), key, value);
     }
     void checkRange(std::string_view table, std::string_view key, double v) const {
-        const KeySpec* spec = schema::find(table, key);
-        const bool lo_bad = spec->lo_open ? !(v > spec->lo) : !(v >= spec->lo);
-        const bool hi_bad = spec->hi_open ? !(v < spec->hi) : !(v <= spec->hi);
-        if (lo_bad || hi_bad || !std::isfinite(v)) {
-            std::string range;
-            if (spec->lo > -1e299)
-                range += fmt::format("{} {}", spec->lo_open ? ">" : ">=", spec->lo);
-            if (spec->hi < 1e299)
-                range += fmt::format("{}{} {}", range.empty() ? "" : " and ",
-                                     spec->hi_open ? "<" : "<=", spec->hi);
-            fail(where(table, key),
-                 fmt::format("{}.{} = {} is out of range: it must be {}{}", table, key, v, range,
-                             spec->unit.empty() ? "" : fmt::format(" ({})", spec->unit)));
-        }
+        checkValueRange(v, *schema::find(table, key), qualified(table, key), where(table, key));
     }
     /// Every scalar table with defaults filled in (for run.json and reproducibility).
     toml::table effective() {
@@ -785,11 +787,9 @@ std::string caseKeyReference() {
         if (!k.choices.empty())
             range = join(k.choices);
         else if (k.type == Type::Float || k.type == Type::Int) {
-            if (k.lo > -1e299)
-                range += fmt::format("{} {}", k.lo_open ? ">" : ">=", k.lo);
-            if (k.hi < 1e299)
-                range +=
-                    fmt::format("{}{} {}", range.empty() ? "" : ", ", k.hi_open ? "<" : "<=", k.hi);
+            KeySpec bare = k; // the unit has its own column
+            bare.unit = {};
+            range = rangeText(bare);
         }
         std::string table(k.table);
         if (table.ends_with("[]"))
