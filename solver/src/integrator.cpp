@@ -5,30 +5,24 @@
 namespace sph {
 namespace {
 
-/// The fluid part of the state at the start of a step.
-struct Saved {
-    std::vector<double> x, y, u, v, rho, e;
-    void save(const ParticleSet& s, bool energy) {
-        const std::size_t n = s.n_fluid;
-        x.assign(s.x.begin(), s.x.begin() + n);
-        y.assign(s.y.begin(), s.y.begin() + n);
-        u.assign(s.u.begin(), s.u.begin() + n);
-        v.assign(s.v.begin(), s.v.begin() + n);
-        rho.assign(s.rho.begin(), s.rho.begin() + n);
-        if (energy)
-            e.assign(s.e.begin(), s.e.begin() + n);
-    }
-};
-
-thread_local Saved g_saved; // scratch reused between steps (no allocation per step)
+/// Copies the fluid part of the state into the scratch arrays.
+void save(IntegratorScratch& o, const ParticleSet& s, bool energy) {
+    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
+    o.x.assign(s.x.begin(), s.x.begin() + n);
+    o.y.assign(s.y.begin(), s.y.begin() + n);
+    o.u.assign(s.u.begin(), s.u.begin() + n);
+    o.v.assign(s.v.begin(), s.v.begin() + n);
+    o.rho.assign(s.rho.begin(), s.rho.begin() + n);
+    if (energy)
+        o.e.assign(s.e.begin(), s.e.begin() + n);
+}
 
 } // namespace
 
-void predictorCorrectorStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f,
-                            bool energy) {
+void predictorCorrectorStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bool energy,
+                            IntegratorScratch& o) {
     const std::size_t n = s.n_fluid;
-    Saved& o = g_saved;
-    o.save(s, energy);
+    save(o, s, energy);
     const double hdt = 0.5 * dt;
     for (std::size_t i = 0; i < n; ++i) {
         if (s.lost[i])
@@ -56,10 +50,10 @@ void predictorCorrectorStep(ParticleSet& s, Rates& r, double dt, const RateFunct
     f(s, r);
 }
 
-void leapfrogStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bool energy) {
+void leapfrogStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bool energy,
+                  IntegratorScratch& half) {
     const std::size_t n = s.n_fluid;
-    Saved& half = g_saved; // holds the half-step velocity, density and energy
-    half.save(s, energy);
+    save(half, s, energy); // sized here; holds the half-step velocity, density and energy below
     const double hdt = 0.5 * dt;
     for (std::size_t i = 0; i < n; ++i) {
         if (s.lost[i])

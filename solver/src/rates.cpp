@@ -148,8 +148,7 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const Neighbou
 
 } // namespace
 
-RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial,
-                             const Bounds& box)
+RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial, const Bounds& box)
     : cfg_(cfg), box_(box) {
     rebuildBoundaryGrid(initial);
 }

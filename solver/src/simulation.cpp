@@ -28,8 +28,9 @@ std::string_view stepLimitName(StepLimit l) {
 
 Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bounds& domain,
                        std::string case_name, std::string title)
-    : cfg_(cfg), state_(std::move(initial)), domain_(domain), view_(domain), case_name_(std::move(case_name)),
-      title_(std::move(title)), evaluator_(cfg_, state_, domain_) {
+    : cfg_(cfg), state_(std::move(initial)), domain_(domain), view_(domain),
+      case_name_(std::move(case_name)), title_(std::move(title)),
+      evaluator_(cfg_, state_, domain_) {
     state_.lost.resize(state_.size(), 0);
     evaluator_.evaluate(state_, rates_, &times_);
 }
@@ -90,7 +91,7 @@ void Simulation::step(double t_limit) {
     for (int p = PhaseTimes::Neighbours; p <= PhaseTimes::BoundaryForce; ++p)
         rate_s_before += times_.seconds[p];
     const auto t0 = std::chrono::steady_clock::now();
-    integratorStep(cfg_.time.integrator, state_, rates_, dt, f, cfg_.physics.energy);
+    integratorStep(cfg_.time.integrator, state_, rates_, dt, f, cfg_.physics.energy, scratch_);
     const double step_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     double rate_s_after = 0;

@@ -30,9 +30,10 @@ double errorAt(sph::IntegratorType type, int steps, double T) {
     sph::ParticleSet s = oneParticle();
     sph::Rates r;
     oscillator(s, r);
+    sph::IntegratorScratch scratch;
     const double dt = T / steps;
     for (int k = 0; k < steps; ++k)
-        sph::integratorStep(type, s, r, dt, oscillator, false);
+        sph::integratorStep(type, s, r, dt, oscillator, false, scratch);
     const double ex = std::abs(s.x[0] - std::cos(T));
     const double ey = std::abs(s.y[0] - 0.5 * std::cos(T));
     const double eu = std::abs(s.u[0] + std::sin(T));
@@ -63,10 +64,11 @@ TEST_P(IntegratorOrder, ForwardThenBackwardReturnsToStart) {
     sph::ParticleSet s = oneParticle();
     sph::Rates r;
     oscillator(s, r);
+    sph::IntegratorScratch scratch;
     for (int k = 0; k < 100; ++k)
-        sph::integratorStep(GetParam(), s, r, 0.01, oscillator, false);
+        sph::integratorStep(GetParam(), s, r, 0.01, oscillator, false, scratch);
     for (int k = 0; k < 100; ++k)
-        sph::integratorStep(GetParam(), s, r, -0.01, oscillator, false);
+        sph::integratorStep(GetParam(), s, r, -0.01, oscillator, false, scratch);
     EXPECT_NEAR(s.x[0], 1.0, 1e-6);
     EXPECT_NEAR(s.u[0], 0.0, 1e-6);
 }

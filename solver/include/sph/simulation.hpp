@@ -1,6 +1,7 @@
 #pragma once
 // The time loop: adaptive (or fixed) steps of the chosen integrator, stability guards after every
 // step, and plain snapshots for the outside world.
+#include "sph/integrator.hpp"
 #include "sph/params.hpp"
 #include "sph/particles.hpp"
 #include "sph/rates.hpp"
@@ -84,6 +85,7 @@ private:
     std::string case_name_, title_;
     RateEvaluator evaluator_;
     Rates rates_;
+    IntegratorScratch scratch_;
     PhaseTimes times_;
     double time_ = 0;
     std::int64_t steps_ = 0;
