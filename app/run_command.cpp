@@ -160,13 +160,12 @@ int runCommand(const RunOptions& opt) {
     sim.setViewBounds(sc.view);
     if (sc.solver.time.relax > 0 || sc.n_gate_particles > 0) {
         sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau);
-        say(opt.quiet, fmt::format("  relaxed {} s ({} steps, residual speed {:.2g} m/s){}",
-                                   sc.solver.time.relax, sim.relaxSteps(),
-                                   sim.relaxResidualSpeed(),
-                                   sc.n_gate_particles
-                                       ? fmt::format("; removed the gate ({} particles)",
-                                                     sc.n_gate_particles)
-                                       : std::string()));
+        say(opt.quiet,
+            fmt::format("  relaxed {} s ({} steps, residual speed {:.2g} m/s){}",
+                        sc.solver.time.relax, sim.relaxSteps(), sim.relaxResidualSpeed(),
+                        sc.n_gate_particles
+                            ? fmt::format("; removed the gate ({} particles)", sc.n_gate_particles)
+                            : std::string()));
     }
     OutputSink sink(dir, sc.output, sc.render, sc.title);
     std::string csv = metricsCsvHeader(sc.metrics) + "\n";

@@ -23,6 +23,10 @@ function(sph_cli_test name label expect_rc expect_text)
     set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 120)
 endfunction()
 
+add_test(NAME Format.ClangFormat
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/check_format.cmake)
+set_tests_properties(Format.ClangFormat PROPERTIES LABELS unit TIMEOUT 120)
+
 add_subdirectory(unit)
 add_subdirectory(validation)
 if(SPH_BUILD_RENDER)

@@ -59,9 +59,9 @@ TEST(DamBreak, FrontAndColumnAgainstMartinMoyce) {
         const double t = T * tscale;
         if (t > run.rows.back().t)
             break;
-        const double hs = sph::testing::interpolate(run.rows, t, [](const sph::Metrics& m) {
-                              return m.column_height;
-                          }) / a;
+        const double hs = sph::testing::interpolate(
+                              run.rows, t, [](const sph::Metrics& m) { return m.column_height; }) /
+                          a;
         std::printf("  tau %.2f  H(M&M) %.2f  H(SPH) %.3f  %+.3f%s\n", T, H, hs, hs - H,
                     T > kFilmTau ? "  (wall film: not asserted)" : "");
         if (T > kFilmTau) {

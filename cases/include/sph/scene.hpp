@@ -20,9 +20,9 @@ struct FluidBlockInfo {
 struct Scene {
     std::filesystem::path source; ///< the case file
     std::string name, title;
-    std::string reference;             ///< publication reproduced, for messages
-    long reference_particles = 0;      ///< its total particle count (0 = unknown)
-    long reference_boundary = 0;       ///< its boundary particle count (0 = unknown)
+    std::string reference;        ///< publication reproduced, for messages
+    long reference_particles = 0; ///< its total particle count (0 = unknown)
+    long reference_boundary = 0;  ///< its boundary particle count (0 = unknown)
     SolverConfig solver;
     ParticleSet particles; ///< initial state, fluid first
     Bounds domain;         ///< walls and fluid, with a margin (lost-particle box)
@@ -34,8 +34,8 @@ struct Scene {
     std::vector<FluidBlockInfo> fluid_blocks;
     std::size_t n_wall_particles = 0, n_obstacle_particles = 0;
     std::size_t n_gate_particles = 0; ///< removed at t = 0 (not counted as boundary)
-    std::string effective_toml; ///< every setting after defaults and overrides, as TOML
-    std::string effective_json; ///< the same as JSON (for run.json)
+    std::string effective_toml;       ///< every setting after defaults and overrides, as TOML
+    std::string effective_json;       ///< the same as JSON (for run.json)
 };
 
 struct Override {
