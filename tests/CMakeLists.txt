@@ -2,7 +2,7 @@
 # (unit: seconds; validation: physics against references, minutes; render: images and media).
 include(GoogleTest)
 function(sph_add_gtest name)
-    cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(T "" "LABEL;TIMEOUT;ENV" "SOURCES;LIBS" ${ARGN})
     add_executable(${name} ${T_SOURCES})
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main sph_warnings)
     target_compile_definitions(${name} PRIVATE
@@ -10,8 +10,11 @@ function(sph_add_gtest name)
     if(NOT T_TIMEOUT)
         set(T_TIMEOUT 120)
     endif()
+    if(NOT T_ENV)
+        set(T_ENV "SPH_TEST=1")
+    endif()
     gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
-                         DISCOVERY_TIMEOUT 60)
+                         ENVIRONMENT "${T_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # A command-line test: runs sphmovie with ARGN, checks the exit code and a text in its output.
