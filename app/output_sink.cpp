@@ -2,6 +2,7 @@
 
 #include "sph/media/gif.hpp"
 #include "sph/media/png.hpp"
+#include "sph/media/resize.hpp"
 #include "sph/media/video.hpp"
 #include "sph/render/figure.hpp"
 
@@ -28,8 +29,10 @@ OutputSink::OutputSink(std::filesystem::path dir, const OutputPlan& plan,
         codec_ = video_->codecName();
     }
     if (plan_.frame_interval > 0 && plan_.gif) {
-        gif_ = std::make_unique<media::GifWriter>((dir_ / "movie.gif").string(), settings_.width,
-                                                  settings_.height,
+        const media::Size small =
+            media::shrunkSize(settings_.width, settings_.height, plan_.gif_width);
+        gif_ = std::make_unique<media::GifWriter>((dir_ / "movie.gif").string(), small.width,
+                                                  small.height,
                                                   std::max(2, 100 / std::max(1, plan_.fps)));
     }
     if (plan_.frame_interval > 0 && plan_.frames)
@@ -54,7 +57,7 @@ void OutputSink::frame(const Snapshot& s) {
     if (video_)
         video_->addFrame(img);
     if (gif_)
-        gif_->addFrame(img);
+        gif_->addFrame(media::shrinkToWidth(img, plan_.gif_width));
     times_.encode += since(t0);
     ++frame_index_;
 }

@@ -533,6 +533,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     op.fps = s.integer("output", "fps");
     op.movie = s.boolean("output", "movie");
     op.gif = s.boolean("output", "gif");
+    op.gif_width = s.integer("output", "gif_width");
     op.frames = s.boolean("output", "frames");
     op.figure = s.boolean("output", "figure");
     op.vtk = s.boolean("output", "vtk");

@@ -59,6 +59,7 @@ std::vector<KeySpec> makeKeys() {
         {"output", "height", T::Int, "720", "", 16, 8192, false, false, {}, "px", "frame height"},
         {"output", "movie", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "write movie.mp4"},
         {"output", "gif", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "write movie.gif"},
+        {"output", "gif_width", T::Int, "640", "", 16, 8192, false, false, {}, "px", "movie.gif width (frames are shrunk to it, aspect kept)"},
         {"output", "frames", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "write frames/NNNNN.png"},
         {"output", "figure", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "write figure.png from output.times"},
         {"output", "vtk", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "write .vtp files and a .pvd series"},

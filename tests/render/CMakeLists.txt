@@ -3,3 +3,5 @@ sph_add_gtest(test_colormap LABEL render SOURCES test_colormap.cpp LIBS sph_rend
 sph_add_gtest(test_renderer LABEL render SOURCES test_renderer.cpp LIBS sph_render sph_media)
 sph_add_gtest(test_media LABEL render SOURCES test_media.cpp LIBS sph_media PkgConfig::LIBAV)
 sph_add_gtest(test_compare LABEL render SOURCES test_compare.cpp LIBS sph_media)
+
+sph_add_gtest(render_resize_tests LABEL render SOURCES test_resize.cpp LIBS sph_media)

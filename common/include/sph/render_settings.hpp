@@ -31,6 +31,7 @@ struct OutputPlan {
     int fps = 30;
     bool movie = true;   ///< write movie.mp4 (needs frame_interval > 0)
     bool gif = false;    ///< write movie.gif
+    int gif_width = 640; ///< movie.gif is shrunk to this width (aspect kept)
     bool frames = false; ///< write frames/NNNNN.png
     bool figure = true;  ///< write figure.png from `times`
     bool vtk = true;     ///< write .vtp + .pvd at snapshot times
