@@ -1,6 +1,8 @@
 // GifWriter: per-frame popularity palette -> PAL8 AVFrame -> libavcodec "gif" -> "gif" muxer.
 #include "sph/media/gif.hpp"
 
+#include "av_output.hpp"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -20,13 +22,9 @@ extern "C" {
 
 namespace sph::media {
 
-namespace {
+using detail::avErr;
 
-std::string avErr(int code) {
-    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(code, buf, sizeof buf);
-    return buf;
-}
+namespace {
 
 int binOf(const std::uint8_t* px) {
     return ((px[0] >> 3) << 10) | ((px[1] >> 3) << 5) | (px[2] >> 3);
@@ -121,63 +119,11 @@ void quantizeImage(const Image& img, std::vector<std::uint8_t>& indices,
     }
 }
 
-struct GifWriter::Impl {
-    std::string path, tmp;
+struct GifWriter::Impl : detail::AvOutput {
     int width = 0, height = 0, delay = 0;
-    long long frames = 0;
-    bool finished = false;
-    AVFormatContext* fmt = nullptr;
-    AVCodecContext* enc = nullptr;
-    AVStream* stream = nullptr;
-    AVFrame* frame = nullptr;
-    AVPacket* pkt = nullptr;
     std::vector<std::uint8_t> indices;
     std::vector<std::uint32_t> palette;
-
-    ~Impl() {
-        release();
-        if (!finished && !tmp.empty()) {
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
-        }
-    }
-    void release() {
-        av_frame_free(&frame);
-        av_packet_free(&pkt);
-        avcodec_free_context(&enc);
-        if (fmt) {
-            if (fmt->pb) {
-                avio_closep(&fmt->pb);
-            }
-            avformat_free_context(fmt);
-            fmt = nullptr;
-        }
-    }
-    void encode(AVFrame* f) {
-        int rc = avcodec_send_frame(enc, f);
-        if (rc < 0) {
-            throw IoError("GIF " + path + ": encoding failed: " + avErr(rc));
-        }
-        for (;;) {
-            rc = avcodec_receive_packet(enc, pkt);
-            if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) {
-                return;
-            }
-            if (rc < 0) {
-                throw IoError("GIF " + path + ": encoder error: " + avErr(rc));
-            }
-            if (pkt->duration <= 0) {
-                pkt->duration = delay;
-            }
-            av_packet_rescale_ts(pkt, enc->time_base, stream->time_base);
-            pkt->stream_index = stream->index;
-            rc = av_interleaved_write_frame(fmt, pkt);
-            av_packet_unref(pkt);
-            if (rc < 0) {
-                throw IoError("GIF " + path + ": write failed: " + avErr(rc) + " (disk full?)");
-            }
-        }
-    }
+    Impl() : AvOutput("GIF") {}
 };
 
 GifWriter::GifWriter(const std::string& path, int width, int height, int delay_cs)
@@ -187,6 +133,7 @@ GifWriter::GifWriter(const std::string& path, int width, int height, int delay_c
     m.width = width;
     m.height = height;
     m.delay = delay_cs;
+    m.default_duration = delay_cs;
     if (width <= 0 || height <= 0 || width > 65535 || height > 65535) {
         throw InputError("GIF " + path + ": frame size " + std::to_string(width) + "x" +
                          std::to_string(height) + " must be between 1 and 65535 pixels");
@@ -273,23 +220,7 @@ void GifWriter::addFrame(const Image& img) {
 }
 
 void GifWriter::finish() {
-    Impl& m = *impl_;
-    if (m.finished) {
-        return;
-    }
-    m.encode(nullptr);
-    int rc = av_write_trailer(m.fmt);
-    if (rc < 0) {
-        throw IoError("GIF " + m.path + ": writing the trailer failed: " + avErr(rc));
-    }
-    m.release();
-    std::error_code ec;
-    std::filesystem::rename(m.tmp, m.path, ec);
-    if (ec) {
-        std::filesystem::remove(m.tmp, ec);
-        throw IoError("GIF " + m.path + ": rename from " + m.tmp + " failed: " + ec.message());
-    }
-    m.finished = true;
+    impl_->finish();
 }
 
 long long GifWriter::frameCount() const {

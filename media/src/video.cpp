@@ -1,6 +1,8 @@
 // VideoWriter: RGB frames -> swscale to yuv420p -> encoder send/receive loop -> muxer.
 #include "sph/media/video.hpp"
 
+#include "av_output.hpp"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -18,54 +20,18 @@ extern "C" {
 
 namespace sph::media {
 
-namespace {
+using detail::avErr;
 
-std::string avErr(int code) {
-    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(code, buf, sizeof buf);
-    return buf;
-}
-
-} // namespace
-
-struct VideoWriter::Impl {
-    std::string path, tmp, codec_name;
+struct VideoWriter::Impl : detail::AvOutput {
+    std::string codec_name;
     int width = 0, height = 0, fps = 0;
     bool fallback = false;
-    bool finished = false;
-    long long frames = 0;
-    AVFormatContext* fmt = nullptr;
-    AVCodecContext* enc = nullptr;
-    AVStream* stream = nullptr;
-    AVFrame* frame = nullptr;
-    AVPacket* pkt = nullptr;
     SwsContext* sws = nullptr;
     int sws_src_channels = 0;
     bool header_written = false;
 
-    // An unfinished writer (exception in the constructor or upstream) drops its temp file.
-    ~Impl() {
-        release();
-        if (!finished && !tmp.empty()) {
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
-        }
-    }
-
-    void release() {
-        sws_freeContext(sws);
-        sws = nullptr;
-        av_frame_free(&frame);
-        av_packet_free(&pkt);
-        avcodec_free_context(&enc);
-        if (fmt) {
-            if (fmt->pb) {
-                avio_closep(&fmt->pb);
-            }
-            avformat_free_context(fmt);
-            fmt = nullptr;
-        }
-    }
+    Impl() : AvOutput("video") {}
+    ~Impl() { sws_freeContext(sws); }
 
     // Tries to open `codec` with the writer's settings; returns the opened context or nullptr.
     AVCodecContext* tryOpen(const AVCodec* codec, int crf, bool global_header) {
@@ -138,32 +104,6 @@ struct VideoWriter::Impl {
         throw IoError("cannot create video " + path +
                       ": no H.264 or MPEG-4 encoder could be opened; install an FFmpeg build "
                       "with libx264 (Debian: libavcodec-extra) or the built-in mpeg4 encoder");
-    }
-
-    // Sends `f` (nullptr = flush) and writes every packet the encoder hands back.
-    void encode(AVFrame* f) {
-        int rc = avcodec_send_frame(enc, f);
-        if (rc < 0) {
-            throw IoError("video " + path + ": encoding frame " + std::to_string(frames) +
-                          " failed: " + avErr(rc));
-        }
-        for (;;) {
-            rc = avcodec_receive_packet(enc, pkt);
-            if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) {
-                return;
-            }
-            if (rc < 0) {
-                throw IoError("video " + path + ": encoder error: " + avErr(rc));
-            }
-            av_packet_rescale_ts(pkt, enc->time_base, stream->time_base);
-            pkt->stream_index = stream->index;
-            rc = av_interleaved_write_frame(fmt, pkt);
-            av_packet_unref(pkt);
-            if (rc < 0) {
-                throw IoError("video " + path + ": writing a packet to " + tmp +
-                              " failed: " + avErr(rc) + " (disk full?)");
-            }
-        }
     }
 };
 
@@ -284,23 +224,7 @@ void VideoWriter::addFrame(const Image& img) {
 }
 
 void VideoWriter::finish() {
-    Impl& m = *impl_;
-    if (m.finished) {
-        return;
-    }
-    m.encode(nullptr); // flush: drain every delayed (B-frame / lookahead) packet
-    int rc = av_write_trailer(m.fmt);
-    if (rc < 0) {
-        throw IoError("video " + m.path + ": writing the trailer failed: " + avErr(rc));
-    }
-    m.release();
-    std::error_code ec;
-    std::filesystem::rename(m.tmp, m.path, ec);
-    if (ec) {
-        std::filesystem::remove(m.tmp, ec);
-        throw IoError("video " + m.path + ": rename from " + m.tmp + " failed: " + ec.message());
-    }
-    m.finished = true;
+    impl_->finish();
 }
 
 const std::string& VideoWriter::codecName() const {

@@ -1,0 +1,88 @@
+#include "av_output.hpp"
+
+extern "C" {
+#include <libavutil/error.h>
+}
+
+#include <filesystem>
+#include <system_error>
+
+#include "sph/error.hpp"
+
+namespace sph::media::detail {
+
+std::string avErr(int code) {
+    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+    av_strerror(code, buf, sizeof buf);
+    return buf;
+}
+
+AvOutput::~AvOutput() {
+    release();
+    if (!finished && !tmp.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+    }
+}
+
+void AvOutput::release() {
+    av_frame_free(&frame);
+    av_packet_free(&pkt);
+    avcodec_free_context(&enc);
+    if (fmt) {
+        if (fmt->pb) {
+            avio_closep(&fmt->pb);
+        }
+        avformat_free_context(fmt);
+        fmt = nullptr;
+    }
+}
+
+void AvOutput::encode(AVFrame* f) {
+    int rc = avcodec_send_frame(enc, f);
+    if (rc < 0) {
+        throw IoError(kind + " " + path + ": encoding frame " + std::to_string(frames) +
+                      " failed: " + avErr(rc));
+    }
+    for (;;) {
+        rc = avcodec_receive_packet(enc, pkt);
+        if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) {
+            return;
+        }
+        if (rc < 0) {
+            throw IoError(kind + " " + path + ": encoder error: " + avErr(rc));
+        }
+        if (default_duration > 0 && pkt->duration <= 0) {
+            pkt->duration = default_duration;
+        }
+        av_packet_rescale_ts(pkt, enc->time_base, stream->time_base);
+        pkt->stream_index = stream->index;
+        rc = av_interleaved_write_frame(fmt, pkt);
+        av_packet_unref(pkt);
+        if (rc < 0) {
+            throw IoError(kind + " " + path + ": writing a packet to " + tmp +
+                          " failed: " + avErr(rc) + " (disk full?)");
+        }
+    }
+}
+
+void AvOutput::finish() {
+    if (finished) {
+        return;
+    }
+    encode(nullptr); // flush: drain every delayed (B-frame / lookahead) packet
+    const int rc = av_write_trailer(fmt);
+    if (rc < 0) {
+        throw IoError(kind + " " + path + ": writing the trailer failed: " + avErr(rc));
+    }
+    release();
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::filesystem::remove(tmp, ec);
+        throw IoError(kind + " " + path + ": rename from " + tmp + " failed: " + ec.message());
+    }
+    finished = true;
+}
+
+} // namespace sph::media::detail
