@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 namespace sph::geometry {
 
@@ -56,15 +58,32 @@ void appendPolygon(std::vector<Vec2>& out, const std::vector<Vec2>& verts, doubl
 }
 
 std::vector<std::size_t> removeDuplicates(std::vector<Vec2>& pts, double tol) {
+    // Spatial hash on cells of side tol: a duplicate of a point lies in its cell or a neighbour.
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+    auto key = [](long long ix, long long iy) {
+        return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy & 0xffffffff);
+    };
     std::vector<Vec2> kept;
     std::vector<std::size_t> index;
     kept.reserve(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
         const Vec2 p = pts[i];
-        const bool dup = std::any_of(kept.begin(), kept.end(), [&](const Vec2& q) {
-            return std::abs(p.x - q.x) < tol && std::abs(p.y - q.y) < tol;
-        });
+        const long long ix = std::llround(std::floor(p.x / tol));
+        const long long iy = std::llround(std::floor(p.y / tol));
+        bool dup = false;
+        for (long long dx = -1; dx <= 1 && !dup; ++dx)
+            for (long long dy = -1; dy <= 1 && !dup; ++dy) {
+                const auto it = cells.find(key(ix + dx, iy + dy));
+                if (it == cells.end())
+                    continue;
+                for (std::size_t k : it->second)
+                    if (std::abs(p.x - kept[k].x) < tol && std::abs(p.y - kept[k].y) < tol) {
+                        dup = true;
+                        break;
+                    }
+            }
         if (!dup) {
+            cells[key(ix, iy)].push_back(kept.size());
             kept.push_back(p);
             index.push_back(i);
         }

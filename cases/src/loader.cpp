@@ -3,6 +3,7 @@
 #include "geometry.hpp"
 #include "schema.hpp"
 #include "sph/error.hpp"
+#include "sph/neighbour_grid.hpp"
 #include "sph/physics.hpp"
 #include "sph/scene.hpp"
 
@@ -395,6 +396,32 @@ private:
     std::map<std::string, toml::table> defaults_;
 };
 
+/// Largest particle count a case may build (fluid or boundary), and largest number of output
+/// events: beyond these a case would exhaust memory before it could fail politely.
+constexpr double kMaxParticles = 2e7;
+constexpr double kMaxEvents = 1e6;
+
+/// Boundary particles a polyline (or, `closed`, a polygon's outline; `filled`, also its inside)
+/// would get at `spacing`.
+double expectedBoundaryCount(const std::vector<geometry::Vec2>& pts, double spacing, bool closed,
+                             bool filled) {
+    double n = 1, xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (i + 1 < pts.size() || closed) {
+            const auto& a = pts[i];
+            const auto& b = pts[(i + 1) % pts.size()];
+            n += std::hypot(b.x - a.x, b.y - a.y) / spacing + 1;
+        }
+        xmin = std::min(xmin, pts[i].x);
+        xmax = std::max(xmax, pts[i].x);
+        ymin = std::min(ymin, pts[i].y);
+        ymax = std::max(ymax, pts[i].y);
+    }
+    if (filled)
+        n += ((xmax - xmin) / spacing + 2) * ((ymax - ymin) / spacing + 2);
+    return n;
+}
+
 std::vector<geometry::Vec2> points(const toml::node& n) {
     std::vector<geometry::Vec2> out;
     for (const auto& e : *n.as_array()) {
@@ -458,7 +485,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                              b, blk.x1 - blk.x0, blk.y1 - blk.y0, cfg.dx));
         blk.nx = static_cast<std::size_t>(std::lround(wx));
         blk.ny = static_cast<std::size_t>(std::lround(wy));
-        if (blk.nx * blk.ny > 20'000'000)
+        if (wx * wy > kMaxParticles)
             fail(where, fmt::format("fluid.{} would hold {} particles; more than 2e7 is not "
                                     "supported (increase particles.dx)",
                                     b, blk.nx * blk.ny));
@@ -530,6 +557,15 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     std::sort(op.times.begin(), op.times.end());
     op.frame_interval = s.num("output", "frame_interval");
     op.metrics_interval = s.num("output", "metrics_interval");
+    for (const char* key : {"frame_interval", "metrics_interval"}) {
+        const double interval =
+            std::string_view(key) == "frame_interval" ? op.frame_interval : op.metrics_interval;
+        if (interval > 0 && tp.end / interval > kMaxEvents)
+            fail(s.where("output", key),
+                 fmt::format("output.{} = {} s over time.end = {} s means {:.3g} outputs; at "
+                             "most {:g} are allowed: raise output.{} or lower time.end",
+                             key, interval, tp.end, tp.end / interval, kMaxEvents, key));
+    }
     op.fps = s.integer("output", "fps");
     op.movie = s.boolean("output", "movie");
     op.gif = s.boolean("output", "gif");
@@ -634,6 +670,12 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             const double sp = t.contains("spacing") ? t.get("spacing")->value<double>().value()
                                                     : cfg.boundary_spacing;
             const bool gate = t.contains("gate") && t.get("gate")->value<bool>().value();
+            if (expectedBoundaryCount(pts, sp, false, false) > kMaxParticles)
+                fail(o.at(*t.get("points")),
+                     fmt::format("wall.{} would need more than {:g} particles at spacing {} m; "
+                                 "raise particles.boundary_spacing (or wall.{}.spacing) or "
+                                 "shorten the wall",
+                                 w, kMaxParticles, sp, w));
             if (gate) {
                 geometry::appendPolyline(gates, pts, sp);
             } else {
@@ -665,6 +707,11 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             const double sp = t.contains("spacing") ? t.get("spacing")->value<double>().value()
                                                     : cfg.boundary_spacing;
             const bool filled = t.contains("fill") ? t.get("fill")->value<bool>().value() : true;
+            if (expectedBoundaryCount(verts, sp, true, filled) > kMaxParticles)
+                fail(o.at(*t.get("vertices")),
+                     fmt::format("obstacle.{} would need more than {:g} particles at spacing {} m; "
+                                 "raise its spacing or set fill = false",
+                                 k, kMaxParticles, sp));
             const auto before = bnd.size();
             geometry::appendPolygon(bnd, verts, sp, filled);
             sc.n_obstacle_particles += bnd.size() - before;
@@ -688,17 +735,33 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     sc.n_gate_particles = bnd.size() - n_kept_fixed;
     // A gate with time.relax = 0 is removed at t = 0 straight away: a cold start.
 
-    // A fluid particle sitting on a boundary particle cannot be right: say which block.
+    // A fluid particle sitting on a boundary particle cannot be right: say which block. The
+    // boundary points go into a cell grid so the check stays linear in the particle count.
     const double min_gap = 0.5 * std::min(cfg.dx, cfg.boundary_spacing);
-    for (std::size_t i = 0; i < fluid_pts.size(); ++i)
-        for (const auto& b : bnd)
-            if (std::abs(fluid_pts[i].x - b.x) < min_gap &&
-                std::abs(fluid_pts[i].y - b.y) < min_gap)
-                fail(o.file(),
-                     fmt::format("a fluid particle at ({:.4f}, {:.4f}) m lies within {} m "
-                                 "of a boundary particle at ({:.4f}, {:.4f}) m: a [[fluid]] "
-                                 "block overlaps a [[wall]] or [[obstacle]]; move one of them",
-                                 fluid_pts[i].x, fluid_pts[i].y, min_gap, b.x, b.y));
+    if (!bnd.empty()) {
+        std::vector<double> bx(bnd.size()), by(bnd.size());
+        Bounds bb{1e300, 1e300, -1e300, -1e300};
+        for (std::size_t k = 0; k < bnd.size(); ++k) {
+            bx[k] = bnd[k].x;
+            by[k] = bnd[k].y;
+            bb = {std::min(bb.xmin, bx[k]), std::min(bb.ymin, by[k]), std::max(bb.xmax, bx[k]),
+                  std::max(bb.ymax, by[k])};
+        }
+        // Cells at least the search radius wide, and no more than ~2 per boundary point.
+        const double area = std::max(bb.width() * bb.height(), 1e-300);
+        const double cell = std::max(2.0 * min_gap, std::sqrt(area / (2.0 * double(bnd.size()))));
+        NeighbourGrid grid;
+        grid.build(bx.data(), by.data(), bnd.size(), nullptr, cell, bb);
+        for (const auto& f : fluid_pts)
+            grid.forEachCandidate(f.x, f.y, [&](std::size_t k) {
+                if (std::abs(f.x - bx[k]) < min_gap && std::abs(f.y - by[k]) < min_gap)
+                    fail(o.file(),
+                         fmt::format("a fluid particle at ({:.4f}, {:.4f}) m lies within {} m of a "
+                                     "boundary particle at ({:.4f}, {:.4f}) m: a [[fluid]] block "
+                                     "overlaps a [[wall]] or [[obstacle]]; move one of them",
+                                     f.x, f.y, min_gap, bx[k], by[k]));
+            });
+    }
 
     ps.n_fluid = fluid_pts.size();
     ps.resize(fluid_pts.size() + bnd.size());

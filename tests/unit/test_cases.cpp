@@ -128,6 +128,24 @@ TEST(Cases, SyntaxErrorHasLineAndColumn) {
     EXPECT_NE(msg.find("TOML syntax error"), std::string::npos) << msg;
 }
 
+TEST(Cases, SizesThatWouldExhaustMemoryAreRefused) {
+    // Limits: 2e7 particles per block or wall, 1e6 output events (see loader.cpp).
+    EXPECT_NE(errorOf(kMinimal, {sph::parseOverride("wall.0.spacing=1e-9")})
+                  .find("would need more than 2e+07 particles"),
+              std::string::npos);
+    EXPECT_NE(errorOf(kMinimal, {sph::parseOverride("output.frame_interval=1e-9")})
+                  .find("at most 1e+06 are allowed"),
+              std::string::npos);
+    EXPECT_NE(errorOf(kMinimal, {sph::parseOverride("fluid.0.max=[5000.0, 5000.0]")})
+                  .find("more than 2e7 is not supported"),
+              std::string::npos);
+}
+
+TEST(Cases, ArrayEntriesAreRangeChecked) {
+    const std::string msg = errorOf(kMinimal, {sph::parseOverride("wall.0.spacing=-1")});
+    EXPECT_NE(msg.find("wall.0.spacing = -1 is out of range"), std::string::npos) << msg;
+}
+
 TEST(Cases, MissingFile) {
     EXPECT_THROW(sph::loadScene("/nonexistent/case.toml"), sph::InputError);
 }
