@@ -74,6 +74,15 @@ public:
         if (now - last_ < std::chrono::milliseconds(200))
             return;
         last_ = now;
+        if (sim.time() < 0) { // relaxing: the clock runs from -relax to 0
+            std::fprintf(stderr, "\r  relaxing: t = %.4f s   steps %lld   dt %.2e   ", sim.time(),
+                         static_cast<long long>(sim.steps()), sim.lastDt());
+            return;
+        }
+        if (!started_) { // rates and ETA count from t = 0, after any relaxation
+            started_ = true;
+            start_ = now;
+        }
         const double wall = std::chrono::duration<double>(now - start_).count();
         const double rate = double(sim.steps()) / std::max(wall, 1e-9);
         const double eta = sim.time() > 0 ? wall * (end_ - sim.time()) / sim.time() : 0.0;
@@ -91,6 +100,7 @@ public:
 private:
     bool on_;
     double end_;
+    bool started_ = false;
     Clock::time_point start_ = Clock::now(), last_{};
 };
 
@@ -158,8 +168,11 @@ int runCommand(const RunOptions& opt) {
     const auto wall0 = Clock::now();
     Simulation sim(sc.solver, sc.particles, sc.domain, sc.name, sc.title);
     sim.setViewBounds(sc.view);
+    Progress progress(!opt.quiet, sc.solver.time.end);
     if (sc.solver.time.relax > 0 || sc.n_gate_particles > 0) {
-        sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau);
+        sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau,
+                  [&](const Simulation& s) { progress.update(s); });
+        progress.done();
         say(opt.quiet,
             fmt::format("  relaxed {} s ({} steps, residual speed {:.2g} m/s){}",
                         sc.solver.time.relax, sim.relaxSteps(), sim.relaxResidualSpeed(),
@@ -171,7 +184,6 @@ int runCommand(const RunOptions& opt) {
     std::string csv = metricsCsvHeader(sc.metrics) + "\n";
     std::string index = "file,t,step,frame,panel\n";
     PvdSeries pvd(dir / "series.pvd");
-    Progress progress(!opt.quiet, sc.solver.time.end);
     int snap_no = 0;
     double io_s = 0;
     std::string status = "completed", error;

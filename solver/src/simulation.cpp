@@ -110,18 +110,17 @@ void Simulation::step(double t_limit) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
 }
 
-void Simulation::relax(double duration, double tau) {
+void Simulation::dampVelocities(double tau) {
+    const double damp = std::exp(-last_dt_ / tau);
+    for (std::size_t i = 0; i < state_.n_fluid; ++i) {
+        state_.u[i] *= damp;
+        state_.v[i] *= damp;
+    }
+}
+
+void Simulation::finishRelaxation(bool relaxed) {
     const std::size_t nf = state_.n_fluid;
-    if (duration > 0) {
-        time_ = -duration;
-        while (time_ < 0.0) {
-            step(0.0);
-            const double damp = std::exp(-last_dt_ / tau);
-            for (std::size_t i = 0; i < nf; ++i) {
-                state_.u[i] *= damp;
-                state_.v[i] *= damp;
-            }
-        }
+    if (relaxed) {
         relax_steps_ = steps_;
         double umax2 = 0;
         for (std::size_t i = 0; i < nf; ++i)

@@ -65,7 +65,21 @@ public:
     /// damped by exp(-dt / tau) each step, gates in place; then removes the gates, zeroes the
     /// velocities and restarts the clock at t = 0. Needed because a boundary-force wall only
     /// carries the fluid's pressure once the wall layers have moved into the force's range.
-    void relax(double duration, double tau);
+    void relax(double duration, double tau) {
+        relax(duration, tau, [](const Simulation&) {});
+    }
+    /// Same, calling on_step(*this) after every relaxation step (time runs from -duration to 0).
+    template <class OnStep> void relax(double duration, double tau, OnStep&& on_step) {
+        if (duration > 0) {
+            time_ = -duration;
+            while (time_ < 0.0) {
+                step(0.0);
+                dampVelocities(tau);
+                on_step(*this);
+            }
+        }
+        finishRelaxation(duration > 0);
+    }
     std::int64_t relaxSteps() const { return relax_steps_; }
     /// Largest speed left just before the relaxation ended (m/s).
     double relaxResidualSpeed() const { return relax_residual_; }
@@ -77,6 +91,8 @@ public:
 
 private:
     void checkGuards();
+    void dampVelocities(double tau);
+    void finishRelaxation(bool relaxed);
 
     SolverConfig cfg_;
     ParticleSet state_;
