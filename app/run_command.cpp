@@ -75,7 +75,7 @@ public:
             return;
         last_ = now;
         if (sim.time() < 0) { // relaxing: the clock runs from -relax to 0
-            std::fprintf(stderr, "\r  relaxing: t = %.4f s   steps %lld   dt %.2e   ", sim.time(),
+            std::fprintf(stderr, "\r\033[K  relaxing: t = %.4f s   steps %lld   dt %.2e", sim.time(),
                          static_cast<long long>(sim.steps()), sim.lastDt());
             return;
         }
@@ -87,8 +87,8 @@ public:
         const double rate = double(sim.steps()) / std::max(wall, 1e-9);
         const double eta = sim.time() > 0 ? wall * (end_ - sim.time()) / sim.time() : 0.0;
         std::fprintf(stderr,
-                     "\r  t = %.4f / %.3f s   steps %lld   %.0f steps/s   dt %.2e (%s)   "
-                     "ETA %.0f s   ",
+                     "\r\033[K  t = %.4f / %.3f s   steps %lld   %.0f steps/s   dt %.2e (%s)   "
+                     "ETA %.0f s",
                      sim.time(), end_, static_cast<long long>(sim.steps()), rate, sim.lastDt(),
                      std::string(stepLimitName(sim.lastLimit())).c_str(), eta);
     }
