@@ -5,6 +5,7 @@ add_library(sph_solver STATIC
     src/integrator.cpp
     src/metrics.cpp
     src/neighbour_grid.cpp
+    src/neighbour_list.cpp
     src/rates.cpp
     src/simulation.cpp
     src/snapshot_io.cpp)

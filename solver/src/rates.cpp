@@ -31,7 +31,7 @@ private:
 /// Template flags compile switched-off terms away entirely.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy>
 void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
-                       const NeighbourGrid& grid, const std::vector<double>& pressure, Rates& out) {
+                       const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double h = cfg.h();
@@ -50,10 +50,10 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
         const double rhoi = s.rho[i];
         const double pi_over = pressure[i] / (rhoi * rhoi);
         double ax = 0, ay = 0, div = 0, diff = 0, visc_heat = 0;
-        grid.forEachCandidate(xi, yi, [&](std::size_t j) {
+        nbrs.forEach(i, [&](std::size_t j) {
             const double dx = xi - s.x[j], dy = yi - s.y[j];
             const double r2 = dx * dx + dy * dy;
-            if (r2 >= support2 || j == i)
+            if (r2 >= support2)
                 return;
             const double r = std::sqrt(r2);
             // grad W = f * (dx, dy). dW/dr vanishes linearly at r = 0, so f stays finite as
@@ -122,7 +122,7 @@ void boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const Neighbo
 }
 
 template <class Kernel>
-void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& grid,
+void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const NeighbourList& grid,
                    const std::vector<double>& p, Rates& out) {
     const Kernel k(cfg.h());
     const bool visc = cfg.physics.alpha > 0.0 || cfg.physics.beta > 0.0;
@@ -167,8 +167,11 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     out.resize(nf);
     {
         PhaseTimer t(times, PhaseTimes::Neighbours);
-        const double support = 2.0 * cfg_.h();
-        fluid_grid_.build(s.x.data(), s.y.data(), nf, s.lost.data(), support, box_);
+        std::size_t lost = 0;
+        for (std::size_t i = 0; i < nf; ++i)
+            lost += s.lost[i];
+        fluid_list_.update(s.x.data(), s.y.data(), nf, s.lost.data(), lost, 2.0 * cfg_.h(),
+                           kNeighbourSkin * cfg_.h(), box_);
     }
     {
         PhaseTimer t(times, PhaseTimes::Pressure);
@@ -179,9 +182,9 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     {
         PhaseTimer t(times, PhaseTimes::FluidForces);
         if (cfg_.physics.kernel == KernelType::CubicSpline)
-            dispatchFluid<CubicSplineKernel>(s, cfg_, fluid_grid_, pressure_, out);
+            dispatchFluid<CubicSplineKernel>(s, cfg_, fluid_list_, pressure_, out);
         else
-            dispatchFluid<WendlandC2Kernel>(s, cfg_, fluid_grid_, pressure_, out);
+            dispatchFluid<WendlandC2Kernel>(s, cfg_, fluid_list_, pressure_, out);
     }
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);

@@ -1,5 +1,6 @@
 // Cell-list neighbour search against brute force (reference: the O(N^2) definition).
 #include "sph/neighbour_grid.hpp"
+#include "sph/neighbour_list.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>
@@ -66,6 +67,58 @@ TEST(NeighbourGrid, SkippedParticlesAreNotFound) {
     std::vector<std::size_t> seen;
     g.forEachCandidate(0.1, 0.1, [&](std::size_t j) { seen.push_back(j); });
     EXPECT_EQ(seen, (std::vector<std::size_t>{0, 2}));
+}
+
+} // namespace
+
+namespace {
+
+// Verlet list (reference: brute force at the current positions): after a build, and after moves
+// below skin/2 that reuse the list, every pair within the radius is in it; a larger move rebuilds.
+TEST(NeighbourList, CoversEveryPairWhileValid) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> ux(0.0, 1.0), uy(0.0, 0.5), jitter(-1.0, 1.0);
+    const std::size_t n = 1500;
+    std::vector<double> x(n), y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = ux(rng);
+        y[i] = uy(rng);
+    }
+    const double radius = 0.026, skin = 0.005;
+    sph::NeighbourList list;
+    const sph::Bounds box{0, 0, 1, 0.5};
+    EXPECT_TRUE(list.update(x.data(), y.data(), n, nullptr, 0, radius, skin, box));
+    for (int round = 0; round < 3; ++round) {
+        for (std::size_t i = 0; i < n; ++i) { // each particle moves at most 0.45 skin/2 per round
+            x[i] += 0.15 * skin * jitter(rng) / 2;
+            y[i] += 0.15 * skin * jitter(rng) / 2;
+        }
+        EXPECT_FALSE(list.update(x.data(), y.data(), n, nullptr, 0, radius, skin, box))
+            << "round " << round;
+        for (std::size_t i = 0; i < n; ++i) {
+            std::set<std::size_t> in_list;
+            list.forEach(i, [&](std::size_t j) {
+                if (std::hypot(x[i] - x[j], y[i] - y[j]) < radius)
+                    in_list.insert(j);
+            });
+            ASSERT_EQ(in_list, brute(x, y, i, radius)) << "particle " << i << ", round " << round;
+        }
+    }
+    x[0] += skin; // more than skin/2: must rebuild
+    EXPECT_TRUE(list.update(x.data(), y.data(), n, nullptr, 0, radius, skin, box));
+    EXPECT_EQ(list.builds(), 2u);
+}
+
+TEST(NeighbourList, DroppingAParticleRebuilds) {
+    std::vector<double> x{0.1, 0.11, 0.12}, y{0.1, 0.1, 0.1};
+    std::vector<std::uint8_t> skip{0, 0, 0};
+    sph::NeighbourList list;
+    list.update(x.data(), y.data(), 3, skip.data(), 0, 0.05, 0.01, {0, 0, 1, 1});
+    skip[1] = 1;
+    EXPECT_TRUE(list.update(x.data(), y.data(), 3, skip.data(), 1, 0.05, 0.01, {0, 0, 1, 1}));
+    std::vector<std::size_t> seen;
+    list.forEach(0, [&](std::size_t j) { seen.push_back(j); });
+    EXPECT_EQ(seen, (std::vector<std::size_t>{2}));
 }
 
 } // namespace

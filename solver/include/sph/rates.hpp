@@ -5,6 +5,7 @@
 // the internal-energy rate (eq. 3). Evaluated as named, timed phases:
 //   neighbours -> pressure (EOS) -> fluid interactions -> boundary force.
 #include "sph/neighbour_grid.hpp"
+#include "sph/neighbour_list.hpp"
 #include "sph/params.hpp"
 #include "sph/particles.hpp"
 
@@ -21,6 +22,9 @@ struct PhaseTimes {
         "neighbours", "pressure", "fluid_forces", "boundary_force", "integrate", "guards"};
 };
 
+/// Verlet skin of the fluid neighbour list, in units of h.
+inline constexpr double kNeighbourSkin = 0.2;
+
 class RateEvaluator {
 public:
     /// `box` is the domain (walls included) the neighbour grids cover. The boundary particles'
@@ -35,12 +39,14 @@ public:
 
     /// Pressure of every fluid particle from the last evaluate() (Pa).
     const std::vector<double>& pressure() const { return pressure_; }
-    const NeighbourGrid& fluidGrid() const { return fluid_grid_; }
+    /// Grid of the fluid neighbour list: valid for searches up to 2h around current positions.
+    const NeighbourGrid& fluidGrid() const { return fluid_list_.grid(); }
+    const NeighbourList& fluidNeighbours() const { return fluid_list_; }
 
 private:
     SolverConfig cfg_;
     Bounds box_;
-    NeighbourGrid fluid_grid_;
+    NeighbourList fluid_list_;
     NeighbourGrid boundary_grid_;
     std::vector<double> pressure_;
     std::vector<double> min_dist_;

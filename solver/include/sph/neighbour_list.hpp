@@ -1,0 +1,42 @@
+#pragma once
+// Verlet neighbour list over a cell grid: for each particle, the others within radius + skin at
+// the time of the last build, in grid order. It stays valid until some particle has moved more
+// than skin / 2 (then no pair can have come within `radius` unseen) or a particle has been
+// dropped; update() rebuilds only then. The pair loops then walk a short list that is mostly
+// within range instead of nine cells that mostly are not.
+#include "sph/neighbour_grid.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace sph {
+
+class NeighbourList {
+public:
+    /// Makes the list valid for the current positions; returns true when it was rebuilt.
+    /// `skip[i] != 0` leaves particle i out (as a neighbour and as a centre); `skipped` is how
+    /// many are, so a change of it forces a rebuild.
+    bool update(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+                std::size_t skipped, double radius, double skin, const Bounds& box);
+
+    template <class F> void forEach(std::size_t i, F&& f) const {
+        for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k)
+            f(static_cast<std::size_t>(list_[k]));
+    }
+
+    /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
+    /// radius up to radius + skin / 2 around current positions while the list is valid.
+    const NeighbourGrid& grid() const { return grid_; }
+    std::size_t builds() const { return builds_; }
+    std::size_t pairs() const { return list_.size(); }
+
+private:
+    NeighbourGrid grid_;
+    std::vector<std::uint32_t> start_, list_, count_;
+    std::vector<double> x0_, y0_;
+    std::size_t n_ = 0, skipped_ = 0, builds_ = 0;
+    double radius_ = 0, skin_ = 0;
+    bool valid_ = false;
+};
+
+} // namespace sph
