@@ -49,6 +49,13 @@ int main(int argc, char** argv) {
     diff_cmd->add_option("--out", dif.out, "write a diff image here");
     diff_cmd->add_flag("-q,--quiet", dif.quiet, "print nothing, only the exit code");
 
+    std::string check_case;
+    std::vector<std::string> check_sets;
+    auto* check_cmd =
+        app.add_subcommand("check", "validate a case file (and overrides) without running it");
+    check_cmd->add_option("case", check_case, "case file (TOML)")->required();
+    check_cmd->add_option("--set", check_sets, "override a case key (repeatable)");
+
     auto* keys_cmd = app.add_subcommand("keys", "print every case-file key with its default");
 
     try {
@@ -64,6 +71,8 @@ int main(int argc, char** argv) {
             return sph::app::renderCommand(ren);
         if (*diff_cmd)
             return sph::app::diffCommand(dif);
+        if (*check_cmd)
+            return sph::app::checkCommand(check_case, check_sets);
         if (*keys_cmd) {
             std::printf("%s", sph::caseKeyReference().c_str());
             return 0;

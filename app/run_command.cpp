@@ -75,8 +75,8 @@ public:
             return;
         last_ = now;
         if (sim.time() < 0) { // relaxing: the clock runs from -relax to 0
-            std::fprintf(stderr, "\r\033[K  relaxing: t = %.4f s   steps %lld   dt %.2e", sim.time(),
-                         static_cast<long long>(sim.steps()), sim.lastDt());
+            std::fprintf(stderr, "\r\033[K  relaxing: t = %.4f s   steps %lld   dt %.2e",
+                         sim.time(), static_cast<long long>(sim.steps()), sim.lastDt());
             return;
         }
         if (!started_) { // rates and ETA count from t = 0, after any relaxation
@@ -275,6 +275,17 @@ int runCommand(const RunOptions& opt) {
         say(opt.quiet, "  wrote " + w.string());
     say(opt.quiet, "  wrote " + (dir / "metrics.csv").string() + ", " +
                        (dir / "run.json").string() + ", " + (dir / "series.pvd").string());
+    return 0;
+}
+
+int checkCommand(const std::string& case_file, const std::vector<std::string>& sets) {
+    const Scene sc = loadScene(case_file, parseSets(sets));
+    std::printf("%s: ok\n  particles: %zu fluid + %zu boundary (%zu wall, %zu obstacle), %zu gate\n"
+                "  dx = %g m, h = %g m, c0 = %.3f m/s, end = %g s, relax = %g s\n",
+                case_file.c_str(), sc.particles.n_fluid,
+                sc.particles.nBoundary() - sc.n_gate_particles, sc.n_wall_particles,
+                sc.n_obstacle_particles, sc.n_gate_particles, sc.solver.dx, sc.solver.h(),
+                sc.solver.physics.c0, sc.solver.time.end, sc.solver.time.relax);
     return 0;
 }
 

@@ -28,6 +28,9 @@ struct RenderOptions {
 /// `sphmovie render`: remake frames, movie and figure from a run's stored snapshots.
 int renderCommand(const RenderOptions& opt);
 
+/// `sphmovie check`: load and validate a case, print its particle counts and derived settings.
+int checkCommand(const std::string& case_file, const std::vector<std::string>& sets);
+
 /// SHA-256 of a file as lowercase hex.
 std::string sha256File(const std::filesystem::path& path);
 

@@ -486,9 +486,9 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
         blk.nx = static_cast<std::size_t>(std::lround(wx));
         blk.ny = static_cast<std::size_t>(std::lround(wy));
         if (wx * wy > kMaxParticles)
-            fail(where, fmt::format("fluid.{} would hold {} particles; more than 2e7 is not "
+            fail(where, fmt::format("fluid.{} would hold {:.3g} particles; more than {:g} is not "
                                     "supported (increase particles.dx)",
-                                    b, blk.nx * blk.ny));
+                                    b, wx * wy, kMaxParticles));
         blocks.push_back(blk);
         sc.water_depth = std::max(sc.water_depth, blk.y1);
     }
@@ -501,7 +501,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
         ph.c0 = s.num("physics", "c0");
     else {
         ph.c0 = 10.0 * std::sqrt(gH);
-        if (!(ph.c0 > 0))
+        if (!(ph.gravity > 0) || !(ph.c0 > 0))
             fail(s.where("physics", "c0"), "physics.c0 cannot be derived (no gravity or no water "
                                            "depth); set physics.c0");
         s.derive("physics", "c0", toml::value<double>(ph.c0));
@@ -652,6 +652,18 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             }
         sc.fluid_blocks.push_back({b.x0, b.y0, b.x1, b.y1, b.nx, b.ny});
     }
+    // The hydrostatic start must itself pass the density guard, or the run would stop at once.
+    for (const double rho : fluid_rho)
+        if (!(std::abs(rho / ph.rho0 - 1.0) <= ph.density_guard)) {
+            const double c0_min = std::sqrt(ph.rho0 * gH / (ph.rho0 * ph.density_guard));
+            fail(s.where("physics", "c0"),
+                 fmt::format("physics.c0 = {:.4g} m/s is too small for {:.3g} m of water: the "
+                             "hydrostatic start would reach density {:.4g} kg/m^3, beyond "
+                             "physics.density_guard = {}; use c0 >= {:.3g} m/s (10 sqrt(g H) = "
+                             "{:.3g} m/s is the usual choice)",
+                             ph.c0, sc.water_depth, rho, ph.density_guard, c0_min,
+                             10.0 * std::sqrt(gH)));
+        }
     // Walls first, then obstacles, then gates: where a gate shares a point with a wall the
     // wall's particle is the one kept, so removing the gate leaves the wall whole.
     std::vector<geometry::Vec2> bnd, gates;

@@ -137,8 +137,17 @@ TEST(Cases, SizesThatWouldExhaustMemoryAreRefused) {
                   .find("at most 1e+06 are allowed"),
               std::string::npos);
     EXPECT_NE(errorOf(kMinimal, {sph::parseOverride("fluid.0.max=[5000.0, 5000.0]")})
-                  .find("more than 2e7 is not supported"),
+                  .find("more than 2e+07 is not supported"),
               std::string::npos);
+}
+
+TEST(Cases, SoundSpeedThatCannotHoldTheStartIsRefused) {
+    // c0 = 3 m/s under 0.1 m of water: p/c0^2 = 981/9 = 109 kg/m^3 > 0.25 rho0 is not, but
+    // c0 = 1 m/s gives 981 kg/m^3 extra: beyond the guard.
+    const std::string msg = errorOf(kMinimal, {sph::parseOverride("physics.c0=1")});
+    EXPECT_NE(msg.find("physics.c0 = 1 m/s is too small"), std::string::npos) << msg;
+    const std::string nog = errorOf(kMinimal, {sph::parseOverride("physics.gravity=0")});
+    EXPECT_NE(nog.find("physics.c0 cannot be derived"), std::string::npos) << nog;
 }
 
 TEST(Cases, ArrayEntriesAreRangeChecked) {
