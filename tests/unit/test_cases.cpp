@@ -142,8 +142,8 @@ TEST(Cases, SizesThatWouldExhaustMemoryAreRefused) {
 }
 
 TEST(Cases, SoundSpeedThatCannotHoldTheStartIsRefused) {
-    // c0 = 3 m/s under 0.1 m of water: p/c0^2 = 981/9 = 109 kg/m^3 > 0.25 rho0 is not, but
-    // c0 = 1 m/s gives 981 kg/m^3 extra: beyond the guard.
+    // The minimal case holds 0.1 m of water: with c0 = 1 m/s the bottom row's hydrostatic
+    // density is rho0 + rho0 g (0.095 m) / c0^2 = 1932 kg/m^3, far beyond the 25 % guard.
     const std::string msg = errorOf(kMinimal, {sph::parseOverride("physics.c0=1")});
     EXPECT_NE(msg.find("physics.c0 = 1 m/s is too small"), std::string::npos) << msg;
     const std::string nog = errorOf(kMinimal, {sph::parseOverride("physics.gravity=0")});
