@@ -92,6 +92,10 @@ void writeSnapshot(const std::filesystem::path& path, const Snapshot& s) {
 }
 
 Snapshot readSnapshot(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw IoError("cannot open snapshot " + path.string() + ": " +
+                      (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw IoError("cannot open snapshot " + path.string());

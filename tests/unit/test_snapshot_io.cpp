@@ -47,6 +47,8 @@ TEST(SnapshotIo, TruncatedAndForeignFilesAreErrors) {
     std::filesystem::create_directories(dir);
     sph::writeFileAtomic(dir / "bad.sphsnap", "not a snapshot");
     EXPECT_THROW(sph::readSnapshot(dir / "bad.sphsnap"), sph::IoError);
+    EXPECT_THROW(sph::readSnapshot(dir), sph::IoError); // a directory
+    EXPECT_THROW(sph::readSnapshot(dir / "missing.sphsnap"), sph::IoError);
     sph::writeSnapshot(dir / "b.sphsnap", sample());
     std::filesystem::resize_file(dir / "b.sphsnap", 100);
     try {
