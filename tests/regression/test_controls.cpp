@@ -262,8 +262,9 @@ TEST(MetricsControls, PhysicsChangeFails) {
         // smaller step moves them only ~2x the tolerance (front_x by ~4e-5 m at t = 0.3 s): the
         // leapfrog's time-step error at CFL 0.2 is that small. Still ~1e8 times the build-to-build
         // noise measured for these runs (~1e-13 relative), so it must fail, with no margin asked.
-        if (change.rfind("physics.alpha", 0) == 0)
+        if (change.rfind("physics.alpha", 0) == 0) {
             EXPECT_GT(c.worst_ratio, 10) << change << ": less than 10x the tolerance";
+        }
         // Informational: how much of it the pixels show.
         measure(change + ", frame t = 0.3 s", renderFrame(dam(), dam().at(0.3)),
                 renderFrame(changed, changed.at(0.3)));
