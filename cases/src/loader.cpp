@@ -527,6 +527,8 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                                                    "physics.n1 = {} (eq. 6 must repel)",
                                                    ph.n2, ph.n1));
     ph.energy = s.boolean("physics", "energy");
+    ph.xsph = s.num("physics", "xsph");
+    ph.shepard_interval = s.integer("physics", "shepard_interval");
     ph.density_guard = s.num("physics", "density_guard");
     ph.max_lost_fraction = s.num("physics", "max_lost_fraction");
     if (!s.has("particles", "boundary_spacing"))

@@ -39,6 +39,8 @@ std::vector<KeySpec> makeKeys() {
         {"physics", "n1", T::Float, "12.0", "", 0, 32, true, false, {}, "", "eq. (6) repulsive exponent"},
         {"physics", "n2", T::Float, "4.0", "", 0, 32, true, false, {}, "", "eq. (6) attractive exponent (< n1)"},
         {"physics", "energy", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "integrate internal energy, eq. (3)"},
+        {"physics", "xsph", T::Float, "0.0", "", 0, 1, false, false, {}, "", "XSPH epsilon: positions move with the velocity averaged over neighbours (0 = off; 0.5 is usual)"},
+        {"physics", "shepard_interval", T::Int, "0", "", 0, 1000000, false, false, {}, "steps", "Shepard re-initialisation of density every N steps (0 = off; 20-30 is usual)"},
         {"physics", "density_guard", T::Float, "0.25", "", 0, 1, true, false, {}, "", "stop when |rho/rho0 - 1| exceeds this"},
         {"physics", "max_lost_fraction", T::Float, "0.01", "", 0, 1, false, false, {}, "", "stop when more than this fraction of fluid leaves the domain"},
 

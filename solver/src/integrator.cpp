@@ -24,11 +24,12 @@ void predictorCorrectorStep(ParticleSet& s, Rates& r, double dt, const RateFunct
     const std::size_t n = s.n_fluid;
     save(o, s, energy);
     const double hdt = 0.5 * dt;
+    const bool xsph = !r.xu.empty();
     for (std::size_t i = 0; i < n; ++i) {
         if (s.lost[i])
             continue;
-        s.x[i] = o.x[i] + hdt * o.u[i];
-        s.y[i] = o.y[i] + hdt * o.v[i];
+        s.x[i] = o.x[i] + hdt * (o.u[i] + (xsph ? r.xu[i] : 0.0));
+        s.y[i] = o.y[i] + hdt * (o.v[i] + (xsph ? r.xv[i] : 0.0));
         s.u[i] = o.u[i] + hdt * r.ax[i];
         s.v[i] = o.v[i] + hdt * r.ay[i];
         s.rho[i] = o.rho[i] + hdt * r.drho[i];
@@ -41,8 +42,8 @@ void predictorCorrectorStep(ParticleSet& s, Rates& r, double dt, const RateFunct
             continue;
         s.u[i] = o.u[i] + dt * r.ax[i];
         s.v[i] = o.v[i] + dt * r.ay[i];
-        s.x[i] = o.x[i] + hdt * (o.u[i] + s.u[i]);
-        s.y[i] = o.y[i] + hdt * (o.v[i] + s.v[i]);
+        s.x[i] = o.x[i] + hdt * (o.u[i] + s.u[i]) + (xsph ? dt * r.xu[i] : 0.0);
+        s.y[i] = o.y[i] + hdt * (o.v[i] + s.v[i]) + (xsph ? dt * r.xv[i] : 0.0);
         s.rho[i] = o.rho[i] + dt * r.drho[i];
         if (energy)
             s.e[i] = o.e[i] + dt * r.de[i];
@@ -55,6 +56,7 @@ void leapfrogStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bo
     const std::size_t n = s.n_fluid;
     save(half, s, energy); // sized here; holds the half-step velocity, density and energy below
     const double hdt = 0.5 * dt;
+    const bool xsph = !r.xu.empty();
     for (std::size_t i = 0; i < n; ++i) {
         if (s.lost[i])
             continue;
@@ -63,8 +65,8 @@ void leapfrogStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bo
         half.rho[i] = s.rho[i] + hdt * r.drho[i];
         if (energy)
             half.e[i] = s.e[i] + hdt * r.de[i];
-        s.x[i] += dt * half.u[i];
-        s.y[i] += dt * half.v[i];
+        s.x[i] += dt * (half.u[i] + (xsph ? r.xu[i] : 0.0));
+        s.y[i] += dt * (half.v[i] + (xsph ? r.xv[i] : 0.0));
         // Predicted end-of-step values for the rate evaluation.
         s.u[i] += dt * r.ax[i];
         s.v[i] += dt * r.ay[i];

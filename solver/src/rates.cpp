@@ -29,7 +29,7 @@ private:
 /// Fluid-fluid pair sums for particle i, gathered over its neighbours: continuity (eq. 1),
 /// pressure (first sum of eq. 8), artificial viscosity, density diffusion, energy (eq. 3).
 /// Template flags compile switched-off terms away entirely.
-template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy>
+template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
 void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
                        const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out) {
     const PhysicsParams& ph = cfg.physics;
@@ -49,7 +49,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
         const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i];
         const double rhoi = s.rho[i];
         const double pi_over = pressure[i] / (rhoi * rhoi);
-        double ax = 0, ay = 0, div = 0, diff = 0, visc_heat = 0;
+        double ax = 0, ay = 0, div = 0, diff = 0, visc_heat = 0, xs_u = 0, xs_v = 0;
         nbrs.forEach(i, [&](std::size_t j) {
             const double dx = xi - s.x[j], dy = yi - s.y[j];
             const double r2 = dx * dx + dy * dy;
@@ -73,6 +73,12 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             }
             ax -= coef * f * dx;
             ay -= coef * f * dy;
+            if constexpr (kXsph) {
+                // XSPH: sum_j m_j / rho_bar_ij (u_j - u_i) W_ij (times epsilon and m below).
+                const double w = kernel.W(r) / (0.5 * (rhoi + rhoj));
+                xs_u -= du * w;
+                xs_v -= dv * w;
+            }
             if constexpr (kDiffusion) {
                 // psi_ij . grad W with psi_ij = 2 (rho_j - rho_i - hydrostatic part) r_ji / r^2.
                 const double drho_dyn = (rhoj - rhoi) - hydro_grad * dy;
@@ -87,6 +93,10 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
         out.drho[i] = drho;
         if constexpr (kEnergy)
             out.de[i] = m * (pi_over * rhoi * div + visc_heat);
+        if constexpr (kXsph) {
+            out.xu[i] = ph.xsph * m * xs_u;
+            out.xv[i] = ph.xsph * m * xs_v;
+        }
     }
 }
 
@@ -121,6 +131,17 @@ void boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const Neighbo
     }
 }
 
+/// Calls f.template operator()<b1, b2, ...>() with the runtime flags turned into template ones.
+template <bool... Fixed, class F> void withFlags(F&& f) {
+    f.template operator()<Fixed...>();
+}
+template <bool... Fixed, class F, class... Rest> void withFlags(F&& f, bool first, Rest... rest) {
+    if (first)
+        withFlags<Fixed..., true>(f, rest...);
+    else
+        withFlags<Fixed..., false>(f, rest...);
+}
+
 template <class Kernel>
 void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const NeighbourList& grid,
                    const std::vector<double>& p, Rates& out) {
@@ -128,22 +149,13 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const Neighbou
     const bool visc = cfg.physics.alpha > 0.0 || cfg.physics.beta > 0.0;
     const bool diff = cfg.physics.delta > 0.0;
     const bool energy = cfg.physics.energy;
-    // 2 x 2 x 2 instantiations: each switched-off term is compiled out.
-    if (visc) {
-        if (diff)
-            energy ? fluidInteractions<Kernel, true, true, true>(s, cfg, k, grid, p, out)
-                   : fluidInteractions<Kernel, true, true, false>(s, cfg, k, grid, p, out);
-        else
-            energy ? fluidInteractions<Kernel, true, false, true>(s, cfg, k, grid, p, out)
-                   : fluidInteractions<Kernel, true, false, false>(s, cfg, k, grid, p, out);
-    } else {
-        if (diff)
-            energy ? fluidInteractions<Kernel, false, true, true>(s, cfg, k, grid, p, out)
-                   : fluidInteractions<Kernel, false, true, false>(s, cfg, k, grid, p, out);
-        else
-            energy ? fluidInteractions<Kernel, false, false, true>(s, cfg, k, grid, p, out)
-                   : fluidInteractions<Kernel, false, false, false>(s, cfg, k, grid, p, out);
-    }
+    const bool xsph = cfg.physics.xsph > 0.0;
+    // One instantiation per combination: each switched-off term is compiled out.
+    withFlags(
+        [&]<bool V, bool D, bool E, bool X>() {
+            fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, grid, p, out);
+        },
+        visc, diff, energy, xsph);
 }
 
 } // namespace
@@ -164,7 +176,7 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
 
 void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times) {
     const std::size_t nf = s.n_fluid;
-    out.resize(nf);
+    out.resize(nf, cfg_.physics.xsph > 0.0);
     {
         PhaseTimer t(times, PhaseTimes::Neighbours);
         std::size_t lost = 0;
@@ -199,6 +211,43 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
             dmin2 = std::min(dmin2, min_dist_[i]);
         out.min_boundary_distance = std::sqrt(dmin2);
     }
+}
+
+template <class Kernel>
+void shepardFilter(ParticleSet& s, const SolverConfig& cfg, const NeighbourList& nbrs,
+                   std::vector<double>& out) {
+    const Kernel k(cfg.h());
+    const double support2 = k.support() * k.support(), w0 = k.W(0.0);
+    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
+    out.resize(s.n_fluid);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        if (s.lost[i]) {
+            out[i] = s.rho[i];
+            continue;
+        }
+        // rho_i = sum_j W_ij / sum_j (W_ij / rho_j), self term included (the mass cancels).
+        double num = w0, den = w0 / s.rho[i];
+        nbrs.forEach(i, [&](std::size_t j) {
+            const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+            const double r2 = dx * dx + dy * dy;
+            if (r2 >= support2)
+                return;
+            const double w = k.W(std::sqrt(r2));
+            num += w;
+            den += w / s.rho[j];
+        });
+        out[i] = num / den;
+    }
+    std::copy(out.begin(), out.end(), s.rho.begin());
+}
+
+void RateEvaluator::shepard(ParticleSet& s) {
+    if (cfg_.physics.kernel == KernelType::CubicSpline)
+        shepardFilter<CubicSplineKernel>(s, cfg_, fluid_list_, scratch_);
+    else
+        shepardFilter<WendlandC2Kernel>(s, cfg_, fluid_list_, scratch_);
 }
 
 } // namespace sph

@@ -101,6 +101,8 @@ void Simulation::step(double t_limit) {
     times_.seconds[PhaseTimes::Integrate] += step_s - (rate_s_after - rate_s_before);
     time_ = lands ? t_limit : time_ + dt;
     ++steps_;
+    if (cfg_.physics.shepard_interval > 0 && steps_ % cfg_.physics.shepard_interval == 0)
+        evaluator_.shepard(state_);
     last_dt_ = dt;
     last_limit_ = lim;
     ++limit_counts_[static_cast<std::size_t>(lim)];

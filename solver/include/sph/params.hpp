@@ -21,13 +21,15 @@ struct PhysicsParams {
     double delta = 0.1;            ///< density diffusion coefficient (delta-SPH); 0 = off
     bool delta_hydrostatic = true; ///< subtract the hydrostatic density difference in diffusion
     BoundaryModel boundary = BoundaryModel::TangMao;
-    double A = 600.0;                ///< eq. (7) strength (m/s^2, force per unit mass)
-    double n = 4.0;                  ///< eq. (7) exponent
-    double r0 = 0.01;                ///< cut-off distance of the boundary force (m)
-    double D = 24.5;                 ///< eq. (6) strength (m^2/s^2)
-    double n1 = 12.0;                ///< eq. (6) repulsive exponent
-    double n2 = 4.0;                 ///< eq. (6) attractive exponent
-    bool energy = false;             ///< integrate eq. (3), internal energy per unit mass
+    double A = 600.0;    ///< eq. (7) strength (m/s^2, force per unit mass)
+    double n = 4.0;      ///< eq. (7) exponent
+    double r0 = 0.01;    ///< cut-off distance of the boundary force (m)
+    double D = 24.5;     ///< eq. (6) strength (m^2/s^2)
+    double n1 = 12.0;    ///< eq. (6) repulsive exponent
+    double n2 = 4.0;     ///< eq. (6) attractive exponent
+    bool energy = false; ///< integrate eq. (3), internal energy per unit mass
+    double xsph = 0.0; ///< XSPH epsilon: positions move with a neighbour-averaged velocity; 0 = off
+    int shepard_interval = 0;        ///< Shepard density re-initialisation every N steps; 0 = off
     double density_guard = 0.25;     ///< stop when |rho/rho0 - 1| exceeds this
     double max_lost_fraction = 0.01; ///< stop when this fraction of fluid has left the domain
 };

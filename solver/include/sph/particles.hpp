@@ -42,12 +42,16 @@ struct Rates {
     std::vector<double> ax, ay;       ///< m/s^2
     std::vector<double> drho;         ///< kg/m^3/s
     std::vector<double> de;           ///< J/kg/s
+    /// XSPH velocity correction (m/s): positions move with u + (xu, xv). Empty when XSPH is off.
+    std::vector<double> xu, xv;
     double min_boundary_distance = 0; ///< closest fluid-boundary pair seen (m), for the step
-    void resize(std::size_t n) {
+    void resize(std::size_t n, bool xsph = false) {
         ax.assign(n, 0.0);
         ay.assign(n, 0.0);
         drho.assign(n, 0.0);
         de.assign(n, 0.0);
+        xu.assign(xsph ? n : 0, 0.0);
+        xv.assign(xsph ? n : 0, 0.0);
     }
 };
 

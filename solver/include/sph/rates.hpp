@@ -37,6 +37,10 @@ public:
     /// Fills `out` for the fluid particles of `s`. Lost particles get zero rates.
     void evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times = nullptr);
 
+    /// Shepard re-initialisation of the fluid density from the current positions:
+    /// rho_i = sum_j m W_ij / sum_j (m / rho_j) W_ij over fluid neighbours, self included.
+    void shepard(ParticleSet& s);
+
     /// Pressure of every fluid particle from the last evaluate() (Pa).
     const std::vector<double>& pressure() const { return pressure_; }
     /// Grid of the fluid neighbour list: valid for searches up to 2h around current positions.
@@ -50,6 +54,7 @@ private:
     NeighbourGrid boundary_grid_;
     std::vector<double> pressure_;
     std::vector<double> min_dist_;
+    std::vector<double> scratch_;
 };
 
 } // namespace sph

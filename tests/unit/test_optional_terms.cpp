@@ -1,0 +1,77 @@
+// Optional terms beyond the paper, on an 11 x 11 fluid lattice (no walls, no gravity).
+// References: Shepard's filter returns a uniform density exactly and averages a perturbation;
+// XSPH's correction vanishes for uniform motion and pulls a particle toward its neighbours'
+// mean velocity.
+#include "sph/rates.hpp"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+constexpr std::size_t kSide = 11, kCentre = 5 * kSide + 5;
+
+sph::ParticleSet lattice(double rho) {
+    sph::ParticleSet s;
+    s.n_fluid = kSide * kSide;
+    s.resize(s.n_fluid);
+    for (std::size_t j = 0; j < kSide; ++j)
+        for (std::size_t i = 0; i < kSide; ++i) {
+            s.x[j * kSide + i] = 0.01 * double(i);
+            s.y[j * kSide + i] = 0.01 * double(j);
+            s.rho[j * kSide + i] = rho;
+        }
+    return s;
+}
+
+sph::SolverConfig config() {
+    sph::SolverConfig c;
+    c.physics.gravity = 0;
+    c.physics.c0 = 10;
+    return c;
+}
+
+TEST(Shepard, UniformDensityIsKeptAndAPeakIsSpread) {
+    auto cfg = config();
+    auto s = lattice(1000.0);
+    sph::RateEvaluator ev(cfg, s, {-0.1, -0.1, 0.2, 0.2});
+    sph::Rates r;
+    ev.evaluate(s, r); // builds the neighbour list
+    ev.shepard(s);
+    EXPECT_NEAR(s.rho[kCentre], 1000.0, 1e-9);
+    s.rho[kCentre] = 1010.0;
+    ev.shepard(s);
+    EXPECT_GT(s.rho[kCentre], 1000.0);
+    EXPECT_LT(s.rho[kCentre], 1010.0);
+    EXPECT_GT(s.rho[kCentre + 1], 1000.0); // the neighbour took some of it
+}
+
+TEST(Xsph, ZeroForUniformMotionAndTowardTheNeighboursOtherwise) {
+    auto cfg = config();
+    cfg.physics.xsph = 0.5;
+    auto s = lattice(1000.0);
+    for (std::size_t i = 0; i < s.n_fluid; ++i)
+        s.u[i] = 1.0;
+    sph::RateEvaluator ev(cfg, s, {-0.1, -0.1, 0.2, 0.2});
+    sph::Rates r;
+    ev.evaluate(s, r);
+    ASSERT_EQ(r.xu.size(), s.n_fluid);
+    EXPECT_NEAR(r.xu[kCentre], 0.0, 1e-12);
+    for (std::size_t i = 0; i < s.n_fluid; ++i)
+        s.u[i] = i == kCentre ? 1.0 : 0.0;
+    ev.evaluate(s, r);
+    // The centre moves slower than its own velocity: correction between -u and 0.
+    EXPECT_LT(r.xu[kCentre], 0.0);
+    EXPECT_GT(r.xu[kCentre], -1.0);
+    EXPECT_GT(r.xu[kCentre + 1], 0.0); // and its neighbour is dragged along
+}
+
+TEST(Xsph, OffMeansNoCorrectionArrays) {
+    auto cfg = config();
+    auto s = lattice(1000.0);
+    sph::RateEvaluator ev(cfg, s, {-0.1, -0.1, 0.2, 0.2});
+    sph::Rates r;
+    ev.evaluate(s, r);
+    EXPECT_TRUE(r.xu.empty());
+}
+
+} // namespace
