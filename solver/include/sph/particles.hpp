@@ -39,9 +39,9 @@ struct ParticleSet {
 
 /// Time derivatives of the moving (fluid) particles: indices [0, n_fluid).
 struct Rates {
-    std::vector<double> ax, ay;       ///< m/s^2
-    std::vector<double> drho;         ///< kg/m^3/s
-    std::vector<double> de;           ///< J/kg/s
+    std::vector<double> ax, ay; ///< m/s^2
+    std::vector<double> drho;   ///< kg/m^3/s
+    std::vector<double> de;     ///< J/kg/s
     /// XSPH velocity correction (m/s): positions move with u + (xu, xv). Empty when XSPH is off.
     std::vector<double> xu, xv;
     double min_boundary_distance = 0; ///< closest fluid-boundary pair seen (m), for the step
