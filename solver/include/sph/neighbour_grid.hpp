@@ -34,11 +34,6 @@ public:
         }
     }
 
-    int nx() const { return nx_; }
-    int ny() const { return ny_; }
-    /// Particle indices in cell order (for locality-aware traversal).
-    const std::vector<std::uint32_t>& sorted() const { return sorted_; }
-
 private:
     int cellX(double px) const {
         // NaN compares false both ways and lands in cell 0: the guards report it after the step.

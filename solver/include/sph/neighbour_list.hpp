@@ -28,7 +28,6 @@ public:
     /// radius up to radius + skin / 2 around current positions while the list is valid.
     const NeighbourGrid& grid() const { return grid_; }
     std::size_t builds() const { return builds_; }
-    std::size_t pairs() const { return list_.size(); }
 
 private:
     NeighbourGrid grid_;

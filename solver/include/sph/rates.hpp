@@ -45,7 +45,6 @@ public:
     const std::vector<double>& pressure() const { return pressure_; }
     /// Grid of the fluid neighbour list: valid for searches up to 2h around current positions.
     const NeighbourGrid& fluidGrid() const { return fluid_list_.grid(); }
-    const NeighbourList& fluidNeighbours() const { return fluid_list_; }
 
 private:
     SolverConfig cfg_;
