@@ -1,6 +1,7 @@
 #include "run_command.hpp"
 
 #include "output_sink.hpp"
+#include "sph/append_file.hpp"
 #include "sph/atomic_file.hpp"
 #include "sph/error.hpp"
 #include "sph/metrics.hpp"
@@ -181,8 +182,8 @@ int runCommand(const RunOptions& opt) {
                             : std::string()));
     }
     OutputSink sink(dir, sc.output, sc.render, sc.title);
-    std::string csv = metricsCsvHeader(sc.metrics) + "\n";
-    std::string index = "file,t,step,frame,panel\n";
+    AppendFile csv(dir / "metrics.csv", metricsCsvHeader(sc.metrics) + "\n");
+    AppendFile index(dir / "snapshots" / "index.csv", "file,t,step,frame,panel\n");
     PvdSeries pvd(dir / "series.pvd");
     int snap_no = 0;
     double io_s = 0;
@@ -192,17 +193,15 @@ int runCommand(const RunOptions& opt) {
         for (const Event& ev : schedule(sc.output, sc.solver.time.end)) {
             sim.advanceTo(ev.t, [&](const Simulation& s) { progress.update(s); });
             if (ev.metrics) {
-                csv += metricsCsvRow(measureMetrics(sim, sc.metrics), sc.metrics) + "\n";
-                writeFileAtomic(dir / "metrics.csv", csv);
+                csv.append(metricsCsvRow(measureMetrics(sim, sc.metrics), sc.metrics) + "\n");
             }
             if (ev.frame || ev.panel) {
                 const Snapshot snap = sim.snapshot();
                 const auto t0 = Clock::now();
                 const std::string name = fmt::format("{:05d}", snap_no++);
                 writeSnapshot(dir / "snapshots" / (name + ".sphsnap"), snap);
-                index += fmt::format("{}.sphsnap,{:.9g},{},{},{}\n", name, snap.time, snap.step,
-                                     int(ev.frame), int(ev.panel));
-                writeFileAtomic(dir / "snapshots" / "index.csv", index);
+                index.append(fmt::format("{}.sphsnap,{:.9g},{},{},{}\n", name, snap.time, snap.step,
+                                         int(ev.frame), int(ev.panel)));
                 if (sc.output.vtk) {
                     writeVtp(dir / "vtk" / (name + ".vtp"), snap);
                     pvd.add(snap.time, "vtk/" + name + ".vtp");

@@ -166,15 +166,15 @@ void writeVtp(const std::filesystem::path& path, const Snapshot& s) {
     writeFileAtomic(path, b);
 }
 
+PvdSeries::PvdSeries(const std::filesystem::path& path)
+    : file_(
+          path,
+          "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
+          "</Collection>\n</VTKFile>\n") {}
+
 void PvdSeries::add(double time, const std::string& relative_file) {
-    entries_.emplace_back(time, relative_file);
-    std::string b = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
-                    "<Collection>\n";
-    for (const auto& [t, f] : entries_)
-        b +=
-            fmt::format("<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
-    b += "</Collection>\n</VTKFile>\n";
-    writeFileAtomic(path_, b);
+    file_.append(fmt::format("<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
+                             time, relative_file));
 }
 
 } // namespace sph

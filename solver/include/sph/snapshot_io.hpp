@@ -2,6 +2,7 @@
 // Snapshot files. The binary format (.sphsnap, little-endian) is what `sphmovie render` reads back;
 // the VTK PolyData (.vtp) files and their .pvd time series are for ParaView. docs/FORMATS.md
 // documents both byte for byte.
+#include "sph/append_file.hpp"
 #include "sph/snapshot.hpp"
 
 #include <filesystem>
@@ -17,15 +18,15 @@ Snapshot readSnapshot(const std::filesystem::path& path);
 /// kind (0 fluid, 1 boundary).
 void writeVtp(const std::filesystem::path& path, const Snapshot& s);
 
-/// A ParaView collection (.pvd) of .vtp files, rewritten whole (atomically) on every add.
+/// A ParaView collection (.pvd) of .vtp files, kept valid after every add: entries are appended
+/// in front of the closing tags, and nothing written before is rewritten.
 class PvdSeries {
 public:
-    explicit PvdSeries(std::filesystem::path path) : path_(std::move(path)) {}
+    explicit PvdSeries(const std::filesystem::path& path);
     void add(double time, const std::string& relative_file);
 
 private:
-    std::filesystem::path path_;
-    std::vector<std::pair<double, std::string>> entries_;
+    AppendFile file_;
 };
 
 } // namespace sph
