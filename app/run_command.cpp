@@ -1,19 +1,15 @@
 #include "run_command.hpp"
 
 #include "output_sink.hpp"
-#include "sph/append_file.hpp"
-#include "sph/atomic_file.hpp"
 #include "sph/error.hpp"
-#include "sph/metrics.hpp"
-#include "sph/simulation.hpp"
-#include "sph/snapshot_io.hpp"
+#include "sph/run/driver.hpp"
+#include "sph/run/run_directory.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <omp.h>
 #include <openssl/evp.h>
 #include <unistd.h>
@@ -26,44 +22,6 @@ namespace sph::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-struct Event {
-    double t;
-    bool metrics = false, frame = false, panel = false;
-};
-
-/// Output times of the plan, merged: metrics rows, movie frames and figure panels.
-std::vector<Event> schedule(const OutputPlan& plan, double end) {
-    std::vector<Event> ev;
-    auto every = [&](double interval, auto flag) {
-        if (!(interval > 0))
-            return;
-        const auto n = static_cast<long>(std::floor(end / interval + 1e-9));
-        for (long k = 0; k <= n; ++k) {
-            Event e{double(k) * interval};
-            flag(e);
-            ev.push_back(e);
-        }
-    };
-    every(plan.metrics_interval, [](Event& e) { e.metrics = true; });
-    if (plan.movie || plan.gif || plan.frames)
-        every(plan.frame_interval, [](Event& e) { e.frame = true; });
-    for (double t : plan.times)
-        ev.push_back(Event{t, false, false, true});
-    ev.push_back(Event{end, true, false, false});
-    std::sort(ev.begin(), ev.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
-    std::vector<Event> merged;
-    for (const Event& e : ev) {
-        if (!merged.empty() && std::abs(merged.back().t - e.t) <= 1e-9 * std::max(1.0, e.t)) {
-            merged.back().metrics |= e.metrics;
-            merged.back().frame |= e.frame;
-            merged.back().panel |= e.panel;
-        } else {
-            merged.push_back(e);
-        }
-    }
-    return merged;
-}
 
 class Progress {
 public:
@@ -138,17 +96,51 @@ std::string sha256File(const std::filesystem::path& path) {
     return hex;
 }
 
+namespace {
+
+/// What `sphmovie run` does at each stop: the run directory's files, the pictures, progress.
+class CliSink : public run::RunSink {
+public:
+    CliSink(run::RunDirectoryWriter& files, OutputSink& media, Progress& progress, bool quiet,
+            const Scene& sc)
+        : files_(files), media_(media), progress_(progress), quiet_(quiet), sc_(sc) {}
+    void step(const Simulation& s) override { progress_.update(s); }
+    void relaxed(const Simulation& sim) override {
+        progress_.done();
+        say(quiet_,
+            fmt::format("  relaxed {} s ({} steps, residual speed {:.2g} m/s){}",
+                        sc_.solver.time.relax, sim.relaxSteps(), sim.relaxResidualSpeed(),
+                        sc_.n_gate_particles
+                            ? fmt::format("; removed the gate ({} particles)", sc_.n_gate_particles)
+                            : std::string()));
+    }
+    void metrics(const Simulation&, const Metrics& m) override { files_.metrics(m); }
+    void snapshot(const Simulation& sim, const run::Event& ev) override {
+        const Snapshot snap = sim.snapshot();
+        files_.snapshot(snap, ev.frame, ev.panel);
+        if (ev.frame)
+            media_.frame(snap);
+        if (ev.panel)
+            media_.panel(snap);
+    }
+
+private:
+    run::RunDirectoryWriter& files_;
+    OutputSink& media_;
+    Progress& progress_;
+    bool quiet_;
+    const Scene& sc_;
+};
+
+} // namespace
+
 int runCommand(const RunOptions& opt) {
     if (opt.threads > 0)
         omp_set_num_threads(opt.threads);
     const Scene sc = loadScene(opt.case_file, parseSets(opt.sets));
     const std::filesystem::path dir =
         opt.out_dir.empty() ? "out" / std::filesystem::path(sc.name) : opt.out_dir;
-    std::filesystem::create_directories(dir);
-    std::filesystem::create_directories(dir / "snapshots");
-    if (sc.output.vtk)
-        std::filesystem::create_directories(dir / "vtk");
-    writeFileAtomic(dir / "case.toml", sc.effective_toml);
+    run::RunDirectoryWriter files(dir, sc);
 
     const std::size_t nf = sc.particles.n_fluid,
                       nb = sc.particles.nBoundary() - sc.n_gate_particles;
@@ -167,52 +159,14 @@ int runCommand(const RunOptions& opt) {
                                sc.solver.time.end, omp_get_max_threads()));
 
     const auto wall0 = Clock::now();
-    Simulation sim(sc.solver, sc.particles, sc.domain, sc.name, sc.title);
-    sim.setViewBounds(sc.view);
+    run::Driver driver(sc);
+    const Simulation& sim = driver.simulation();
     Progress progress(!opt.quiet, sc.solver.time.end);
-    if (sc.solver.time.relax > 0 || sc.n_gate_particles > 0) {
-        sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau,
-                  [&](const Simulation& s) { progress.update(s); });
-        progress.done();
-        say(opt.quiet,
-            fmt::format("  relaxed {} s ({} steps, residual speed {:.2g} m/s){}",
-                        sc.solver.time.relax, sim.relaxSteps(), sim.relaxResidualSpeed(),
-                        sc.n_gate_particles
-                            ? fmt::format("; removed the gate ({} particles)", sc.n_gate_particles)
-                            : std::string()));
-    }
-    OutputSink sink(dir, sc.output, sc.render, sc.title);
-    AppendFile csv(dir / "metrics.csv", metricsCsvHeader(sc.metrics) + "\n");
-    AppendFile index(dir / "snapshots" / "index.csv", "file,t,step,frame,panel\n");
-    PvdSeries pvd(dir / "series.pvd");
-    int snap_no = 0;
-    double io_s = 0;
+    OutputSink media(dir, sc.output, sc.render, sc.title);
+    CliSink sink(files, media, progress, opt.quiet, sc);
     std::string status = "completed", error;
-
     try {
-        for (const Event& ev : schedule(sc.output, sc.solver.time.end)) {
-            sim.advanceTo(ev.t, [&](const Simulation& s) { progress.update(s); });
-            if (ev.metrics) {
-                csv.append(metricsCsvRow(measureMetrics(sim, sc.metrics), sc.metrics) + "\n");
-            }
-            if (ev.frame || ev.panel) {
-                const Snapshot snap = sim.snapshot();
-                const auto t0 = Clock::now();
-                const std::string name = fmt::format("{:05d}", snap_no++);
-                writeSnapshot(dir / "snapshots" / (name + ".sphsnap"), snap);
-                index.append(fmt::format("{}.sphsnap,{:.9g},{},{},{}\n", name, snap.time, snap.step,
-                                         int(ev.frame), int(ev.panel)));
-                if (sc.output.vtk) {
-                    writeVtp(dir / "vtk" / (name + ".vtp"), snap);
-                    pvd.add(snap.time, "vtk/" + name + ".vtp");
-                }
-                io_s += std::chrono::duration<double>(Clock::now() - t0).count();
-                if (ev.frame)
-                    sink.frame(snap);
-                if (ev.panel)
-                    sink.panel(snap);
-            }
-        }
+        driver.run(sink);
     } catch (const InstabilityError& e) {
         status = "unstable";
         error = e.what();
@@ -220,60 +174,39 @@ int runCommand(const RunOptions& opt) {
     progress.done();
     std::vector<std::filesystem::path> written;
     if (status == "completed")
-        written = sink.finish();
+        written = media.finish();
     const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
 
-    nlohmann::json j;
+    nlohmann::json j = run::runRecord(sc, sim, status, error);
     j["version"] = SPH_VERSION;
-    j["status"] = status;
-    if (!error.empty())
-        j["error"] = error;
     j["case_file"] = opt.case_file.string();
     j["case_sha256"] = sha256File(opt.case_file);
     j["overrides"] = opt.sets;
-    j["name"] = sc.name;
-    j["n_fluid"] = nf;
-    j["n_boundary"] = nb;
-    j["n_wall"] = sc.n_wall_particles;
-    j["n_obstacle"] = sc.n_obstacle_particles;
-    j["n_gate"] = sc.n_gate_particles;
-    j["relax_steps"] = sim.relaxSteps();
-    j["steps"] = sim.steps();
-    j["t_end"] = sim.time();
     j["wall_s"] = wall;
     j["threads"] = omp_get_max_threads();
-    j["fluid_lost"] = sim.lostCount();
-    nlohmann::json limits;
-    for (int l = 0; l < 5; ++l)
-        limits[std::string(stepLimitName(static_cast<StepLimit>(l)))] = sim.limitCounts()[l];
-    j["step_limits"] = limits;
-    nlohmann::json phases;
-    for (int p = 0; p < PhaseTimes::Count; ++p)
-        phases[std::string(PhaseTimes::names[p])] = sim.phaseTimes().seconds[p];
-    j["solver_seconds"] = phases;
-    const SinkTimes& mt = sink.times();
+    const SinkTimes& mt = media.times();
     j["media_seconds"] = {{"draw", mt.draw},
                           {"png", mt.png},
                           {"encode", mt.encode},
                           {"figure", mt.figure},
-                          {"snapshot_io", io_s}};
+                          {"snapshot_io", files.ioSeconds()}};
     j["media_fraction"] = (mt.draw + mt.png + mt.encode + mt.figure) / std::max(wall, 1e-9);
-    if (!sink.videoCodec().empty())
-        j["video_codec"] = sink.videoCodec();
-    j["settings"] = nlohmann::json::parse(sc.effective_json);
-    writeFileAtomic(dir / "run.json", j.dump(2) + "\n");
+    if (!media.videoCodec().empty())
+        j["video_codec"] = media.videoCodec();
+    run::writeRunJson(dir, j);
 
     if (status != "completed")
         throw InstabilityError(error + fmt::format(" (metrics up to the failure are in {})",
-                                                   (dir / "metrics.csv").string()));
+                                                   run::RunFiles{dir}.metricsCsv().string()));
     say(opt.quiet, fmt::format("  done: {} steps to t = {} s in {:.1f} s ({:.0f} steps/s); media "
                                "{:.0f}% of the wall time",
                                sim.steps(), sim.time(), wall, double(sim.steps()) / wall,
                                100.0 * j["media_fraction"].get<double>()));
     for (const auto& w : written)
         say(opt.quiet, "  wrote " + w.string());
-    say(opt.quiet, "  wrote " + (dir / "metrics.csv").string() + ", " +
-                       (dir / "run.json").string() + ", " + (dir / "series.pvd").string());
+    const run::RunFiles rf{dir};
+    say(opt.quiet, "  wrote " + rf.metricsCsv().string() + ", " + rf.runJson().string() +
+                       (sc.output.vtk ? ", " + rf.pvd().string() : std::string()));
     return 0;
 }
 
@@ -289,36 +222,22 @@ int checkCommand(const std::string& case_file, const std::vector<std::string>& s
 }
 
 int renderCommand(const RenderOptions& opt) {
-    const auto case_file = opt.run_dir / "case.toml";
-    const auto index_file = opt.run_dir / "snapshots" / "index.csv";
-    if (!std::filesystem::exists(case_file) || !std::filesystem::exists(index_file))
-        throw InputError(fmt::format("'{}' is not a sphmovie run directory (expected {} and {}); "
-                                     "run `sphmovie run CASE -o DIR` first",
-                                     opt.run_dir.string(), case_file.string(),
-                                     index_file.string()));
-    const Scene sc = loadScene(case_file, parseSets(opt.sets));
+    run::requireRunDirectory(opt.run_dir);
+    const auto entries = run::readSnapshotIndex(opt.run_dir);
+    const Scene sc = loadScene(run::RunFiles{opt.run_dir}.caseToml(), parseSets(opt.sets));
     const std::filesystem::path dir = opt.out_dir.empty() ? opt.run_dir : opt.out_dir;
     std::filesystem::create_directories(dir);
     OutputSink sink(dir, sc.output, sc.render, sc.title);
-    std::ifstream in(index_file);
-    std::string line;
-    std::getline(in, line); // header
-    int n = 0;
-    while (std::getline(in, line)) {
-        if (line.empty())
-            continue;
-        const auto c1 = line.find(','), c4 = line.rfind(','), c3 = line.rfind(',', c4 - 1);
-        if (c1 == std::string::npos || c3 == std::string::npos)
-            throw IoError(index_file.string() + ": malformed line '" + line + "'");
-        const Snapshot s = readSnapshot(opt.run_dir / "snapshots" / line.substr(0, c1));
-        if (line.substr(c3 + 1, c4 - c3 - 1) == "1")
+    for (const run::IndexEntry& e : entries) {
+        const Snapshot s = run::readIndexedSnapshot(opt.run_dir, e);
+        if (e.frame)
             sink.frame(s);
-        if (line.substr(c4 + 1) == "1")
+        if (e.panel)
             sink.panel(s);
-        ++n;
     }
     const auto written = sink.finish();
-    say(opt.quiet, fmt::format("rendered {} snapshots from {}", n, opt.run_dir.string()));
+    say(opt.quiet,
+        fmt::format("rendered {} snapshots from {}", entries.size(), opt.run_dir.string()));
     for (const auto& w : written)
         say(opt.quiet, "  wrote " + w.string());
     return 0;

@@ -3,8 +3,7 @@
 // Eigen::Vector2d) on the same neighbour loop.
 #include "sph/kernel.hpp"
 #include "sph/neighbour_grid.hpp"
-#include "sph/scene.hpp"
-#include "sph/simulation.hpp"
+#include "sph/run/driver.hpp"
 
 #include <Eigen/Core>
 #include <benchmark/benchmark.h>
@@ -14,14 +13,22 @@ namespace {
 
 const std::string kCases = std::string(SPH_SOURCE_DIR) + "/cases/";
 
-/// A case relaxed briefly and run to t = 0.1 s, so the step is measured on a moving flow.
-std::unique_ptr<sph::Simulation> movingCase(const std::string& name) {
-    const auto sc =
-        sph::loadScene(kCases + name + ".toml", {sph::parseOverride("time.relax=0.05")});
-    auto sim = std::make_unique<sph::Simulation>(sc.solver, sc.particles, sc.domain);
-    sim->relax(sc.solver.time.relax, sc.solver.time.relax_tau);
-    sim->advanceTo(0.1);
-    return sim;
+/// A case relaxed briefly and run to t = 0.1 s by the run driver, so the step is measured on a
+/// moving flow.
+struct MovingCase {
+    std::unique_ptr<sph::Scene> scene; // the driver keeps a reference: it must not move
+    std::unique_ptr<sph::run::Driver> driver;
+    sph::Simulation* operator->() { return &driver->simulation(); }
+};
+MovingCase movingCase(const std::string& name) {
+    MovingCase c{std::make_unique<sph::Scene>(sph::loadScene(
+                     kCases + name + ".toml",
+                     {sph::parseOverride("time.relax=0.05"), sph::parseOverride("time.end=0.1"),
+                      sph::parseOverride("output.times=[]")})),
+                 nullptr};
+    c.driver = std::make_unique<sph::run::Driver>(*c.scene);
+    c.driver->run();
+    return c;
 }
 
 void BM_Step(benchmark::State& state, const std::string& name) {

@@ -1,5 +1,5 @@
 # sph_solver: particle state, kernels, neighbour grid, physics terms, integrators, time-step
-# control, stability guards, metrics, snapshot files, analytic references. No GL, PNG or video.
+# control, stability guards, metrics, analytic references. No GL, PNG or video.
 add_library(sph_solver STATIC
     src/analytic.cpp
     src/integrator.cpp
@@ -7,8 +7,7 @@ add_library(sph_solver STATIC
     src/neighbour_grid.cpp
     src/neighbour_list.cpp
     src/rates.cpp
-    src/simulation.cpp
-    src/snapshot_io.cpp)
+    src/simulation.cpp)
 target_include_directories(sph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_solver PUBLIC sph_common Eigen3::Eigen OpenMP::OpenMP_CXX
                       PRIVATE fmt::fmt sph_warnings)

@@ -4,7 +4,7 @@
 add_library(sph_regression_support STATIC regression.cpp)
 target_include_directories(sph_regression_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sph_regression_support
-    PUBLIC sph_cases sph_solver sph_render sph_media GTest::gtest
+    PUBLIC sph_run sph_cases sph_solver sph_render sph_media GTest::gtest
     PRIVATE fmt::fmt sph_warnings)
 target_compile_definitions(sph_regression_support PRIVATE
     SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

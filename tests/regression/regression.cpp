@@ -17,7 +17,7 @@
 #include "sph/metrics.hpp"
 #include "sph/render/figure.hpp"
 #include "sph/render/renderer.hpp"
-#include "sph/simulation.hpp"
+#include "sph/run/driver.hpp"
 
 namespace fs = std::filesystem;
 
@@ -70,58 +70,43 @@ RunResult runCase(const RunSpec& spec, const std::vector<std::string>& extra_set
         ~Restore() { omp_set_num_threads(n); }
     } restore{old_threads};
 
-    RunResult r{loadScene(fs::path(SPH_SOURCE_DIR) / spec.case_file, ov), {}, {}};
-    const Scene& sc = r.scene;
-    Simulation sim(sc.solver, sc.particles, sc.domain, sc.name, sc.title);
-    sim.setViewBounds(sc.view);
-    if (sc.solver.time.relax > 0 || sc.n_gate_particles > 0)
-        sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau);
-
-    // The stops are those `sphmovie run` makes -- every output.metrics_interval (k * interval,
-    // as the CLI computes them) plus the requested times, merged within 1e-9 s -- because each
-    // stop shortens a step: so this run is bitwise the CLI's with the same settings, e.g.
+    // The run is the CLI's: the same driver, with the frame times as the plan's figure panels
+    // and the last time as its end, so e.g.
     //   sphmovie run cases/dam_break.toml --set particles.dx=0.02 --set time.relax=0.1
     //     --set output.width=400 --set output.height=300 --set time.end=0.3
-    //     --set 'output.times=[0, 0.1, 0.3]'      (one command line)
-    // writes the rows of dam_break_metrics.csv into its metrics.csv and dam_break_figure.png as
-    // its figure.png.
-    struct Stop {
-        double t;
-        bool frame, metrics;
-    };
-    std::vector<Stop> stops;
+    //     --set 'output.times=[0, 0.1, 0.29, 0.3]'      (one command line)
+    // writes the rows of dam_break_metrics.csv (among its others) into its metrics.csv.
     double last = 0;
-    for (double t : spec.frame_times) {
-        stops.push_back({t, true, false});
+    for (double t : spec.frame_times)
         last = std::max(last, t);
-    }
-    for (double t : spec.metric_times) {
-        stops.push_back({t, false, true});
+    for (double t : spec.metric_times)
         last = std::max(last, t);
-    }
-    const double interval = sc.output.metrics_interval;
-    const auto n = static_cast<long>(std::floor(last / interval + 1e-9));
-    for (long k = 0; k <= n; ++k)
-        stops.push_back({double(k) * interval, false, false});
-    std::stable_sort(stops.begin(), stops.end(),
-                     [](const Stop& a, const Stop& b) { return a.t < b.t; });
-    std::vector<Stop> merged;
-    for (const Stop& s : stops) {
-        if (!merged.empty() && std::abs(merged.back().t - s.t) <= 1e-9 * std::max(1.0, s.t)) {
-            merged.back().frame |= s.frame;
-            merged.back().metrics |= s.metrics;
-        } else {
-            merged.push_back(s);
+    std::string times = "output.times=[";
+    for (std::size_t i = 0; i < spec.frame_times.size(); ++i)
+        times += fmt::format("{}{:.17g}", i ? ", " : "", spec.frame_times[i]);
+    ov.push_back(parseOverride(times + "]"));
+    ov.push_back(parseOverride(fmt::format("time.end={:.17g}", last)));
+
+    RunResult r{loadScene(fs::path(SPH_SOURCE_DIR) / spec.case_file, ov), {}, {}};
+    const Scene& sc = r.scene;
+    struct Collect : run::RunSink {
+        const RunSpec& spec;
+        const Scene& sc;
+        RunResult& r;
+        Collect(const RunSpec& sp, const Scene& s, RunResult& res) : spec(sp), sc(s), r(res) {}
+        void metrics(const Simulation&, const Metrics& m) override {
+            for (double t : spec.metric_times)
+                if (std::abs(m.t - t) <= 1e-9 * std::max(1.0, t))
+                    r.metrics_csv += metricsCsvRow(m, sc.metrics) + "\n";
         }
-    }
+        void snapshot(const Simulation& sim, const run::Event& ev) override {
+            if (ev.panel)
+                r.snapshots.push_back(sim.snapshot());
+        }
+    } sink(spec, sc, r);
     r.metrics_csv = metricsCsvHeader(sc.metrics) + "\n";
-    for (const Stop& s : merged) {
-        sim.advanceTo(s.t);
-        if (s.metrics)
-            r.metrics_csv += metricsCsvRow(measureMetrics(sim, sc.metrics), sc.metrics) + "\n";
-        if (s.frame)
-            r.snapshots.push_back(sim.snapshot());
-    }
+    run::Driver driver(sc);
+    driver.run(sink);
     return r;
 }
 

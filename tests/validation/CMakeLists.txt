@@ -4,5 +4,5 @@
 # determinism test sets its own thread counts.
 foreach(t hydrostatic dam_break bore determinism)
     sph_add_gtest(validation_${t} LABEL validation TIMEOUT 900 ENV "OMP_NUM_THREADS=1"
-        SOURCES test_${t}.cpp LIBS sph_cases sph_solver)
+        SOURCES test_${t}.cpp LIBS sph_run sph_cases sph_solver)
 endforeach()

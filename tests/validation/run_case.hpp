@@ -1,9 +1,7 @@
 #pragma once
-// Shared driver for the validation tests: load a case (with overrides), relax, step to each
-// metrics time and collect the metrics rows. No rendering.
-#include "sph/metrics.hpp"
-#include "sph/scene.hpp"
-#include "sph/simulation.hpp"
+// Validation-test helpers: a case (with overrides) run through the run driver, its metrics rows
+// collected; no rendering.
+#include "sph/run/driver.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -23,23 +21,24 @@ struct CaseRun {
     std::size_t lost = 0;
 };
 
-/// Runs `scene` to time.end, recording metrics every output.metrics_interval. `on_row` sees the
-/// simulation at each row (for extra checks).
+/// Runs the case through the run driver (relaxation, the plan's stops) to time.end, recording
+/// every metrics row. `on_row` sees the simulation at each row (for extra checks).
 template <class OnRow>
 CaseRun runCase(const std::string& case_file, const std::vector<Override>& overrides,
                 OnRow on_row) {
     CaseRun run{loadScene(sourcePath(case_file), overrides), {}, 0};
-    const Scene& sc = run.scene;
-    Simulation sim(sc.solver, sc.particles, sc.domain, sc.name);
-    sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau);
-    const double dt_out = sc.output.metrics_interval;
-    const auto n = static_cast<long>(std::floor(sc.solver.time.end / dt_out + 1e-9));
-    for (long k = 0; k <= n; ++k) {
-        sim.advanceTo(double(k) * dt_out);
-        run.rows.push_back(measureMetrics(sim, sc.metrics));
-        on_row(sim);
-    }
-    run.lost = sim.lostCount();
+    struct Rows : sph::run::RunSink {
+        CaseRun& out;
+        OnRow& f;
+        Rows(CaseRun& o, OnRow& g) : out(o), f(g) {}
+        void metrics(const Simulation& sim, const Metrics& m) override {
+            out.rows.push_back(m);
+            f(sim);
+        }
+    } sink(run, on_row);
+    sph::run::Driver driver(run.scene);
+    driver.run(sink);
+    run.lost = driver.simulation().lostCount();
     return run;
 }
 

@@ -1,8 +1,7 @@
 // Determinism: the dam break run for 0.2 s (after its relaxation) on 1 and on 2 OpenMP threads
 // gives bitwise identical particle states (reference: the gather loops write only their own
 // particle and visit neighbours in an order fixed by positions alone).
-#include "sph/scene.hpp"
-#include "sph/simulation.hpp"
+#include "sph/run/driver.hpp"
 
 #include <cstring>
 #include <gtest/gtest.h>
@@ -12,12 +11,13 @@ namespace {
 
 sph::ParticleSet runOn(int threads) {
     omp_set_num_threads(threads);
-    const auto sc = sph::loadScene(std::string(SPH_SOURCE_DIR) + "/cases/dam_break.toml",
-                                   {sph::parseOverride("time.relax=0.1")});
-    sph::Simulation sim(sc.solver, sc.particles, sc.domain);
-    sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau);
-    sim.advanceTo(0.2);
-    return sim.particles();
+    const auto sc =
+        sph::loadScene(std::string(SPH_SOURCE_DIR) + "/cases/dam_break.toml",
+                       {sph::parseOverride("time.relax=0.1"), sph::parseOverride("time.end=0.2"),
+                        sph::parseOverride("output.times=[0.2]")});
+    sph::run::Driver driver(sc);
+    driver.run();
+    return driver.simulation().particles();
 }
 
 bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {

@@ -3,6 +3,7 @@
 // (boundary spacing dx/2, eq. 7 force), relaxed for 0.3 s like the cases.
 #include "run_case.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 namespace {
@@ -24,26 +25,21 @@ max = [0.5, 0.5]
 points = [[0.0, 0.6], [0.0, 0.0], [0.5, 0.0], [0.5, 0.6]]
 )";
 
-TEST(Hydrostatic, TankStaysAtRest) {
-    const sph::Scene sc = sph::loadSceneFromString(kTank, "tank.toml");
-    sph::Simulation sim(sc.solver, sc.particles, sc.domain, sc.name);
-    sim.relax(sc.solver.time.relax, sc.solver.time.relax_tau);
-    const double rho0 = sc.solver.physics.rho0, g = sc.solver.physics.gravity;
-    double umax_early = 0, umax_late = 0, ratio_sum = 0;
+/// Checks the tank at every metrics row (every 0.05 s) of the driver's run.
+struct TankWatch : sph::run::RunSink {
+    double rho0, g;
+    double umax_early = 0, umax_late = 0, ratio_sum = 0, worst_ratio = 1;
     int ratio_n = 0;
-    double worst_ratio = 1;
-    for (int k = 1; k <= 40; ++k) {
-        sim.advanceTo(0.05 * k);
+    std::string crossed; ///< the first wall crossing seen, if any
+    TankWatch(double rho, double grav) : rho0(rho), g(grav) {}
+    void metrics(const sph::Simulation& sim, const sph::Metrics&) override {
         const auto& s = sim.particles();
         double surface = 0, umax = 0;
         for (std::size_t i = 0; i < s.n_fluid; ++i) {
             // No particle crosses a wall: every fluid particle stays inside the wall lines.
-            ASSERT_GT(s.x[i], -0.005)
-                << "particle " << i << " crossed the left wall at t = " << sim.time();
-            ASSERT_LT(s.x[i], 0.505)
-                << "particle " << i << " crossed the right wall at t = " << sim.time();
-            ASSERT_GT(s.y[i], -0.005)
-                << "particle " << i << " crossed the floor at t = " << sim.time();
+            if (crossed.empty() && (s.x[i] <= -0.005 || s.x[i] >= 0.505 || s.y[i] <= -0.005))
+                crossed = fmt::format("particle {} crossed a wall at ({:.4f}, {:.4f}) m, t = {} s",
+                                      i, s.x[i], s.y[i], sim.time());
             if (s.x[i] > 0.1 && s.x[i] < 0.4)
                 surface = std::max(surface, s.y[i] + 0.005);
             umax = std::max(umax, std::hypot(s.u[i], s.v[i]));
@@ -68,8 +64,19 @@ TEST(Hydrostatic, TankStaysAtRest) {
                 worst_ratio = ratio;
         }
     }
+};
+
+TEST(Hydrostatic, TankStaysAtRest) {
+    const sph::Scene sc = sph::loadSceneFromString(kTank, "tank.toml");
+    TankWatch w(sc.solver.physics.rho0, sc.solver.physics.gravity);
+    sph::run::Driver driver(sc);
+    driver.run(w);
+    const sph::Simulation& sim = driver.simulation();
+    EXPECT_TRUE(w.crossed.empty()) << w.crossed;
+    const double umax_early = w.umax_early, umax_late = w.umax_late, worst_ratio = w.worst_ratio;
+    ASSERT_GT(w.ratio_n, 0);
     EXPECT_EQ(sim.lostCount(), 0u);
-    const double mean_ratio = ratio_sum / ratio_n;
+    const double mean_ratio = w.ratio_sum / w.ratio_n;
     std::printf("hydrostatic tank: bottom p / (rho0 g H) over t = 1.5..2 s: mean %.3f, worst %.3f; "
                 "|u|max %.3f m/s (t <= 0.5 s), %.3f m/s (t >= 1.5 s)\n",
                 mean_ratio, worst_ratio, umax_early, umax_late);

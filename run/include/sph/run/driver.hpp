@@ -1,0 +1,82 @@
+#pragma once
+// The one run driver: Scene -> Simulation -> relaxation -> output schedule -> step loop. The CLI
+// (`run`, `sweep`), every test and the benchmarks run cases through it, so a run means the same
+// thing everywhere: the same relaxation rule, the same output stops (each stop shortens a step,
+// so the stops are part of the numerical result), the same metrics rows.
+#include "sph/metrics.hpp"
+#include "sph/scene.hpp"
+#include "sph/simulation.hpp"
+
+#include <vector>
+
+namespace sph::run {
+
+/// One stop of the output schedule and what is due there.
+struct Event {
+    double t = 0;
+    bool metrics = false; ///< a metrics row
+    bool frame = false;   ///< a movie / PNG-sequence frame
+    bool panel = false;   ///< a figure panel
+    bool snapshot() const { return frame || panel; }
+};
+
+/// The stops of a run to `end`: a metrics row every plan.metrics_interval (k * interval, from 0),
+/// a frame every plan.frame_interval when the plan writes a movie, GIF or PNG frames, a panel at
+/// each of plan.times, and a metrics row at `end`. Stops within 1e-9 max(1, t) s are one stop.
+std::vector<Event> schedule(const OutputPlan& plan, double end);
+
+/// What a run reports while it goes. Every callback defaults to nothing.
+class RunSink {
+public:
+    virtual ~RunSink() = default;
+    /// After every step, relaxation steps included (time() < 0 while relaxing).
+    virtual void step(const Simulation&) {}
+    /// The relaxation has ended: gates removed, clock at t = 0, fluid at rest.
+    virtual void relaxed(const Simulation&) {}
+    /// A metrics row is due (event.metrics).
+    virtual void metrics(const Simulation&, const Metrics&) {}
+    /// A frame and/or a panel is due; sim.snapshot() is the picture (made only if wanted).
+    virtual void snapshot(const Simulation&, const Event&) {}
+};
+
+/// The relaxation rule: a scene settles before t = 0 when it asks for a relaxation time
+/// (time.relax > 0) or has gates to remove at t = 0.
+bool needsRelaxation(const Scene& scene);
+
+class Driver {
+public:
+    /// Builds the simulation from the scene (kept by reference: it must outlive the driver).
+    explicit Driver(const Scene& scene);
+
+    /// Relaxes by the rule above (once; later calls do nothing).
+    void relax(RunSink& sink);
+    /// Relaxes if not done yet, then steps through schedule() to time.end, calling the sink at
+    /// each stop. Throws InstabilityError (from the guards) when the run goes unstable; what
+    /// the sink received until then stays valid.
+    void run(RunSink& sink);
+    void run() {
+        RunSink none;
+        run(none);
+    }
+
+    Simulation& simulation() { return sim_; }
+    const Simulation& simulation() const { return sim_; }
+    const Scene& scene() const { return scene_; }
+    const std::vector<Event>& events() const { return events_; }
+    bool relaxed() const { return relaxed_; }
+
+private:
+    const Scene& scene_;
+    Simulation sim_;
+    std::vector<Event> events_;
+    bool relaxed_ = false;
+};
+
+/// Every metrics row of a run, in order (for tests and sweeps that only need the numbers).
+class MetricsRecorder : public RunSink {
+public:
+    void metrics(const Simulation&, const Metrics& m) override { rows.push_back(m); }
+    std::vector<Metrics> rows;
+};
+
+} // namespace sph::run

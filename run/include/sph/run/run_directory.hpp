@@ -1,0 +1,89 @@
+#pragma once
+// A run directory, written and read in one place: case.toml, metrics.csv, snapshots/NNNNN.sphsnap
+// with snapshots/index.csv, vtk/NNNNN.vtp with series.pvd, and run.json. `sphmovie run` writes
+// one through RunDirectoryWriter; `sphmovie render`, `sweep --collect` and the Python package
+// read them back. Formats: docs/FORMATS.md.
+#include "sph/append_file.hpp"
+#include "sph/metrics.hpp"
+#include "sph/scene.hpp"
+#include "sph/snapshot.hpp"
+#include "sph/snapshot_io.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sph::run {
+
+/// One line of snapshots/index.csv.
+struct IndexEntry {
+    std::string file; ///< file name inside snapshots/ (no directory part)
+    double t = 0;
+    std::int64_t step = 0;
+    bool frame = false, panel = false;
+};
+
+class RunDirectoryWriter {
+public:
+    /// Creates `dir` (and snapshots/, vtk/ when the scene writes VTK), writes case.toml and
+    /// starts metrics.csv, snapshots/index.csv and, with VTK on, series.pvd.
+    RunDirectoryWriter(std::filesystem::path dir, const Scene& scene);
+
+    void metrics(const Metrics& m);
+    /// Writes snapshots/NNNNN.sphsnap (and vtk/NNNNN.vtp) and appends its index record.
+    void snapshot(const Snapshot& s, bool frame, bool panel);
+
+    const std::filesystem::path& dir() const { return dir_; }
+    /// Wall seconds spent writing snapshot and VTK files.
+    double ioSeconds() const { return io_s_; }
+    int snapshotCount() const { return count_; }
+
+private:
+    std::filesystem::path dir_;
+    MetricsSpec spec_;
+    bool vtk_;
+    AppendFile metrics_, index_;
+    std::unique_ptr<PvdSeries> pvd_;
+    int count_ = 0;
+    double io_s_ = 0;
+};
+
+/// The files of a run directory, by name (one place for the layout).
+struct RunFiles {
+    std::filesystem::path dir;
+    std::filesystem::path caseToml() const { return dir / "case.toml"; }
+    std::filesystem::path metricsCsv() const { return dir / "metrics.csv"; }
+    std::filesystem::path runJson() const { return dir / "run.json"; }
+    std::filesystem::path snapshots() const { return dir / "snapshots"; }
+    std::filesystem::path index() const { return dir / "snapshots" / "index.csv"; }
+    std::filesystem::path pvd() const { return dir / "series.pvd"; }
+};
+
+/// Throws InputError unless `dir` holds case.toml and snapshots/index.csv.
+void requireRunDirectory(const std::filesystem::path& dir);
+
+/// Reads snapshots/index.csv. Throws IoError naming the file and line for a malformed record or
+/// a snapshot name that is not a plain file name inside snapshots/.
+std::vector<IndexEntry> readSnapshotIndex(const std::filesystem::path& run_dir);
+
+/// The snapshot an index entry names.
+Snapshot readIndexedSnapshot(const std::filesystem::path& run_dir, const IndexEntry& e);
+
+/// run.json, written atomically (temp file + rename).
+void writeRunJson(const std::filesystem::path& dir, const nlohmann::json& j);
+/// run.json of a run directory, or nothing when there is none. Throws IoError when it exists
+/// but is not valid JSON.
+std::optional<nlohmann::json> readRunJson(const std::filesystem::path& dir);
+
+/// The run.json fields every run has: status ("completed", "unstable"), the error message, the
+/// scene's particle counts, steps, relaxation, lost particles, the limiting step criteria, the
+/// solver phase times and the effective settings. The caller adds what it measured itself (wall
+/// time, media times, version, case file hash).
+nlohmann::json runRecord(const Scene& scene, const Simulation& sim, const std::string& status,
+                         const std::string& error);
+
+} // namespace sph::run

@@ -1,0 +1,159 @@
+#include "sph/run/run_directory.hpp"
+
+#include "sph/atomic_file.hpp"
+#include "sph/error.hpp"
+
+#include <chrono>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace sph::run {
+namespace {
+
+constexpr const char* kIndexHeader = "file,t,step,frame,panel";
+
+fs::path prepared(const fs::path& dir, const Scene& scene) {
+    fs::create_directories(dir / "snapshots");
+    if (scene.output.vtk)
+        fs::create_directories(dir / "vtk");
+    writeFileAtomic(RunFiles{dir}.caseToml(), scene.effective_toml);
+    return dir;
+}
+
+} // namespace
+
+RunDirectoryWriter::RunDirectoryWriter(fs::path dir, const Scene& scene)
+    : dir_(prepared(dir, scene)), spec_(scene.metrics), vtk_(scene.output.vtk),
+      metrics_(RunFiles{dir_}.metricsCsv(), metricsCsvHeader(scene.metrics) + "\n"),
+      index_(RunFiles{dir_}.index(), std::string(kIndexHeader) + "\n") {
+    if (vtk_)
+        pvd_ = std::make_unique<PvdSeries>(RunFiles{dir_}.pvd());
+}
+
+void RunDirectoryWriter::metrics(const Metrics& m) {
+    metrics_.append(metricsCsvRow(m, spec_) + "\n");
+}
+
+void RunDirectoryWriter::snapshot(const Snapshot& s, bool frame, bool panel) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string name = fmt::format("{:05d}", count_++);
+    writeSnapshot(dir_ / "snapshots" / (name + ".sphsnap"), s);
+    index_.append(
+        fmt::format("{}.sphsnap,{:.9g},{},{},{}\n", name, s.time, s.step, int(frame), int(panel)));
+    if (vtk_) {
+        writeVtp(dir_ / "vtk" / (name + ".vtp"), s);
+        pvd_->add(s.time, "vtk/" + name + ".vtp");
+    }
+    io_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void requireRunDirectory(const fs::path& dir) {
+    const RunFiles f{dir};
+    if (!fs::is_regular_file(f.caseToml()) || !fs::is_regular_file(f.index()))
+        throw InputError(fmt::format("'{}' is not a sphmovie run directory (expected {} and {}); "
+                                     "run `sphmovie run CASE -o DIR` first",
+                                     dir.string(), f.caseToml().string(), f.index().string()));
+}
+
+std::vector<IndexEntry> readSnapshotIndex(const fs::path& run_dir) {
+    const fs::path file = RunFiles{run_dir}.index();
+    std::ifstream in(file);
+    if (!in)
+        throw IoError("cannot read " + file.string());
+    std::string line;
+    if (!std::getline(in, line) || line != kIndexHeader)
+        throw IoError(fmt::format("{}: first line must be '{}'", file.string(), kIndexHeader));
+    std::vector<IndexEntry> out;
+    int lineno = 1;
+    while (std::getline(in, line)) {
+        ++lineno;
+        if (line.empty())
+            continue;
+        auto bad = [&](const std::string& why) {
+            return IoError(fmt::format("{}:{}: {} in '{}' (expected {})", file.string(), lineno,
+                                       why, line, "NNNNN.sphsnap,t,step,frame,panel"));
+        };
+        std::stringstream ss(line);
+        std::string cells[5], extra;
+        for (auto& c : cells)
+            if (!std::getline(ss, c, ','))
+                throw bad("too few fields");
+        if (std::getline(ss, extra, ','))
+            throw bad("too many fields");
+        IndexEntry e;
+        e.file = cells[0];
+        if (e.file.empty() || e.file.find('/') != std::string::npos ||
+            e.file.find('\\') != std::string::npos || e.file == "." || e.file == "..")
+            throw bad("snapshot name is not a plain file name inside snapshots/");
+        try {
+            std::size_t used = 0;
+            e.t = std::stod(cells[1], &used);
+            if (used != cells[1].size() || !std::isfinite(e.t))
+                throw bad("time is not a finite number");
+            e.step = std::stoll(cells[2], &used);
+            if (used != cells[2].size())
+                throw bad("step is not an integer");
+        } catch (const std::logic_error&) {
+            throw bad("unreadable number");
+        }
+        if ((cells[3] != "0" && cells[3] != "1") || (cells[4] != "0" && cells[4] != "1"))
+            throw bad("frame and panel must be 0 or 1");
+        e.frame = cells[3] == "1";
+        e.panel = cells[4] == "1";
+        out.push_back(std::move(e));
+    }
+    return out;
+}
+
+Snapshot readIndexedSnapshot(const fs::path& run_dir, const IndexEntry& e) {
+    return readSnapshot(RunFiles{run_dir}.snapshots() / e.file);
+}
+
+void writeRunJson(const fs::path& dir, const nlohmann::json& j) {
+    writeFileAtomic(RunFiles{dir}.runJson(), j.dump(2) + "\n");
+}
+
+std::optional<nlohmann::json> readRunJson(const fs::path& dir) {
+    const fs::path file = RunFiles{dir}.runJson();
+    std::ifstream in(file);
+    if (!in)
+        return std::nullopt;
+    try {
+        return nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw IoError(file.string() + " is not valid JSON: " + e.what());
+    }
+}
+
+nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::string& status,
+                         const std::string& error) {
+    nlohmann::json j;
+    j["status"] = status;
+    if (!error.empty())
+        j["error"] = error;
+    j["name"] = sc.name;
+    j["n_fluid"] = sc.particles.n_fluid;
+    j["n_boundary"] = sc.particles.nBoundary() - sc.n_gate_particles;
+    j["n_wall"] = sc.n_wall_particles;
+    j["n_obstacle"] = sc.n_obstacle_particles;
+    j["n_gate"] = sc.n_gate_particles;
+    j["relax_steps"] = sim.relaxSteps();
+    j["steps"] = sim.steps();
+    j["t_end"] = sim.time();
+    j["fluid_lost"] = sim.lostCount();
+    nlohmann::json limits;
+    for (int l = 0; l < 5; ++l)
+        limits[std::string(stepLimitName(static_cast<StepLimit>(l)))] = sim.limitCounts()[l];
+    j["step_limits"] = limits;
+    nlohmann::json phases;
+    for (int p = 0; p < PhaseTimes::Count; ++p)
+        phases[std::string(PhaseTimes::names[p])] = sim.phaseTimes().seconds[p];
+    j["solver_seconds"] = phases;
+    j["settings"] = nlohmann::json::parse(sc.effective_json);
+    return j;
+}
+
+} // namespace sph::run
