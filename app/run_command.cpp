@@ -68,11 +68,20 @@ void say(bool quiet, const std::string& s) {
         std::printf("%s\n", s.c_str());
 }
 
-std::vector<Override> parseSets(const std::vector<std::string>& sets) {
+/// The overrides of a command line: the quality preset's keys, then every --set (so --set wins).
+std::vector<Override> parseSets(const std::vector<std::string>& sets,
+                                const std::string& quality = {}) {
     std::vector<Override> out;
+    for (const auto& s : qualitySets(quality))
+        out.push_back(parseOverride(s));
     for (const auto& s : sets)
         out.push_back(parseOverride(s));
     return out;
+}
+
+void printNotes(const Scene& sc) {
+    for (const auto& n : sc.notes)
+        std::fprintf(stderr, "sphmovie: note: %s\n", n.c_str());
 }
 
 } // namespace
@@ -114,7 +123,11 @@ public:
                             ? fmt::format("; removed the gate ({} particles)", sc_.n_gate_particles)
                             : std::string()));
     }
-    void metrics(const Simulation&, const Metrics& m) override { files_.metrics(m); }
+    void metrics(const Simulation&, const Metrics& m) override {
+        files_.metrics(m);
+        rows_.push_back(m);
+    }
+    const std::vector<Metrics>& rows() const { return rows_; }
     void snapshot(const Simulation& sim, const run::Event& ev) override {
         const Snapshot snap = sim.snapshot();
         files_.snapshot(snap, ev.frame, ev.panel);
@@ -130,6 +143,7 @@ private:
     Progress& progress_;
     bool quiet_;
     const Scene& sc_;
+    std::vector<Metrics> rows_;
 };
 
 } // namespace
@@ -137,7 +151,9 @@ private:
 int runCommand(const RunOptions& opt) {
     if (opt.threads > 0)
         omp_set_num_threads(opt.threads);
-    const Scene sc = loadScene(opt.case_file, parseSets(opt.sets));
+    const Scene sc = loadScene(opt.case_file, parseSets(opt.sets, opt.quality));
+    if (!opt.quiet)
+        printNotes(sc);
     const std::filesystem::path dir =
         opt.out_dir.empty() ? "out" / std::filesystem::path(sc.name) : opt.out_dir;
     run::RunDirectoryWriter files(dir, sc);
@@ -177,11 +193,13 @@ int runCommand(const RunOptions& opt) {
         written = media.finish();
     const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
 
-    nlohmann::json j = run::runRecord(sc, sim, status, error);
+    nlohmann::json j = run::runRecord(sc, sim, status, error, sink.rows());
     j["version"] = SPH_VERSION;
     j["case_file"] = opt.case_file.string();
     j["case_sha256"] = sha256File(opt.case_file);
     j["overrides"] = opt.sets;
+    j["quality"] = opt.quality;
+    j["notes"] = sc.notes;
     j["wall_s"] = wall;
     j["threads"] = omp_get_max_threads();
     const SinkTimes& mt = media.times();
@@ -202,6 +220,10 @@ int runCommand(const RunOptions& opt) {
                                "{:.0f}% of the wall time",
                                sim.steps(), sim.time(), wall, double(sim.steps()) / wall,
                                100.0 * j["media_fraction"].get<double>()));
+    for (const auto& [name, v] : j["errors"].items())
+        if (!v.is_null())
+            say(opt.quiet, fmt::format("  {:<22} {:+.4f}   {}", name, v.get<double>(),
+                                       j["error_meanings"][name].get<std::string>()));
     for (const auto& w : written)
         say(opt.quiet, "  wrote " + w.string());
     const run::RunFiles rf{dir};
@@ -210,8 +232,10 @@ int runCommand(const RunOptions& opt) {
     return 0;
 }
 
-int checkCommand(const std::string& case_file, const std::vector<std::string>& sets) {
-    const Scene sc = loadScene(case_file, parseSets(sets));
+int checkCommand(const std::string& case_file, const std::vector<std::string>& sets,
+                 const std::string& quality) {
+    const Scene sc = loadScene(case_file, parseSets(sets, quality));
+    printNotes(sc);
     std::printf("%s: ok\n  particles: %zu fluid + %zu boundary (%zu wall, %zu obstacle), %zu gate\n"
                 "  dx = %g m, h = %g m, c0 = %.3f m/s, end = %g s, relax = %g s\n",
                 case_file.c_str(), sc.particles.n_fluid,

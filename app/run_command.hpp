@@ -11,6 +11,7 @@ struct RunOptions {
     std::filesystem::path case_file;
     std::filesystem::path out_dir; ///< empty = out/<case name>
     std::vector<std::string> sets;
+    std::string quality; ///< --quality preset ("" = none); its keys apply before `sets`
     bool quiet = false;
     int threads = 0; ///< 0 = OpenMP default
 };
@@ -29,7 +30,8 @@ struct RenderOptions {
 int renderCommand(const RenderOptions& opt);
 
 /// `sphmovie check`: load and validate a case, print its particle counts and derived settings.
-int checkCommand(const std::string& case_file, const std::vector<std::string>& sets);
+int checkCommand(const std::string& case_file, const std::vector<std::string>& sets,
+                 const std::string& quality);
 
 /// SHA-256 of a file as lowercase hex.
 std::string sha256File(const std::filesystem::path& path);

@@ -1,7 +1,17 @@
 # sph_run: the one run driver (Scene -> relaxation -> output schedule -> step loop, reported to a
-# sink) and the run directory's files (snapshots and their index, VTK, metrics.csv, run.json),
-# written and read here only. No GL, PNG or video: render/ and media/ are wired in app/.
-add_library(sph_run STATIC src/driver.cpp src/run_directory.cpp src/snapshot_io.cpp)
+# sink), the run directory's files (snapshots and their index, VTK, metrics.csv, run.json),
+# written and read here only, and the error metrics of a run against its references. No GL, PNG
+# or video: render/ and media/ are wired in app/.
+set(_data ${PROJECT_SOURCE_DIR}/tests/data)
+file(READ ${_data}/martin_moyce_1952_square_front.csv MM_FRONT)
+file(READ ${_data}/martin_moyce_1952_square_height.csv MM_HEIGHT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${_data}/martin_moyce_1952_square_front.csv
+             ${_data}/martin_moyce_1952_square_height.csv)
+configure_file(src/reference_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/reference_data.cpp @ONLY)
+
+add_library(sph_run STATIC src/driver.cpp src/errors.cpp src/run_directory.cpp src/sweep.cpp
+                           src/snapshot_io.cpp ${CMAKE_CURRENT_BINARY_DIR}/reference_data.cpp)
 target_include_directories(sph_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_run PUBLIC sph_cases sph_solver sph_common nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt sph_warnings)
+                      PRIVATE fmt::fmt OpenSSL::Crypto sph_warnings)

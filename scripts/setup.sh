@@ -11,6 +11,8 @@ PACKAGES=(
     libgtest-dev libgmock-dev libbenchmark-dev
     libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev
     libfreetype-dev libfontconfig-dev fonts-dejavu-core
+    python3 python3-numpy python3-matplotlib python3-pytest
+    parallel
 )
 
 missing=()

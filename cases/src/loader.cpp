@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -478,13 +479,20 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             fail(o.at(*t.get("max")), fmt::format("fluid.{}: max must exceed min by at least one "
                                                   "particles.dx = {} in x and y",
                                                   b, cfg.dx));
-        if (std::abs(wx - std::round(wx)) > 1e-6 || std::abs(wy - std::round(wy)) > 1e-6)
-            fail(o.at(*t.get("max")),
-                 fmt::format("fluid.{}: the block is {:.6g} x {:.6g} m, not a whole number of "
-                             "particles.dx = {} m; adjust max or dx",
-                             b, blk.x1 - blk.x0, blk.y1 - blk.y0, cfg.dx));
-        blk.nx = static_cast<std::size_t>(std::lround(wx));
-        blk.ny = static_cast<std::size_t>(std::lround(wy));
+        // A block that is not a whole number of spacings holds the largest lattice that fits,
+        // from its min corner (so a block against a wall stays against it, and one ending at a
+        // wall or gate never runs into it); the note says what was built.
+        blk.nx = static_cast<std::size_t>(std::floor(wx + 1e-6));
+        blk.ny = static_cast<std::size_t>(std::floor(wy + 1e-6));
+        if (std::abs(wx - double(blk.nx)) > 1e-6 || std::abs(wy - double(blk.ny)) > 1e-6) {
+            const double asked_x = blk.x1 - blk.x0, asked_y = blk.y1 - blk.y0;
+            blk.x1 = blk.x0 + double(blk.nx) * cfg.dx;
+            blk.y1 = blk.y0 + double(blk.ny) * cfg.dx;
+            sc.notes.push_back(fmt::format(
+                "fluid.{}: {:.6g} x {:.6g} m is not a whole number of particles.dx = {} m; "
+                "filled with {} x {} particles, {:.6g} x {:.6g} m from its min corner",
+                b, asked_x, asked_y, cfg.dx, blk.nx, blk.ny, blk.x1 - blk.x0, blk.y1 - blk.y0));
+        }
         if (wx * wy > kMaxParticles)
             fail(where, fmt::format("fluid.{} would hold {:.3g} particles; more than {:g} is not "
                                     "supported (increase particles.dx)",
@@ -550,12 +558,15 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                                                               : IntegratorType::PredictorCorrector;
 
     OutputPlan& op = sc.output;
-    op.times = s.list("output", "times");
-    for (double t : op.times)
-        if (t > tp.end + 1e-12)
-            fail(s.where("output", "times"), fmt::format("output.times has {} s, after time.end = "
-                                                         "{} s; raise time.end or drop the time",
-                                                         t, tp.end));
+    // Panels after time.end are dropped with a note, so that shortening a run is one --set.
+    std::vector<double> dropped;
+    for (double t : s.list("output", "times"))
+        (t > tp.end + 1e-12 ? dropped : op.times).push_back(t);
+    if (!dropped.empty())
+        sc.notes.push_back(fmt::format("output.times: {} panel(s) after time.end = {} s dropped "
+                                       "({} s); the figure shows the other {}",
+                                       dropped.size(), tp.end, fmt::join(dropped, ", "),
+                                       op.times.size()));
     std::sort(op.times.begin(), op.times.end());
     op.frame_interval = s.num("output", "frame_interval");
     op.metrics_interval = s.num("output", "metrics_interval");
@@ -644,6 +655,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     ParticleSet& ps = sc.particles;
     std::vector<geometry::Vec2> fluid_pts;
     std::vector<double> fluid_rho;
+    std::vector<std::uint8_t> fluid_edge; // on its block's outermost row or column
     for (const Block& b : blocks) {
         for (std::size_t j = 0; j < b.ny; ++j)
             for (std::size_t i = 0; i < b.nx; ++i) {
@@ -651,6 +663,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                 const double y = b.y0 + (double(j) + 0.5) * cfg.dx;
                 fluid_pts.push_back({x, y});
                 fluid_rho.push_back(densityFromPressure(ph.rho0 * ph.gravity * (b.y1 - y), ph));
+                fluid_edge.push_back(i == 0 || j == 0 || i + 1 == b.nx || j + 1 == b.ny);
             }
         sc.fluid_blocks.push_back({b.x0, b.y0, b.x1, b.y1, b.nx, b.ny});
     }
@@ -766,15 +779,42 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
         const double cell = std::max(2.0 * min_gap, std::sqrt(area / (2.0 * double(bnd.size()))));
         NeighbourGrid grid;
         grid.build(bx.data(), by.data(), bnd.size(), nullptr, cell, bb);
-        for (const auto& f : fluid_pts)
+        // A block edge that lands on a wall's particle line (a block laid out for one dx run at
+        // another: the bore's pond starts one 0.01 m column after the gate) loses that row or
+        // column, with a note; a particle deeper inside a block on a boundary particle means
+        // the geometry is wrong, and is an error.
+        std::vector<std::uint8_t> drop(fluid_pts.size(), 0);
+        std::size_t dropped = 0;
+        for (std::size_t p = 0; p < fluid_pts.size(); ++p) {
+            const auto& f = fluid_pts[p];
             grid.forEachCandidate(f.x, f.y, [&](std::size_t k) {
-                if (std::abs(f.x - bx[k]) < min_gap && std::abs(f.y - by[k]) < min_gap)
+                if (!(std::abs(f.x - bx[k]) < min_gap && std::abs(f.y - by[k]) < min_gap))
+                    return;
+                if (!fluid_edge[p])
                     fail(o.file(),
                          fmt::format("a fluid particle at ({:.4f}, {:.4f}) m lies within {} m of a "
                                      "boundary particle at ({:.4f}, {:.4f}) m: a [[fluid]] block "
                                      "overlaps a [[wall]] or [[obstacle]]; move one of them",
                                      f.x, f.y, min_gap, bx[k], by[k]));
+                dropped += !drop[p];
+                drop[p] = 1;
             });
+        }
+        if (dropped > 0) {
+            std::size_t w = 0;
+            for (std::size_t p = 0; p < fluid_pts.size(); ++p)
+                if (!drop[p]) {
+                    fluid_pts[w] = fluid_pts[p];
+                    fluid_rho[w] = fluid_rho[p];
+                    ++w;
+                }
+            fluid_pts.resize(w);
+            fluid_rho.resize(w);
+            sc.notes.push_back(fmt::format(
+                "{} fluid particle(s) on a block's edge fell within {} m of a wall's particles "
+                "at particles.dx = {} m and were left out",
+                dropped, min_gap, cfg.dx));
+        }
     }
 
     ps.n_fluid = fluid_pts.size();
@@ -878,6 +918,44 @@ std::string caseKeyReference() {
             k.unit, k.help);
     }
     return out;
+}
+
+} // namespace sph
+
+namespace sph {
+
+// Chosen from the measured cost/accuracy trade of both shipped cases (README "Cost and
+// accuracy", regenerated by bench/quality_table.sh): the spacing is what moves cost and error;
+// CFL, the integrator and the boundary force barely move either (see the sweeps there).
+const std::vector<QualityPreset>& qualityPresets() {
+    static const std::vector<QualityPreset> p = {
+        {"draft",
+         {"particles.dx=0.02", "time.relax=0.15"},
+         "dx = 0.02 m, 0.15 s relaxation: a quarter of the particles, for trying a scene out"},
+        {"paper", {"particles.dx=0.01"}, "dx = 0.01 m: the paper's resolution (the cases' own)"},
+        {"fine", {"particles.dx=0.005"}, "dx = 0.005 m: four times the paper's particles"},
+    };
+    return p;
+}
+
+std::vector<std::string> qualitySets(const std::string& name) {
+    if (name.empty())
+        return {};
+    std::vector<std::string_view> names;
+    for (const auto& q : qualityPresets()) {
+        if (q.name == name)
+            return q.sets;
+        names.push_back(q.name);
+    }
+    const std::string near = nearest(name, names);
+    throw InputError(fmt::format("--quality '{}' is not a preset; the presets are draft, paper and "
+                                 "fine{}",
+                                 name,
+                                 near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
+}
+
+std::string nearestName(std::string_view word, const std::vector<std::string_view>& candidates) {
+    return nearest(word, candidates);
 }
 
 } // namespace sph

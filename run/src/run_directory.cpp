@@ -2,6 +2,9 @@
 
 #include "sph/atomic_file.hpp"
 #include "sph/error.hpp"
+#include "sph/run/errors.hpp"
+
+#include <cmath>
 
 #include <chrono>
 #include <fmt/format.h>
@@ -129,7 +132,7 @@ std::optional<nlohmann::json> readRunJson(const fs::path& dir) {
 }
 
 nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::string& status,
-                         const std::string& error) {
+                         const std::string& error, const std::vector<Metrics>& rows) {
     nlohmann::json j;
     j["status"] = status;
     if (!error.empty())
@@ -152,6 +155,17 @@ nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::stri
     for (int p = 0; p < PhaseTimes::Count; ++p)
         phases[std::string(PhaseTimes::names[p])] = sim.phaseTimes().seconds[p];
     j["solver_seconds"] = phases;
+    nlohmann::json errors = nlohmann::json::object(), meaning = nlohmann::json::object();
+    for (const ErrorMetric& e : errorMetrics(sc, rows)) {
+        errors[e.name] = std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json();
+        meaning[e.name] = e.meaning;
+    }
+    j["errors"] = errors;
+    j["error_meanings"] = meaning;
+    nlohmann::json ref = nlohmann::json::object();
+    for (const auto& [name, v] : referenceValues(sc))
+        ref[name] = v;
+    j["reference"] = ref;
     j["settings"] = nlohmann::json::parse(sc.effective_json);
     return j;
 }

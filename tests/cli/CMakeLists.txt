@@ -15,3 +15,15 @@ sph_cli_test(RunCli.Version unit 0 "sphmovie" --version)
 sph_cli_test(RunCli.UnstableRunStopsWithDiagnosis validation 3 "unstable at step"
              run ${_case} -o ${_out}/unstable -q --set time.cfl=1.9 --set time.relax=0
              --set time.end=0.6 --set output.times=[] --set output.movie=false)
+
+# `sphmovie sweep` end to end (local runs, restart, plan + GNU parallel + collect, unstable and
+# missing runs, bad input); sweep.png/.pdf are required when a plotting Python was found.
+if(SPH_PYTHON_EXECUTABLE)
+    set(_plots 1)
+else()
+    set(_plots 0)
+endif()
+add_test(NAME SweepCli.EndToEnd
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:sphmovie> ${_case}
+                 ${_out}/sweep ${_plots})
+set_tests_properties(SweepCli.EndToEnd PROPERTIES LABELS unit TIMEOUT 300)

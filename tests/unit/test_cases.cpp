@@ -102,24 +102,74 @@ TEST(Cases, ArrayEntriesCanBeOverridden) {
     EXPECT_NE(msg.find("1 [[fluid]] entries"), std::string::npos) << msg;
 }
 
-TEST(Cases, FluidNotOnTheLattice) {
-    const std::string msg = errorOf(R"(
+// A block that is not a whole number of spacings is filled with the largest lattice that fits
+// from its min corner, and the scene says so: sweeps over particles.dx must run at any dx.
+TEST(Cases, FluidNotOnTheLatticeIsFilledFromItsMinCorner) {
+    const auto sc = sph::loadSceneFromString(R"(
+[particles]
+dx = 0.01
 [[fluid]]
 min = [0.0, 0.0]
 max = [0.105, 0.1]
-)");
-    EXPECT_NE(msg.find("not a whole number of particles.dx"), std::string::npos) << msg;
+)",
+                                             "lattice.toml");
+    ASSERT_EQ(sc.fluid_blocks.size(), 1u);
+    EXPECT_EQ(sc.fluid_blocks[0].columns, 10u);
+    EXPECT_EQ(sc.fluid_blocks[0].rows, 10u);
+    EXPECT_NEAR(sc.fluid_blocks[0].xmax, 0.1, 1e-12);
+    EXPECT_EQ(sc.particles.n_fluid, 100u);
+    ASSERT_EQ(sc.notes.size(), 1u);
+    EXPECT_NE(sc.notes[0].find("not a whole number of particles.dx"), std::string::npos)
+        << sc.notes[0];
+    EXPECT_NE(sc.notes[0].find("10 x 10 particles"), std::string::npos) << sc.notes[0];
+}
+
+TEST(Cases, BothShippedCasesLoadAtAnyDx) {
+    for (const char* file : {"cases/dam_break.toml", "cases/bore.toml"})
+        for (const char* dx : {"0.05", "0.04", "0.03", "0.02", "0.015", "0.0075"}) {
+            SCOPED_TRACE(std::string(file) + " dx = " + dx);
+            const auto sc = sph::loadScene(std::string(SPH_SOURCE_DIR) + "/" + file,
+                                           {sph::parseOverride(std::string("particles.dx=") + dx)});
+            EXPECT_GT(sc.particles.n_fluid, 0u);
+        }
+}
+
+TEST(Cases, PanelsAfterTheEndAreDroppedWithANote) {
+    const auto sc = sph::loadScene(std::string(SPH_SOURCE_DIR) + "/cases/dam_break.toml",
+                                   {sph::parseOverride("time.end=0.15")});
+    EXPECT_EQ(sc.output.times, (std::vector<double>{0.0, 0.1}));
+    ASSERT_FALSE(sc.notes.empty());
+    EXPECT_NE(sc.notes.back().find("4 panel(s) after time.end = 0.15 s dropped"), std::string::npos)
+        << sc.notes.back();
 }
 
 TEST(Cases, FluidOverlappingAWall) {
+    // A wall through the middle of a block: the geometry is wrong, and that is an error.
     const std::string msg = errorOf(R"(
 [[fluid]]
 min = [0.0, 0.0]
 max = [0.1, 0.1]
 [[wall]]
-points = [[0.01, 0.2], [0.01, 0.0]]
+points = [[0.05, 0.2], [0.05, 0.0]]
 )");
     EXPECT_NE(msg.find("overlaps"), std::string::npos) << msg;
+}
+
+TEST(Cases, BlockEdgeOnAWallLineIsLeftOutWithANote) {
+    // The wall's particle line (dx/2 outside its face at x = 0.09) runs along the block's last
+    // column: that column is left out, as at the bore's gate at coarse dx.
+    const auto sc = sph::loadSceneFromString(R"(
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[[wall]]
+points = [[0.09, 0.0], [0.09, 0.2]]
+)",
+                                             "edge.toml");
+    EXPECT_EQ(sc.particles.n_fluid, 90u);
+    ASSERT_FALSE(sc.notes.empty());
+    EXPECT_NE(sc.notes.back().find("10 fluid particle(s) on a block's edge"), std::string::npos)
+        << sc.notes.back();
 }
 
 TEST(Cases, SyntaxErrorHasLineAndColumn) {

@@ -3,9 +3,6 @@
 // collected; no rendering.
 #include "sph/run/driver.hpp"
 
-#include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -44,38 +41,6 @@ CaseRun runCase(const std::string& case_file, const std::vector<Override>& overr
 
 inline CaseRun runCase(const std::string& case_file, const std::vector<Override>& overrides = {}) {
     return runCase(case_file, overrides, [](const Simulation&) {});
-}
-
-/// Linear interpolation of a metrics column at time t.
-template <class Get> double interpolate(const std::vector<Metrics>& rows, double t, Get get) {
-    for (std::size_t i = 1; i < rows.size(); ++i)
-        if (rows[i].t >= t) {
-            const double w = (t - rows[i - 1].t) / (rows[i].t - rows[i - 1].t);
-            return (1 - w) * get(rows[i - 1]) + w * get(rows[i]);
-        }
-    return get(rows.back());
-}
-
-/// Two-column CSV with '#' comment lines and a header row.
-inline std::vector<std::pair<double, double>> readTable(const std::string& path) {
-    std::ifstream in(path);
-    std::vector<std::pair<double, double>> out;
-    std::string line;
-    bool header = true;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#')
-            continue;
-        if (header) {
-            header = false;
-            continue;
-        }
-        std::stringstream ss(line);
-        double a, b;
-        char comma;
-        if (ss >> a >> comma >> b)
-            out.emplace_back(a, b);
-    }
-    return out;
 }
 
 } // namespace sph::testing

@@ -4,6 +4,9 @@
 // 0.28 m high moving at about 4.1 m/s) are printed beside them.
 #include "run_case.hpp"
 #include "sph/analytic.hpp"
+#include "sph/run/errors.hpp"
+
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -16,26 +19,19 @@ TEST(Bore, HeightAndSpeedAgainstStoker) {
     EXPECT_EQ(run.lost, 0u);
 
     // Speed: least-squares slope of bore_x(t) over 0.3..0.5 s, once the bore has formed and
-    // before it reaches the far wall (Stoker: t ~ 0.515 s).
-    double st_ = 0, sx = 0, stt = 0, stx = 0, hsum = 0;
-    int n = 0, nh = 0;
-    for (const auto& m : run.rows) {
-        if (m.t < 0.3 - 1e-9)
-            continue;
-        st_ += m.t;
-        sx += m.bore_x;
-        stt += m.t * m.t;
-        stx += m.t * m.bore_x;
-        ++n;
-        if (m.t >= 0.35 - 1e-9) {
-            hsum += m.bore_height;
-            ++nh;
-        }
+    // before it reaches the far wall (Stoker: t ~ 0.515 s); height: mean over 0.35..0.5 s. The
+    // same numbers sphmovie writes into run.json ("errors") and sweeps tabulate.
+    double err_speed = NAN, err_height = NAN;
+    for (const auto& e : sph::run::errorMetrics(run.scene, run.rows)) {
+        if (e.name == "err_bore_speed")
+            err_speed = e.value;
+        if (e.name == "err_bore_height")
+            err_height = e.value;
     }
-    ASSERT_GE(n, 10);
-    const double speed = (n * stx - st_ * sx) / (n * stt - st_ * st_);
-    const double height = hsum / nh;
+    ASSERT_TRUE(std::isfinite(err_speed) && std::isfinite(err_height))
+        << "the run does not cover the 0.3..0.5 s window";
     const double stoker_height = st.h2 - st.h1;
+    const double speed = st.bore_speed * (1 + err_speed), height = stoker_height * (1 + err_height);
     std::printf("bore: speed %.3f m/s (Stoker %.3f, %+.1f %%; paper 4.1, %+.1f %%), height %.3f m "
                 "(Stoker %.3f, %+.1f %%; paper 0.28, %+.1f %%)\n",
                 speed, st.bore_speed, 100 * (speed / st.bore_speed - 1), 100 * (speed / 4.1 - 1),

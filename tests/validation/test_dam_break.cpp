@@ -1,7 +1,9 @@
 // Dam break at dx = 0.01 m (cases/dam_break.toml) against the experiment of Martin & Moyce
 // (1952), square column a = 0.5 m: surge front Z = front_x / a and residual column height
-// H = column_height / a against T = t sqrt(g/a). Data: tests/data/ (source noted there).
+// H = column_height / a against T = t sqrt(g/a). Data: tests/data/ (source noted there), compiled
+// into sph_run.
 #include "run_case.hpp"
+#include "sph/run/errors.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,8 +17,7 @@ TEST(DamBreak, FrontAndColumnAgainstMartinMoyce) {
     const double a = 0.5, g = run.scene.solver.physics.gravity, tscale = std::sqrt(a / g);
     EXPECT_EQ(run.lost, 0u);
 
-    const auto front = sph::testing::readTable(std::string(SPH_TEST_DATA_DIR) +
-                                               "/martin_moyce_1952_square_front.csv");
+    const auto& front = sph::run::martinMoyceFront();
     ASSERT_FALSE(front.empty());
     double worst = 0, sum = 0;
     int n = 0;
@@ -25,9 +26,7 @@ TEST(DamBreak, FrontAndColumnAgainstMartinMoyce) {
         const double t = T * tscale;
         if (t > run.rows.back().t)
             break;
-        const double zs = sph::testing::interpolate(
-                              run.rows, t, [](const sph::Metrics& m) { return m.front_x; }) /
-                          a;
+        const double zs = sph::run::interpolateRows(run.rows, t, &sph::Metrics::front_x) / a;
         if (zs * a > 0.99) // the obstacle's near corner: the open-floor comparison ends here
             break;
         std::printf("  %.2f   %.2f    %.3f   %+.3f\n", T, Z, zs, zs - Z);
@@ -46,8 +45,7 @@ TEST(DamBreak, FrontAndColumnAgainstMartinMoyce) {
     // T = 1) or one that stalls.
     EXPECT_LT(worst, 0.25);
 
-    const auto height = sph::testing::readTable(std::string(SPH_TEST_DATA_DIR) +
-                                                "/martin_moyce_1952_square_height.csv");
+    const auto& height = sph::run::martinMoyceHeight();
     // From tau ~ 1.3 on, the first column of particles against the wall is held there by the
     // eq. (7) force and stands proud of the surface (measured: 0.056 a above the particles one
     // spacing further out at tau = 1.33, a film three or four particles wide by tau = 1.8). The
@@ -59,9 +57,7 @@ TEST(DamBreak, FrontAndColumnAgainstMartinMoyce) {
         const double t = T * tscale;
         if (t > run.rows.back().t)
             break;
-        const double hs = sph::testing::interpolate(
-                              run.rows, t, [](const sph::Metrics& m) { return m.column_height; }) /
-                          a;
+        const double hs = sph::run::interpolateRows(run.rows, t, &sph::Metrics::column_height) / a;
         std::printf("  tau %.2f  H(M&M) %.2f  H(SPH) %.3f  %+.3f%s\n", T, H, hs, hs - H,
                     T > kFilmTau ? "  (wall film: not asserted)" : "");
         if (T > kFilmTau) {

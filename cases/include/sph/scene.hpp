@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sph {
@@ -36,6 +37,10 @@ struct Scene {
     std::size_t n_gate_particles = 0; ///< removed at t = 0 (not counted as boundary)
     std::string effective_toml;       ///< every setting after defaults and overrides, as TOML
     std::string effective_json;       ///< the same as JSON (for run.json)
+    /// What the loader adjusted or warns about (a block filled to a whole number of spacings,
+    /// panels dropped after time.end, settings known to be poor), one line each, for `run` and
+    /// `check` to print before anything runs and run.json to keep.
+    std::vector<std::string> notes;
 };
 
 struct Override {
@@ -54,6 +59,22 @@ Scene loadScene(const std::filesystem::path& path, const std::vector<Override>& 
 /// Same, from TOML text (`origin` names it in messages).
 Scene loadSceneFromString(const std::string& toml_text, const std::string& origin,
                           const std::vector<Override>& overrides = {});
+
+/// A --quality preset: a named set of overrides chosen from the measured cost/accuracy trade
+/// (README "Cost and accuracy"). They apply before any --set, so an explicit --set wins.
+struct QualityPreset {
+    std::string name;
+    std::vector<std::string> sets; ///< "key=value" overrides
+    std::string summary;           ///< one line for --help and the README
+};
+const std::vector<QualityPreset>& qualityPresets();
+/// The overrides of preset `name` ("" = none). Throws InputError listing the presets (and the
+/// nearest one) for an unknown name.
+std::vector<std::string> qualitySets(const std::string& name);
+
+/// The candidate closest to `word` by edit distance, or "" when none is close (for "did you
+/// mean" suggestions).
+std::string nearestName(std::string_view word, const std::vector<std::string_view>& candidates);
 
 /// The documented key reference (table, key, type, default, range, meaning) as Markdown.
 std::string caseKeyReference();

@@ -81,9 +81,11 @@ std::optional<nlohmann::json> readRunJson(const std::filesystem::path& dir);
 
 /// The run.json fields every run has: status ("completed", "unstable"), the error message, the
 /// scene's particle counts, steps, relaxation, lost particles, the limiting step criteria, the
-/// solver phase times and the effective settings. The caller adds what it measured itself (wall
-/// time, media times, version, case file hash).
+/// solver phase times, the effective settings, and the error metrics of `rows` against the
+/// case's references ("errors", null where the run does not cover a metric's window; "reference":
+/// the reference values). The caller adds what it measured itself (wall time, media times,
+/// version, case file hash).
 nlohmann::json runRecord(const Scene& scene, const Simulation& sim, const std::string& status,
-                         const std::string& error);
+                         const std::string& error, const std::vector<Metrics>& rows);
 
 } // namespace sph::run

@@ -1,0 +1,175 @@
+#include "sweep_command.hpp"
+
+#include "sph/error.hpp"
+#include "sph/run/run_directory.hpp"
+#include "sph/run/sweep.hpp"
+#include "subprocess.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fmt/format.h>
+#include <map>
+#include <thread>
+
+#ifndef SPH_DATA_DIR
+#define SPH_DATA_DIR ""
+#endif
+
+namespace fs = std::filesystem;
+
+namespace sph::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Runs the unfinished runs of the plan, `jobs` at once, printing a line per finished run.
+void execute(const fs::path& dir, const run::SweepPlan& plan, int jobs, bool quiet) {
+    const fs::path exe = selfExecutable();
+    std::vector<const run::PlannedRun*> todo;
+    std::size_t done_before = 0;
+    for (const auto& r : plan.runs) {
+        if (run::runFinished(dir, r))
+            ++done_before;
+        else
+            todo.push_back(&r);
+    }
+    if (!quiet)
+        std::printf("sweep: %zu runs; %zu finished earlier (kept), %zu to run, %d at once, %d "
+                    "thread(s) each\n",
+                    plan.runs.size(), done_before, todo.size(), jobs, plan.threads);
+    std::fflush(stdout);
+    std::map<pid_t, std::pair<const run::PlannedRun*, Clock::time_point>> running;
+    std::size_t next = 0, finished = 0;
+    double busy_s = 0;
+    const auto t0 = Clock::now();
+    while (next < todo.size() || !running.empty()) {
+        while (next < todo.size() && running.size() < std::size_t(jobs)) {
+            const run::PlannedRun* r = todo[next++];
+            const fs::path rd = dir / "runs" / r->id;
+            // A stale run.json must not pass for this run's result if it dies early.
+            std::error_code ec;
+            fs::remove(rd / "run.json", ec);
+            running[spawn(run::jobArguments(dir, plan, *r, exe), rd / "log.txt")] = {r,
+                                                                                     Clock::now()};
+        }
+        int code = 0;
+        const pid_t pid = waitAny(code);
+        const auto it = running.find(pid);
+        if (it == running.end())
+            continue;
+        const auto [r, started] = it->second;
+        running.erase(it);
+        ++finished;
+        const double took = std::chrono::duration<double>(Clock::now() - started).count();
+        busy_s += took;
+        const std::size_t left = todo.size() - finished;
+        const double eta = busy_s / double(finished) * double(left) / double(jobs);
+        const char* what = code == 0 ? "completed" : code == 3 ? "unstable" : "FAILED";
+        if (!quiet)
+            std::printf("  [%zu/%zu] %s: %s in %.1f s (exit %d)   %zu left, ETA %.0f s\n",
+                        done_before + finished, plan.runs.size(), r->id.c_str(), what, took, code,
+                        left, eta);
+        std::fflush(stdout);
+    }
+    if (!quiet && !todo.empty())
+        std::printf("sweep: ran %zu runs in %.1f s\n", todo.size(),
+                    std::chrono::duration<double>(Clock::now() - t0).count());
+}
+
+int collectAndReport(const fs::path& dir, const run::SweepPlan& plan, bool quiet) {
+    const run::SweepResult res = run::collect(dir, plan);
+    run::writeSweepTables(dir, plan, res);
+    const bool plotted = runPlot(
+        {"sweep", (dir / "sweep.csv").string(), "--out", (dir / "sweep.png").string(), "--out",
+         (dir / "sweep.pdf").string(), "--title", plan.case_file.filename().string()});
+    int bad = 0;
+    for (const auto& row : res.rows)
+        if (row.status != "completed" && row.status != "unstable") {
+            ++bad;
+            std::fprintf(stderr, "sphmovie: sweep run %s %s%s (%s)\n", row.run.c_str(),
+                         row.status.c_str(),
+                         row.diagnosis.empty() ? "" : (": " + row.diagnosis).c_str(),
+                         (dir / row.dir).string().c_str());
+        }
+    if (!quiet) {
+        for (const auto& c : res.convergence)
+            std::printf("  %s\n", c.c_str());
+        std::printf("  wrote %s, %s%s\n", (dir / "sweep.csv").string().c_str(),
+                    (dir / "sweep.md").string().c_str(),
+                    plotted ? fmt::format(", {}, {}", (dir / "sweep.png").string(),
+                                          (dir / "sweep.pdf").string())
+                                  .c_str()
+                            : "");
+    }
+    return bad == 0 ? 0 : 5;
+}
+
+} // namespace
+
+int sweepCommand(const SweepOptions& opt) {
+    if (!opt.collect_dir.empty()) {
+        const run::SweepPlan plan = run::readPlan(opt.collect_dir);
+        return collectAndReport(opt.collect_dir, plan, opt.quiet);
+    }
+    if (opt.case_file.empty())
+        throw InputError("sweep needs a case file (or --collect DIR), e.g. sphmovie sweep "
+                         "cases/dam_break.toml --vary particles.dx=0.02,0.01 -o out/sweep");
+    if (opt.threads < 1 || opt.threads > 1024)
+        throw InputError(
+            fmt::format("sweep --threads {}: give 1 to 1024 OpenMP threads per run", opt.threads));
+    if (opt.jobs < 0 || opt.jobs > 1024)
+        throw InputError(fmt::format("sweep --jobs {}: give 1 to 1024 runs at once (0: cores / "
+                                     "threads per run)",
+                                     opt.jobs));
+    run::SweepPlan plan;
+    plan.case_file = opt.case_file;
+    plan.sets = opt.sets;
+    plan.quality = opt.quality;
+    plan.zip = opt.zip;
+    plan.threads = opt.threads;
+    for (const auto& v : opt.vary)
+        plan.vary.push_back(run::parseVary(v));
+    plan.runs = run::expandRuns(plan.vary, plan.zip);
+    if (!opt.plan_dir.empty() && !opt.out_dir.empty() && opt.plan_dir != opt.out_dir)
+        throw InputError("sweep: give --plan DIR or -o DIR, not both");
+    const fs::path dir = !opt.plan_dir.empty() ? opt.plan_dir
+                         : !opt.out_dir.empty()
+                             ? opt.out_dir
+                             : fs::path("out") / ("sweep-" + opt.case_file.stem().string());
+    run::writePlan(dir, plan, selfExecutable());
+    if (!opt.plan_dir.empty()) {
+        if (!opt.quiet)
+            std::printf("sweep plan of %zu runs in %s:\n  jobs.txt     one command per run, e.g.\n"
+                        "               parallel --jobs 2 < %s/jobs.txt\n"
+                        "               parallel --sshloginfile HOSTS < %s/jobs.txt\n"
+                        "  sweep.slurm  sbatch %s/sweep.slurm\n"
+                        "then: sphmovie sweep --collect %s\n",
+                        plan.runs.size(), dir.string().c_str(), dir.string().c_str(),
+                        dir.string().c_str(), dir.string().c_str(), dir.string().c_str());
+        return 0;
+    }
+    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+    const int jobs = opt.jobs > 0 ? opt.jobs : std::max(1, cores / opt.threads);
+    execute(dir, plan, jobs, opt.quiet);
+    return collectAndReport(dir, plan, opt.quiet);
+}
+
+int plotCommand(const PlotOptions& opt) {
+    run::requireRunDirectory(opt.run_dir);
+    std::vector<fs::path> out = opt.out;
+    if (out.empty())
+        out = {opt.run_dir / "metrics.png", opt.run_dir / "metrics.pdf"};
+    std::vector<std::string> args = {"run", opt.run_dir.string(), "--data", SPH_DATA_DIR};
+    for (const auto& o : out) {
+        args.push_back("--out");
+        args.push_back(o.string());
+    }
+    if (!runPlot(args))
+        throw Error("no plot made (see the message above)");
+    for (const auto& o : out)
+        std::printf("  wrote %s\n", o.string().c_str());
+    return 0;
+}
+
+} // namespace sph::app

@@ -1,0 +1,34 @@
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sph::app {
+
+struct SweepOptions {
+    std::filesystem::path case_file;
+    std::vector<std::string> vary; ///< KEY=V1,V2,...
+    std::vector<std::string> sets;
+    std::string quality;
+    bool zip = false;
+    int jobs = 0;    ///< runs at once; 0 = cores / threads
+    int threads = 1; ///< OpenMP threads per run
+    std::filesystem::path out_dir;
+    std::filesystem::path plan_dir;    ///< --plan DIR: write the plan there, run nothing
+    std::filesystem::path collect_dir; ///< --collect DIR
+    bool quiet = false;
+};
+
+/// `sphmovie sweep`: see README "Cost and accuracy". Exit 0 when every run finished (completed
+/// or unstable: an unstable run is a result of a sweep), 5 when some failed or are missing.
+int sweepCommand(const SweepOptions& opt);
+
+struct PlotOptions {
+    std::filesystem::path run_dir;
+    std::vector<std::filesystem::path> out; ///< default RUN_DIR/metrics.png and .pdf
+};
+
+/// `sphmovie plot`: a run's metrics against its references (Martin & Moyce, Stoker).
+int plotCommand(const PlotOptions& opt);
+
+} // namespace sph::app

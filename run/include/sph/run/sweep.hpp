@@ -1,0 +1,91 @@
+#pragma once
+// Sweeps: a case run for every combination of varied keys, each run an independent process of
+// `sphmovie run`. A sweep is a directory -- its plan (plan.json), one run directory per
+// combination under runs/ (holding the effective case.toml the run reads), jobs.txt (the exact
+// command of each run, one per line) and sweep.slurm (a SLURM job array over jobs.txt) -- so any
+// scheduler can run it; collecting reads the runs back into sweep.csv and sweep.md.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sph::run {
+
+/// One --vary KEY=V1,V2,...; values are TOML value texts (commas inside [...] do not split).
+struct Vary {
+    std::string key;
+    std::vector<std::string> values;
+};
+/// Throws InputError naming the text when it has no '=' or no value.
+Vary parseVary(const std::string& text);
+
+struct PlannedRun {
+    std::string id;                                          ///< directory name under runs/
+    std::vector<std::pair<std::string, std::string>> values; ///< the varied keys' values
+};
+
+struct SweepPlan {
+    std::filesystem::path case_file; ///< as given (absolute in plan.json)
+    std::vector<std::string> sets;   ///< --set applied to every run (after the preset)
+    std::string quality;             ///< --quality preset, or empty
+    std::vector<Vary> vary;
+    bool zip = false; ///< pair the lists instead of taking every combination
+    int threads = 1;  ///< OpenMP threads per run
+    std::vector<PlannedRun> runs;
+    /// The overrides of one run, in the order they apply: the sweep's defaults (no movie, no
+    /// VTK), the quality preset, the --set list, then the run's varied values.
+    std::vector<std::string> overridesOf(const PlannedRun& r) const;
+};
+
+/// Every combination of the varied values (the last --vary varying fastest), or with `zip` the
+/// i-th value of every list together (lists must then have one length: InputError otherwise).
+std::vector<PlannedRun> expandRuns(const std::vector<Vary>& vary, bool zip);
+
+/// Writes plan.json, runs/<id>/case.toml (each run's effective case, loaded and checked here:
+/// a bad value throws InputError naming the run), jobs.txt and sweep.slurm into `dir`.
+/// `exe` is the sphmovie binary the job lines call.
+void writePlan(const std::filesystem::path& dir, const SweepPlan& plan,
+               const std::filesystem::path& exe);
+SweepPlan readPlan(const std::filesystem::path& dir);
+
+/// The command line of run `r` (as in jobs.txt), as an argument vector.
+std::vector<std::string> jobArguments(const std::filesystem::path& dir, const SweepPlan& plan,
+                                      const PlannedRun& r, const std::filesystem::path& exe);
+
+/// Whether run `r` of the sweep in `dir` has finished (completed or unstable) on its planned
+/// case: its run.json exists and names the SHA-256 of runs/<id>/case.toml.
+bool runFinished(const std::filesystem::path& dir, const PlannedRun& r);
+
+/// One row of sweep.csv.
+struct SweepRow {
+    std::string run, status; ///< status: completed, unstable, failed, missing
+    std::vector<std::pair<std::string, std::string>> values;
+    long particles = 0;
+    long long steps = 0;
+    double wall_s = 0, particle_steps_per_s = 0;
+    std::map<std::string, std::optional<double>> errors; ///< err_* -> value (empty: n/a)
+    std::string diagnosis;
+    std::string dir; ///< relative to the sweep directory
+};
+
+struct SweepResult {
+    std::vector<SweepRow> rows;
+    std::vector<std::string> error_columns; ///< err_* columns, in order
+    /// Observed orders of convergence in dx, one line per group of runs that differ only in
+    /// particles.dx (empty when dx is not varied).
+    std::vector<std::string> convergence;
+};
+
+/// Reads every planned run back; with particles.dx varied, adds err_self (each run's RMS
+/// difference of its case's front measures to the finest run of its group, m) and the
+/// observed order of convergence.
+SweepResult collect(const std::filesystem::path& dir, const SweepPlan& plan);
+
+/// sweep.csv (columns: run, status, the varied keys, particles, steps, wall_s,
+/// particle_steps_per_s, the err_* columns, diagnosis, dir) and sweep.md, both atomically.
+void writeSweepTables(const std::filesystem::path& dir, const SweepPlan& plan,
+                      const SweepResult& res);
+
+} // namespace sph::run

@@ -1,0 +1,531 @@
+#include "sph/run/sweep.hpp"
+
+#include "sph/atomic_file.hpp"
+#include "sph/error.hpp"
+#include "sph/run/run_directory.hpp"
+#include "sph/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <openssl/evp.h>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace sph::run {
+namespace {
+
+/// What a sweep switches off unless a --set turns it back on: it measures the solver, and a
+/// movie or VTK series per run would cost more than many of the runs themselves.
+const std::vector<std::string> kSweepDefaults = {"output.movie=false", "output.gif=false",
+                                                 "output.frames=false", "output.vtk=false"};
+
+std::string trim(const std::string& s) {
+    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string{} : s.substr(a, b - a + 1);
+}
+
+/// A value as it goes into a directory name: letters, digits, '.', '-', '+'; others become '_'.
+std::string slug(const std::string& s) {
+    std::string out;
+    for (char c : s)
+        out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+')
+                   ? c
+                   : '_';
+    return out.substr(0, 40);
+}
+
+std::string shortKey(const std::string& key) {
+    const auto dot = key.rfind('.');
+    return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+std::string shellQuote(const std::string& s) {
+    if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_./=+-,:") == std::string::npos)
+        return s;
+    std::string out = "'";
+    for (char c : s)
+        out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+std::string csvCell(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos)
+        return s;
+    std::string out = "\"";
+    for (char c : s)
+        out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+}
+
+std::string readText(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in)
+        throw IoError("cannot read " + p.string());
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string sha256Text(const std::string& text) {
+    unsigned char md[EVP_MAX_MD_SIZE];
+    unsigned int len = 0;
+    EVP_Digest(text.data(), text.size(), md, &len, EVP_sha256(), nullptr);
+    std::string hex;
+    for (unsigned int i = 0; i < len; ++i)
+        hex += fmt::format("{:02x}", md[i]);
+    return hex;
+}
+
+/// Columns of a run's metrics.csv by name.
+std::map<std::string, std::vector<double>> readMetricsColumns(const fs::path& file) {
+    std::map<std::string, std::vector<double>> cols;
+    std::ifstream in(file);
+    std::string line;
+    if (!in || !std::getline(in, line))
+        return cols;
+    std::vector<std::string> names;
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');)
+        names.push_back(c);
+    while (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::vector<double> row;
+        for (std::string c; std::getline(ss, c, ',');)
+            row.push_back(std::strtod(c.c_str(), nullptr));
+        if (row.size() != names.size())
+            break; // a torn last record of an interrupted run
+        for (std::size_t k = 0; k < names.size(); ++k)
+            cols[names[k]].push_back(row[k]);
+    }
+    return cols;
+}
+
+/// RMS difference of the case's front measures between two runs, over the rows at common times.
+double frontDifference(const fs::path& a, const fs::path& b) {
+    const auto ca = readMetricsColumns(a / "metrics.csv"),
+               cb = readMetricsColumns(b / "metrics.csv");
+    static const std::vector<std::vector<std::string>> kMeasures = {{"front_x", "column_height"},
+                                                                    {"bore_x", "bore_height"}};
+    if (!ca.count("t") || !cb.count("t"))
+        return NAN;
+    for (const auto& cols : kMeasures) {
+        if (!ca.count(cols[0]) || !cb.count(cols[0]))
+            continue;
+        double sum2 = 0;
+        long n = 0;
+        const auto &ta = ca.at("t"), &tb = cb.at("t");
+        std::size_t j = 0;
+        for (std::size_t i = 0; i < ta.size(); ++i) {
+            while (j < tb.size() && tb[j] < ta[i] - 1e-9)
+                ++j;
+            if (j == tb.size() || std::abs(tb[j] - ta[i]) > 1e-9)
+                continue;
+            for (const auto& c : cols) {
+                const double d = ca.at(c)[i] - cb.at(c)[j];
+                sum2 += d * d;
+                ++n;
+            }
+        }
+        return n > 0 ? std::sqrt(sum2 / double(n)) : NAN;
+    }
+    return NAN;
+}
+
+std::string fmtValue(const std::optional<double>& v, const char* f = "{:.4g}") {
+    return v ? fmt::format(fmt::runtime(f), *v) : std::string();
+}
+
+} // namespace
+
+Vary parseVary(const std::string& text) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw InputError(fmt::format(
+            "--vary '{}': expected KEY=V1,V2,..., e.g. --vary particles.dx=0.02,0.01", text));
+    Vary v{trim(text.substr(0, eq)), {}};
+    std::string cur;
+    int depth = 0;
+    for (char c : text.substr(eq + 1)) {
+        if (c == '[')
+            ++depth;
+        if (c == ']')
+            --depth;
+        if (c == ',' && depth == 0) {
+            v.values.push_back(trim(cur));
+            cur.clear();
+        } else {
+            cur += c;
+        }
+    }
+    v.values.push_back(trim(cur));
+    for (const auto& val : v.values)
+        if (val.empty())
+            throw InputError(fmt::format("--vary '{}': an empty value in the list", text));
+    std::set<std::string> seen;
+    for (const auto& val : v.values)
+        if (!seen.insert(val).second)
+            throw InputError(fmt::format("--vary '{}': value '{}' appears twice", text, val));
+    return v;
+}
+
+std::vector<PlannedRun> expandRuns(const std::vector<Vary>& vary, bool zip) {
+    std::vector<PlannedRun> runs;
+    if (vary.empty()) {
+        runs.push_back({"base", {}});
+        return runs;
+    }
+    std::set<std::string> keys;
+    for (const Vary& v : vary)
+        if (!keys.insert(v.key).second)
+            throw InputError("--vary " + v.key + " is given twice: put every value in one list");
+    std::size_t total = 1;
+    if (zip) {
+        for (const Vary& v : vary)
+            if (v.values.size() != vary.front().values.size())
+                throw InputError(fmt::format(
+                    "--zip pairs the lists, so they need one length: {} has {} values, {} has {}",
+                    vary.front().key, vary.front().values.size(), v.key, v.values.size()));
+        total = vary.front().values.size();
+    } else {
+        for (const Vary& v : vary)
+            total *= v.values.size();
+    }
+    if (total > 10000)
+        throw InputError(fmt::format("the sweep has {} runs (more than 10000): vary fewer keys "
+                                     "or fewer values",
+                                     total));
+    for (std::size_t k = 0; k < total; ++k) {
+        PlannedRun r;
+        std::size_t rest = k;
+        std::vector<std::size_t> idx(vary.size());
+        for (std::size_t d = vary.size(); d-- > 0;) {
+            idx[d] = zip ? k : rest % vary[d].values.size();
+            if (!zip)
+                rest /= vary[d].values.size();
+        }
+        std::string id = fmt::format("{:03d}", k + 1);
+        for (std::size_t d = 0; d < vary.size(); ++d) {
+            r.values.emplace_back(vary[d].key, vary[d].values[idx[d]]);
+            id += "-" + slug(shortKey(vary[d].key)) + "=" + slug(vary[d].values[idx[d]]);
+        }
+        r.id = id;
+        runs.push_back(std::move(r));
+    }
+    return runs;
+}
+
+std::vector<std::string> SweepPlan::overridesOf(const PlannedRun& r) const {
+    std::vector<std::string> out = kSweepDefaults;
+    const auto preset = qualitySets(quality);
+    out.insert(out.end(), preset.begin(), preset.end());
+    out.insert(out.end(), sets.begin(), sets.end());
+    for (const auto& [k, v] : r.values)
+        out.push_back(k + "=" + v);
+    return out;
+}
+
+std::vector<std::string> jobArguments(const fs::path& dir, const SweepPlan& plan,
+                                      const PlannedRun& r, const fs::path& exe) {
+    const fs::path rd = fs::absolute(dir) / "runs" / r.id;
+    return {exe.string(), "run", (rd / "case.toml").string(), "-o", rd.string(),
+            "-q",         "-j",  std::to_string(plan.threads)};
+}
+
+void writePlan(const fs::path& dir, const SweepPlan& plan, const fs::path& exe) {
+    // Every run's case is loaded (and so checked) before anything is written.
+    std::vector<std::string> cases;
+    for (const PlannedRun& r : plan.runs) {
+        std::vector<Override> ov;
+        for (const auto& s : plan.overridesOf(r))
+            ov.push_back(parseOverride(s));
+        try {
+            cases.push_back(loadScene(plan.case_file, ov).effective_toml);
+        } catch (const InputError& e) {
+            throw InputError(fmt::format("sweep run {}: {}", r.id, e.what()));
+        }
+    }
+    fs::create_directories(dir / "runs");
+    std::string jobs;
+    for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+        const fs::path rd = dir / "runs" / plan.runs[k].id;
+        fs::create_directories(rd);
+        // An unchanged case keeps its file (and so a finished run stays finished).
+        if (!fs::exists(rd / "case.toml") || readText(rd / "case.toml") != cases[k])
+            writeFileAtomic(rd / "case.toml", cases[k]);
+        std::string line;
+        for (const auto& a : jobArguments(dir, plan, plan.runs[k], exe))
+            line += (line.empty() ? "" : " ") + shellQuote(a);
+        jobs += line + " > " + shellQuote((fs::absolute(rd) / "log.txt").string()) + " 2>&1\n";
+    }
+    writeFileAtomic(dir / "jobs.txt", jobs);
+    writeFileAtomic(dir / "sweep.slurm",
+                    fmt::format("#!/bin/bash\n"
+                                "# SLURM job array over jobs.txt: one task a run. Submit with\n"
+                                "#   sbatch {0}/sweep.slurm\n"
+                                "# then gather the results with\n"
+                                "#   sphmovie sweep --collect {0}\n"
+                                "#SBATCH --job-name=sphmovie-sweep\n"
+                                "#SBATCH --array=1-{1}\n"
+                                "#SBATCH --cpus-per-task={2}\n"
+                                "#SBATCH --output={0}/runs/slurm-%a.out\n"
+                                "set -euo pipefail\n"
+                                "sed -n \"${{SLURM_ARRAY_TASK_ID}}p\" {0}/jobs.txt | bash\n",
+                                fs::absolute(dir).string(), plan.runs.size(), plan.threads));
+    nlohmann::json j;
+    j["case_file"] = fs::absolute(plan.case_file).string();
+    j["sets"] = plan.sets;
+    j["quality"] = plan.quality;
+    j["zip"] = plan.zip;
+    j["threads"] = plan.threads;
+    j["vary"] = nlohmann::json::array();
+    for (const Vary& v : plan.vary)
+        j["vary"].push_back({{"key", v.key}, {"values", v.values}});
+    j["runs"] = nlohmann::json::array();
+    for (const PlannedRun& r : plan.runs) {
+        nlohmann::json vals = nlohmann::json::array();
+        for (const auto& [k, v] : r.values)
+            vals.push_back({k, v});
+        j["runs"].push_back({{"id", r.id}, {"values", vals}});
+    }
+    writeFileAtomic(dir / "plan.json", j.dump(2) + "\n");
+}
+
+SweepPlan readPlan(const fs::path& dir) {
+    const fs::path file = dir / "plan.json";
+    if (!fs::is_regular_file(file))
+        throw InputError(fmt::format("'{}' is not a sweep directory (no plan.json); make one with "
+                                     "`sphmovie sweep CASE --vary KEY=V1,V2 --plan {}`",
+                                     dir.string(), dir.string()));
+    try {
+        const auto j = nlohmann::json::parse(readText(file));
+        SweepPlan p;
+        p.case_file = j.at("case_file").get<std::string>();
+        p.sets = j.at("sets").get<std::vector<std::string>>();
+        p.quality = j.value("quality", "");
+        p.zip = j.at("zip").get<bool>();
+        p.threads = j.at("threads").get<int>();
+        for (const auto& v : j.at("vary"))
+            p.vary.push_back({v.at("key"), v.at("values").get<std::vector<std::string>>()});
+        for (const auto& r : j.at("runs")) {
+            PlannedRun pr{r.at("id").get<std::string>(), {}};
+            if (pr.id.empty() || pr.id.find('/') != std::string::npos ||
+                pr.id.find("..") != std::string::npos)
+                throw IoError(file.string() + ": run id '" + pr.id + "' is not a plain name");
+            for (const auto& kv : r.at("values"))
+                pr.values.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
+            p.runs.push_back(std::move(pr));
+        }
+        return p;
+    } catch (const nlohmann::json::exception& e) {
+        throw IoError(file.string() + " is damaged: " + e.what());
+    }
+}
+
+bool runFinished(const fs::path& dir, const PlannedRun& r) {
+    const fs::path rd = dir / "runs" / r.id;
+    std::optional<nlohmann::json> j;
+    try {
+        j = readRunJson(rd);
+    } catch (const IoError&) {
+        return false;
+    }
+    if (!j || !fs::exists(rd / "case.toml"))
+        return false;
+    const std::string status = j->value("status", "");
+    return (status == "completed" || status == "unstable") &&
+           j->value("case_sha256", "") == sha256Text(readText(rd / "case.toml"));
+}
+
+SweepResult collect(const fs::path& dir, const SweepPlan& plan) {
+    SweepResult res;
+    std::set<std::string> err_seen;
+    for (const PlannedRun& r : plan.runs) {
+        SweepRow row;
+        row.run = r.id;
+        row.values = r.values;
+        row.dir = "runs/" + r.id;
+        const fs::path rd = dir / "runs" / r.id;
+        std::optional<nlohmann::json> j;
+        try {
+            j = readRunJson(rd);
+        } catch (const IoError& e) {
+            row.status = "failed";
+            row.diagnosis = e.what();
+        }
+        if (!j) {
+            if (row.status.empty()) {
+                row.status = "missing";
+                // A run that started and died leaves its log.
+                std::ifstream log(rd / "log.txt");
+                std::string line, last;
+                while (std::getline(log, line))
+                    if (!line.empty())
+                        last = line;
+                if (!last.empty()) {
+                    row.status = "failed";
+                    row.diagnosis = last;
+                }
+            }
+            res.rows.push_back(std::move(row));
+            continue;
+        }
+        row.status = j->value("status", "failed");
+        row.diagnosis = j->value("error", "");
+        row.particles = j->value("n_fluid", 0L) + j->value("n_boundary", 0L);
+        row.steps = j->value("steps", 0LL) + j->value("relax_steps", 0LL);
+        row.wall_s = j->value("wall_s", 0.0);
+        row.particle_steps_per_s =
+            row.wall_s > 0 ? double(row.particles) * double(row.steps) / row.wall_s : 0.0;
+        if (j->contains("errors"))
+            for (const auto& [name, v] : (*j)["errors"].items()) {
+                row.errors[name] =
+                    v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
+                if (err_seen.insert(name).second)
+                    res.error_columns.push_back(name);
+            }
+        res.rows.push_back(std::move(row));
+    }
+
+    // Self-convergence in dx: group the runs by every varied value but particles.dx.
+    const std::string kDx = "particles.dx";
+    const bool dx_varied = std::any_of(plan.vary.begin(), plan.vary.end(),
+                                       [&](const Vary& v) { return v.key == kDx; });
+    if (dx_varied) {
+        res.error_columns.push_back("err_self");
+        std::map<std::string, std::vector<std::size_t>> groups;
+        for (std::size_t k = 0; k < res.rows.size(); ++k) {
+            std::string g;
+            for (const auto& [key, v] : res.rows[k].values)
+                if (key != kDx)
+                    g += key + "=" + v + " ";
+            groups[g].push_back(k);
+        }
+        auto dxOf = [&](const SweepRow& r) -> double {
+            for (const auto& [key, v] : r.values)
+                if (key == kDx)
+                    return std::strtod(v.c_str(), nullptr);
+            return NAN;
+        };
+        for (const auto& [g, members] : groups) {
+            std::optional<std::size_t> finest;
+            for (std::size_t k : members)
+                if (res.rows[k].status == "completed" &&
+                    (!finest || dxOf(res.rows[k]) < dxOf(res.rows[*finest])))
+                    finest = k;
+            if (!finest)
+                continue;
+            std::vector<std::pair<double, double>> pts; // (log dx, log diff)
+            for (std::size_t k : members) {
+                SweepRow& r = res.rows[k];
+                if (r.status != "completed")
+                    continue;
+                if (k == *finest) {
+                    r.errors["err_self"] = 0.0;
+                    continue;
+                }
+                const double d = frontDifference(dir / r.dir, dir / res.rows[*finest].dir);
+                r.errors["err_self"] = std::isfinite(d) ? std::optional<double>(d) : std::nullopt;
+                if (std::isfinite(d) && d > 0)
+                    pts.emplace_back(std::log(dxOf(r)), std::log(d));
+            }
+            const std::string who = g.empty() ? std::string("all runs") : "runs with " + trim(g);
+            if (pts.size() < 2) {
+                res.convergence.push_back(fmt::format(
+                    "{}: too few completed runs coarser than the finest (dx = {}) for an order",
+                    who, dxOf(res.rows[*finest])));
+                continue;
+            }
+            double sx = 0, sy = 0, sxx = 0, sxy = 0;
+            for (const auto& [x, y] : pts) {
+                sx += x;
+                sy += y;
+                sxx += x * x;
+                sxy += x * y;
+            }
+            const double n = double(pts.size());
+            const double p = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+            res.convergence.push_back(fmt::format(
+                "{}: observed order of convergence in dx {:.2f} (least-squares slope of log "
+                "err_self against log dx over {} runs; reference: the finest run, dx = {})",
+                who, p, pts.size(), dxOf(res.rows[*finest])));
+        }
+    }
+    return res;
+}
+
+void writeSweepTables(const fs::path& dir, const SweepPlan& plan, const SweepResult& res) {
+    std::string csv = "run,status";
+    for (const Vary& v : plan.vary)
+        csv += "," + csvCell(v.key);
+    csv += ",particles,steps,wall_s,particle_steps_per_s";
+    for (const auto& e : res.error_columns)
+        csv += "," + e;
+    csv += ",diagnosis,dir\n";
+    std::string md = fmt::format("# Sweep of {}\n\n", plan.case_file.filename().string());
+    if (!plan.sets.empty() || !plan.quality.empty()) {
+        md += "Applied to every run:";
+        if (!plan.quality.empty())
+            md += " `--quality " + plan.quality + "`";
+        for (const auto& s : plan.sets)
+            md += " `--set " + s + "`";
+        md += "\n\n";
+    }
+    md += "| run | status |";
+    for (const Vary& v : plan.vary)
+        md += " " + v.key + " |";
+    md += " particles | steps | wall s | particle-steps/s |";
+    for (const auto& e : res.error_columns)
+        md += " " + e + " |";
+    md += "\n|---|---|";
+    for (std::size_t k = 0; k < plan.vary.size() + 4 + res.error_columns.size(); ++k)
+        md += "---|";
+    md += "\n";
+    for (const SweepRow& r : res.rows) {
+        csv += r.run + "," + r.status;
+        md += "| " + r.run + " | " + r.status + " |";
+        for (const auto& [k, v] : r.values) {
+            csv += "," + csvCell(v);
+            md += " " + v + " |";
+        }
+        const bool ran = r.status == "completed" || r.status == "unstable";
+        const std::string nums = ran ? fmt::format("{},{},{:.4g},{:.4g}", r.particles, r.steps,
+                                                   r.wall_s, r.particle_steps_per_s)
+                                     : std::string(",,,");
+        csv += "," + nums;
+        md += ran ? fmt::format(" {} | {} | {:.2f} | {:.3g} |", r.particles, r.steps, r.wall_s,
+                                r.particle_steps_per_s)
+                  : std::string(" | | | |");
+        for (const auto& e : res.error_columns) {
+            const auto it = r.errors.find(e);
+            const std::optional<double> v = it == r.errors.end() ? std::nullopt : it->second;
+            csv += "," + fmtValue(v, "{:.6g}");
+            md += " " + fmtValue(v) + " |";
+        }
+        csv += "," + csvCell(r.diagnosis) + "," + csvCell(r.dir) + "\n";
+        md += "\n";
+    }
+    std::vector<const SweepRow*> bad;
+    for (const SweepRow& r : res.rows)
+        if (r.status != "completed")
+            bad.push_back(&r);
+    if (!bad.empty()) {
+        md += "\nRuns that did not complete:\n\n";
+        for (const SweepRow* r : bad)
+            md += fmt::format("- {} ({}): {}\n", r->run, r->status,
+                              r->diagnosis.empty() ? std::string("no run.json") : r->diagnosis);
+    }
+    if (!res.convergence.empty()) {
+        md += "\nSelf-convergence (err_self: RMS difference of the front measures to the finest "
+              "run, m):\n\n";
+        for (const auto& c : res.convergence)
+            md += "- " + c + "\n";
+    }
+    writeFileAtomic(dir / "sweep.csv", csv);
+    writeFileAtomic(dir / "sweep.md", md);
+}
+
+} // namespace sph::run

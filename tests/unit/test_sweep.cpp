@@ -1,0 +1,147 @@
+// Sweep plans (run/sweep.hpp): --vary parsing, combinations and --zip, the plan files, and
+// collecting runs back, including the self-convergence order on synthetic runs whose error is
+// known exactly.
+#include "sph/error.hpp"
+#include "sph/run/sweep.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <gtest/gtest.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+TEST(Sweep, VaryKeepsBracketedValuesWhole) {
+    const auto v = sph::run::parseVary("fluid.0.max=[0.4, 1.0],[0.5,1.0]");
+    EXPECT_EQ(v.key, "fluid.0.max");
+    ASSERT_EQ(v.values.size(), 2u);
+    EXPECT_EQ(v.values[0], "[0.4, 1.0]");
+    EXPECT_EQ(v.values[1], "[0.5,1.0]");
+    EXPECT_THROW(sph::run::parseVary("time.cfl"), sph::InputError);
+    EXPECT_THROW(sph::run::parseVary("time.cfl=0.1,,0.2"), sph::InputError);
+    EXPECT_THROW(sph::run::parseVary("time.cfl=0.1,0.1"), sph::InputError);
+}
+
+TEST(Sweep, EveryCombinationLastKeyFastest) {
+    const auto runs = sph::run::expandRuns({sph::run::parseVary("particles.dx=0.02,0.01"),
+                                            sph::run::parseVary("time.cfl=0.1,0.2,0.3")},
+                                           false);
+    ASSERT_EQ(runs.size(), 6u);
+    EXPECT_EQ(runs[0].id, "001-dx=0.02-cfl=0.1");
+    EXPECT_EQ(runs[1].values[1].second, "0.2");
+    EXPECT_EQ(runs[3].values[0].second, "0.01");
+    EXPECT_EQ(runs[5].id, "006-dx=0.01-cfl=0.3");
+}
+
+TEST(Sweep, ZipPairsListsOfOneLength) {
+    const auto runs = sph::run::expandRuns(
+        {sph::run::parseVary("particles.dx=0.02,0.01"), sph::run::parseVary("time.cfl=0.1,0.2")},
+        true);
+    ASSERT_EQ(runs.size(), 2u);
+    EXPECT_EQ(runs[1].values[0].second, "0.01");
+    EXPECT_EQ(runs[1].values[1].second, "0.2");
+    EXPECT_THROW(
+        sph::run::expandRuns({sph::run::parseVary("a.b=1,2"), sph::run::parseVary("c.d=1")}, true),
+        sph::InputError);
+    EXPECT_THROW(
+        sph::run::expandRuns({sph::run::parseVary("a.b=1,2"), sph::run::parseVary("a.b=3")}, false),
+        sph::InputError);
+}
+
+fs::path freshDir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("sph_sweep_test_" + name);
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+}
+
+TEST(Sweep, PlanRoundTripAndBadRunsAreRefusedBeforeWriting) {
+    const fs::path d = freshDir("plan");
+    sph::run::SweepPlan plan;
+    plan.case_file = fs::path(SPH_SOURCE_DIR) / "cases/dam_break.toml";
+    plan.sets = {"time.end=0.1"};
+    plan.vary = {sph::run::parseVary("particles.dx=0.04,0.02")};
+    plan.runs = sph::run::expandRuns(plan.vary, false);
+    sph::run::writePlan(d, plan, "/usr/bin/sphmovie");
+    EXPECT_TRUE(fs::exists(d / "runs" / "001-dx=0.04" / "case.toml"));
+    std::ifstream jobs(d / "jobs.txt");
+    std::string line;
+    std::getline(jobs, line);
+    EXPECT_EQ(line.rfind("/usr/bin/sphmovie run ", 0), 0u) << line;
+    const auto back = sph::run::readPlan(d);
+    EXPECT_EQ(back.sets, plan.sets);
+    ASSERT_EQ(back.runs.size(), 2u);
+    EXPECT_EQ(back.runs[1].id, "002-dx=0.02");
+    EXPECT_FALSE(sph::run::runFinished(d, back.runs[0]));
+
+    const fs::path bad = freshDir("bad");
+    plan.vary = {sph::run::parseVary("time.cfl=0.2,7")};
+    plan.runs = sph::run::expandRuns(plan.vary, false);
+    try {
+        sph::run::writePlan(bad, plan, "/usr/bin/sphmovie");
+        FAIL() << "an out-of-range value was accepted";
+    } catch (const sph::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("sweep run 002-cfl=7"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(bad / "jobs.txt"));
+}
+
+// Three runs whose front differs from an exact solution by C dx^2: the difference to the finest
+// (dx = 0.01) is C (dx^2 - 0.01^2), so the least-squares slope over dx = 0.04, 0.02 is
+// log(15/3) / log 2 = 2.32 exactly (above 2: a finest run only twice finer biases it up).
+TEST(Sweep, CollectReadsRunsAndMeasuresSelfConvergence) {
+    const fs::path d = freshDir("collect");
+    sph::run::SweepPlan plan;
+    plan.case_file = "dam_break.toml";
+    plan.vary = {sph::run::parseVary("particles.dx=0.04,0.02,0.01,0.005")};
+    plan.runs = sph::run::expandRuns(plan.vary, false);
+    const double C = 3.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+        const double dx = std::strtod(plan.runs[k].values[0].second.c_str(), nullptr);
+        const fs::path rd = d / "runs" / plan.runs[k].id;
+        std::string csv = "t,front_x,column_height\n";
+        for (int i = 0; i <= 10; ++i) {
+            const double t = 0.01 * i;
+            csv += fmt::format("{},{:.12g},{:.12g}\n", t, 0.5 + t + C * dx * dx,
+                               0.5 - t + C * dx * dx);
+        }
+        writeFile(rd / "metrics.csv", csv);
+        writeFile(rd / "run.json",
+                  fmt::format(R"({{"status": "completed", "n_fluid": 100, "n_boundary": 20,
+                                  "steps": 1000, "relax_steps": 0, "wall_s": 2.0,
+                                  "errors": {{"err_front_rms": {}, "err_height_rms": null}}}})",
+                              0.1 * dx));
+    }
+    // The fourth run never ran: it is reported missing, not dropped.
+    const auto res = sph::run::collect(d, plan);
+    ASSERT_EQ(res.rows.size(), 4u);
+    EXPECT_EQ(res.rows[3].status, "missing");
+    EXPECT_EQ(res.rows[0].particles, 120);
+    EXPECT_DOUBLE_EQ(res.rows[0].particle_steps_per_s, 120.0 * 1000 / 2.0);
+    ASSERT_TRUE(res.rows[0].errors.at("err_front_rms").has_value());
+    EXPECT_NEAR(*res.rows[0].errors.at("err_front_rms"), 0.004, 1e-12);
+    EXPECT_FALSE(res.rows[0].errors.at("err_height_rms").has_value());
+    EXPECT_NEAR(*res.rows[0].errors.at("err_self"), C * (0.04 * 0.04 - 0.0001), 1e-9);
+    EXPECT_DOUBLE_EQ(*res.rows[2].errors.at("err_self"), 0.0);
+    ASSERT_EQ(res.convergence.size(), 1u);
+    EXPECT_NE(res.convergence[0].find(fmt::format("{:.2f}", std::log(5.0) / std::log(2.0))),
+              std::string::npos)
+        << res.convergence[0];
+
+    sph::run::writeSweepTables(d, plan, res);
+    std::ifstream in(d / "sweep.csv");
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header, "run,status,particles.dx,particles,steps,wall_s,particle_steps_per_s,"
+                      "err_front_rms,err_height_rms,err_self,diagnosis,dir");
+}
+
+} // namespace
