@@ -81,7 +81,8 @@ std::vector<Override> parseSets(const std::vector<std::string>& sets,
 
 void printNotes(const Scene& sc) {
     for (const auto& n : sc.notes)
-        std::fprintf(stderr, "sphmovie: note: %s\n", n.c_str());
+        std::fprintf(stderr, "sphmovie: %s%s\n",
+                     n.rfind("warning: ", 0) == 0 ? "" : "note: ", n.c_str());
 }
 
 } // namespace

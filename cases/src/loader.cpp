@@ -546,6 +546,26 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     if (!s.has("physics", "D"))
         s.derive("physics", "D", toml::value<double>(ph.D));
 
+    // Settings known to be poor run, with a warning before anything runs.
+    if (ph.gravity > 0 && sc.water_depth > 0 && ph.c0 < 10.0 * std::sqrt(gH) * (1 - 1e-9))
+        sc.notes.push_back(fmt::format(
+            "warning: physics.c0 = {:.4g} m/s is below 10 sqrt(g H) = {:.4g} m/s for this "
+            "{:.3g} m deep water: the density varies by about g H / c0^2 = {:.1f} % (over 1 %), "
+            "so the flow is noticeably compressible",
+            ph.c0, 10.0 * std::sqrt(gH), sc.water_depth, 100.0 * gH / (ph.c0 * ph.c0)));
+    if (cfg.h_factor < 1.2 || cfg.h_factor > 1.5)
+        sc.notes.push_back(fmt::format(
+            "warning: particles.h_factor = {} is outside the usual 1.2..1.5 for these kernels: "
+            "below, a particle has too few neighbours (noisy sums); above, the cost grows as "
+            "h_factor^2 and the kernel smooths the surface",
+            cfg.h_factor));
+    if (cfg.boundary_spacing > ph.r0 * (1 + 1e-9))
+        sc.notes.push_back(fmt::format(
+            "warning: particles.boundary_spacing = {} m is wider than the boundary force's range "
+            "physics.r0 = {} m: fluid particles can slip between wall particles (README "
+            "\"Boundary spacing\")",
+            cfg.boundary_spacing, ph.r0));
+
     TimeParams& tp = cfg.time;
     tp.end = s.num("time", "end");
     tp.cfl = s.num("time", "cfl");

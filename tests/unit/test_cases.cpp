@@ -134,6 +134,19 @@ TEST(Cases, BothShippedCasesLoadAtAnyDx) {
         }
 }
 
+TEST(Cases, PoorSettingsWarnBeforeTheRun) {
+    const std::string dam = std::string(SPH_SOURCE_DIR) + "/cases/dam_break.toml";
+    EXPECT_TRUE(sph::loadScene(dam).notes.empty()) << "the shipped case warns";
+    const auto sc = sph::loadScene(dam, {sph::parseOverride("physics.c0=10"),
+                                         sph::parseOverride("particles.h_factor=2"),
+                                         sph::parseOverride("particles.boundary_spacing=0.02")});
+    ASSERT_EQ(sc.notes.size(), 3u);
+    EXPECT_NE(sc.notes[0].find("4.9 %"), std::string::npos) << sc.notes[0]; // g H / c0^2
+    EXPECT_NE(sc.notes[1].find("h_factor = 2"), std::string::npos) << sc.notes[1];
+    EXPECT_NE(sc.notes[2].find("wider than the boundary force's range"), std::string::npos)
+        << sc.notes[2];
+}
+
 TEST(Cases, PanelsAfterTheEndAreDroppedWithANote) {
     const auto sc = sph::loadScene(std::string(SPH_SOURCE_DIR) + "/cases/dam_break.toml",
                                    {sph::parseOverride("time.end=0.15")});
