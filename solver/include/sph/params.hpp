@@ -34,6 +34,25 @@ struct PhysicsParams {
     double max_lost_fraction = 0.01; ///< stop when this fraction of fluid has left the domain
 };
 
+/// Which optional terms a run evaluates, decided once from its physics settings: the rate
+/// evaluator compiles the others out of its pair loop, the integrator moves particles with the
+/// XSPH velocity only when it is on, and the step filters the density only when Shepard is on.
+struct ActiveTerms {
+    bool viscosity = false; ///< artificial viscosity (alpha > 0 or beta > 0)
+    bool diffusion = false; ///< density diffusion (delta > 0)
+    bool energy = false;    ///< internal energy, eq. (3)
+    bool xsph = false;      ///< XSPH position correction (xsph > 0)
+    bool shepard = false;   ///< Shepard density re-initialisation (shepard_interval > 0)
+};
+
+inline ActiveTerms activeTerms(const PhysicsParams& p) {
+    return {.viscosity = p.alpha > 0.0 || p.beta > 0.0,
+            .diffusion = p.delta > 0.0,
+            .energy = p.energy,
+            .xsph = p.xsph > 0.0,
+            .shepard = p.shepard_interval > 0};
+}
+
 struct TimeParams {
     double end = 1.0;           ///< s
     double cfl = 0.2;           ///< dt <= cfl h / (c0 + |u|max)

@@ -1,6 +1,8 @@
 #pragma once
-// Pure per-pair and per-particle physics terms. Each is what the unit tests call; the loops in
-// rates.cpp drive them. Units are SI; "per unit mass" forces are accelerations (m/s^2).
+// Pure per-pair and per-particle physics terms of Tang & Mao (2001) and of the options beyond it.
+// Each is what the unit tests call; the loops in rates.cpp drive them (all inline, so the loops
+// compile to the same arithmetic as if written out). Units are SI; "per unit mass" forces are
+// accelerations (m/s^2).
 #include "sph/params.hpp"
 
 #include <Eigen/Core>
@@ -66,15 +68,112 @@ inline double boundaryStiffness(double r, const PhysicsParams& p) {
            (re * re);
 }
 
-/// Monaghan's artificial viscosity Pi_ij (m^2/s^2 per (kg/m^3)... i.e. the term added to
-/// P_i/rho_i^2 + P_j/rho_j^2). Nonzero only for approaching pairs (v_ij . r_ij < 0).
-/// `vr` = v_ij . r_ij, `r2` = |r_ij|^2, `rho_bar` = (rho_i + rho_j)/2, `c` = mean sound speed.
+// ---- Fluid-fluid pair terms ---------------------------------------------------------------
+// Each returns what one fluid neighbour j adds to a sum over the neighbours of particle i. The
+// loop in rates.cpp adds them up in a fixed neighbour order and applies the factors every pair
+// shares (the particle mass m, rho_i, a coefficient) once per particle, as each comment says.
+// The problem is 2D: the particle mass m = rho0 dx^2 is in kg per metre of depth, m / rho is an
+// area, W is in 1/m^2 and grad W in 1/m^3. Signs: r_ij = x_i - x_j, u_ij = u_i - u_j.
+
+/// One fluid pair (i, j) as the pair terms see it.
+struct FluidPair {
+    double dx, dy;       ///< r_ij = x_i - x_j (m)
+    double r2;           ///< |r_ij|^2 (m^2)
+    double F;            ///< kernel gradient factor (1/m^4): grad_i W_ij = F r_ij
+    double du, dv;       ///< u_ij = u_i - u_j (m/s)
+    double rho_i, rho_j; ///< kg/m^3
+
+    /// u_ij . r_ij (m^2/s): negative while the pair approaches. The same for (j, i).
+    double uDotR() const { return du * dx + dv * dy; }
+    /// u_ij . grad_i W_ij (1/(m^2 s)). The same for (j, i).
+    double uDotGradW() const { return uDotR() * F; }
+};
+
+/// Kernel gradient factor F = W'(r) / r (1/m^4) of the M4 spline, eq. (4), or the Wendland
+/// kernel. W'(r) vanishes linearly at r = 0, so F stays finite as r -> 0; two coinciding
+/// particles (r == 0) have no direction and get F = 0, hence no pair force.
+template <class Kernel> inline double kernelGradientFactor(const Kernel& kernel, double r) {
+    return r > 0.0 ? kernel.dWdr(r) / r : 0.0;
+}
+
+/// Continuity, eq. (1), evaluated as drho_i/dt = rho_i m sum_j u_ij . grad_i W_ij / rho_j (each
+/// neighbour by its volume m / rho_j, as DualSPHysics does). The summand u_ij . grad_i W_ij /
+/// rho_j (m/(kg s)); the loop multiplies the sum by m rho_i, giving kg/m^3/s. Positive (density
+/// rising) for an approaching pair, since F < 0.
+inline double continuityPair(const FluidPair& p) {
+    return p.uDotGradW() / p.rho_j;
+}
+
+/// One particle's half of the pressure coefficient: P / rho^2 (m^5/(kg s^2)). Computed once per
+/// particle in the pressure phase.
+inline double pressureOverDensity2(double pressure, double rho) {
+    return pressure / (rho * rho);
+}
+
+/// Pressure coefficient of the momentum equation, eq. (2) in the form of eq. (8):
+/// P_i/rho_i^2 + P_j/rho_j^2 (m^5/(kg s^2)) from each particle's pressureOverDensity2.
+/// Symmetric in i and j, which makes the pair forces equal and opposite (momentumPair).
+inline double pressurePair(double p_over_rho2_i, double p_over_rho2_j) {
+    return p_over_rho2_i + p_over_rho2_j;
+}
+
+/// Artificial viscosity Pi_ij of Monaghan (1992), the term added to the pressure coefficient
+/// (m^5/(kg s^2)): (-alpha c mu + beta mu^2) / rho_bar with mu = h vr / (r2 + 0.01 h^2) (m/s).
+/// Nonzero only for approaching pairs (v_ij . r_ij < 0). `vr` = v_ij . r_ij (m^2/s),
+/// `r2` = |r_ij|^2 (m^2), `h` (m), `c` = mean sound speed (m/s), `rho_bar` = (rho_i + rho_j)/2.
 inline double artificialViscosity(double vr, double r2, double h, double c, double rho_bar,
                                   double alpha, double beta) {
     if (vr >= 0.0)
         return 0.0;
     const double mu = h * vr / (r2 + 0.01 * h * h);
     return (-alpha * c * mu + beta * mu * mu) / rho_bar;
+}
+
+/// The same for a pair, with rho_bar = (rho_i + rho_j) / 2. Symmetric in i and j.
+inline double artificialViscosity(const FluidPair& p, double h, double c, double alpha,
+                                  double beta) {
+    return artificialViscosity(p.uDotR(), p.r2, h, c, 0.5 * (p.rho_i + p.rho_j), alpha, beta);
+}
+
+/// Momentum, eq. (2) in the form of eq. (8), fluid part: the summand -coef grad_i W_ij
+/// (m^2/(kg s^2)) of a_i = m sum_j (...), with coef = pressurePair (+ artificialViscosity)
+/// (m^5/(kg s^2)); the loop multiplies the sum by m, giving m/s^2. With the same coef (it is
+/// symmetric) and equal masses, the term on j from i is exactly minus the term on i from j.
+inline Eigen::Vector2d momentumPair(const FluidPair& p, double coef) {
+    const double c = coef * p.F;
+    return Eigen::Vector2d(-c * p.dx, -c * p.dy);
+}
+
+/// Energy, eq. (3), viscous heating: the summand Pi_ij u_ij . grad_i W_ij / 2 (m^3/(kg s^3));
+/// the loop multiplies the sum by m and adds the pressure work (P_i/rho_i^2) rho_i m
+/// sum_j u_ij . grad_i W_ij / rho_j, giving J/(kg s). Zero with Pi_ij (separating pairs).
+inline double energyPair(const FluidPair& p, double pi_ij) {
+    return 0.5 * pi_ij * p.uDotGradW();
+}
+
+/// Density gradient of the hydrostatic state, rho0 g / c0^2 (kg/m^4, linearised EOS), that
+/// density diffusion leaves alone; zero when `delta_hydrostatic` is off (plain delta-SPH).
+inline double hydrostaticDensityGradient(const PhysicsParams& p) {
+    return p.delta_hydrostatic ? p.rho0 * p.gravity / (p.c0 * p.c0) : 0.0;
+}
+
+/// Density diffusion: the delta-SPH term of Molteni & Colagrossi (2009),
+/// delta h c0 sum_j psi_ij . grad_i W_ij m / rho_j with psi_ij = 2 (rho_j - rho_i) r_ji / r^2,
+/// with the hydrostatic part of rho_j - rho_i removed (Antuono et al.; DualSPHysics):
+/// rho_j - rho_i - G (y_i - y_j), G = hydrostaticDensityGradient. Since r_ji . r_ij = -r^2 the
+/// summand is -2 (rho_j - rho_i - G (y_i - y_j)) F / rho_j (1/m^4); the loop multiplies the sum
+/// by delta h c0 m, giving kg/m^3/s. Zero for a pair in hydrostatic balance.
+inline double densityDiffusionPair(const FluidPair& p, double hydrostatic_gradient) {
+    const double drho_dynamic = (p.rho_j - p.rho_i) - hydrostatic_gradient * p.dy;
+    return -2.0 * drho_dynamic * p.F / p.rho_j;
+}
+
+/// XSPH velocity correction of Monaghan (1989): the summand (u_j - u_i) W_ij / rho_bar_ij
+/// (m^2/(kg s)), rho_bar_ij = (rho_i + rho_j) / 2, `W` = W_ij (1/m^2); the loop multiplies the
+/// sum by epsilon m, giving m/s. Particles then move with u_i plus that correction.
+inline Eigen::Vector2d xsphPair(const FluidPair& p, double W) {
+    const double w = W / (0.5 * (p.rho_i + p.rho_j));
+    return Eigen::Vector2d(-p.du * w, -p.dv * w);
 }
 
 } // namespace sph
