@@ -2,43 +2,25 @@
 
 #include "sph/physics.hpp"
 
-#include <chrono>
 #include <limits>
 
 namespace sph {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-class PhaseTimer {
-public:
-    PhaseTimer(PhaseTimes* t, PhaseTimes::Phase p) : t_(t), p_(p), start_(Clock::now()) {}
-    ~PhaseTimer() {
-        if (t_)
-            t_->seconds[p_] += std::chrono::duration<double>(Clock::now() - start_).count();
-    }
-    PhaseTimer(const PhaseTimer&) = delete;
-    PhaseTimer& operator=(const PhaseTimer&) = delete;
-
-private:
-    PhaseTimes* t_;
-    PhaseTimes::Phase p_;
-    Clock::time_point start_;
-};
-
-/// Fluid-fluid pair sums for particle i, gathered over its neighbours: continuity (eq. 1),
-/// pressure (first sum of eq. 8), artificial viscosity, density diffusion, energy (eq. 3).
-/// Template flags compile switched-off terms away entirely.
+/// Fluid-fluid pair sums for particle i, gathered over its neighbours: the pair terms of
+/// physics.hpp (continuity eq. 1, momentum eq. 2/8 with artificial viscosity, density
+/// diffusion, energy eq. 3, XSPH), then the factors every pair shares. Template flags compile
+/// switched-off terms away entirely.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
 void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
-                       const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out) {
+                       const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
+                       Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double h = cfg.h();
     const double support2 = kernel.support() * kernel.support();
     const double diffusion_coef = ph.delta * h * ph.c0;
-    // Hydrostatic density difference per metre of height (linearised EOS): rho0 g / c0^2.
-    const double hydro_grad = ph.delta_hydrostatic ? ph.rho0 * ph.gravity / (ph.c0 * ph.c0) : 0.0;
+    const double hydro_grad = hydrostaticDensityGradient(ph);
     const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
 
 #pragma omp parallel for schedule(static)
@@ -48,7 +30,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             continue;
         const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i];
         const double rhoi = s.rho[i];
-        const double pi_over = pressure[i] / (rhoi * rhoi);
+        const double pi_over = p_over_rho2[i];
         double ax = 0, ay = 0, div = 0, diff = 0, visc_heat = 0, xs_u = 0, xs_v = 0;
         nbrs.forEach(i, [&](std::size_t j) {
             const double dx = xi - s.x[j], dy = yi - s.y[j];
@@ -56,34 +38,32 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             if (r2 >= support2)
                 return;
             const double r = std::sqrt(r2);
-            // grad W = f * (dx, dy). dW/dr vanishes linearly at r = 0, so f stays finite as
-            // r -> 0; two coinciding particles (r == 0) have no direction and no force.
-            const double f = r > 0.0 ? kernel.dWdr(r) / r : 0.0;
-            const double rhoj = s.rho[j];
-            const double du = ui - s.u[j], dv = vi - s.v[j];
-            const double vgrad = (du * dx + dv * dy) * f; // (u_i - u_j) . grad W
-            div += vgrad / rhoj;
-            double coef = pi_over + pressure[j] / (rhoj * rhoj);
+            const FluidPair pair{.dx = dx,
+                                 .dy = dy,
+                                 .r2 = r2,
+                                 .F = kernelGradientFactor(kernel, r),
+                                 .du = ui - s.u[j],
+                                 .dv = vi - s.v[j],
+                                 .rho_i = rhoi,
+                                 .rho_j = s.rho[j]};
+            div += continuityPair(pair);
+            double coef = pressurePair(pi_over, p_over_rho2[j]);
             if constexpr (kViscosity) {
-                const double pij = artificialViscosity(du * dx + dv * dy, r2, h, ph.c0,
-                                                       0.5 * (rhoi + rhoj), ph.alpha, ph.beta);
+                const double pij = artificialViscosity(pair, h, ph.c0, ph.alpha, ph.beta);
                 coef += pij;
                 if constexpr (kEnergy)
-                    visc_heat += 0.5 * pij * vgrad;
+                    visc_heat += energyPair(pair, pij);
             }
-            ax -= coef * f * dx;
-            ay -= coef * f * dy;
+            const Eigen::Vector2d a = momentumPair(pair, coef);
+            ax += a.x();
+            ay += a.y();
             if constexpr (kXsph) {
-                // XSPH: sum_j m_j / rho_bar_ij (u_j - u_i) W_ij (times epsilon and m below).
-                const double w = kernel.W(r) / (0.5 * (rhoi + rhoj));
-                xs_u -= du * w;
-                xs_v -= dv * w;
+                const Eigen::Vector2d c = xsphPair(pair, kernel.W(r));
+                xs_u += c.x();
+                xs_v += c.y();
             }
-            if constexpr (kDiffusion) {
-                // psi_ij . grad W with psi_ij = 2 (rho_j - rho_i - hydrostatic part) r_ji / r^2.
-                const double drho_dyn = (rhoj - rhoi) - hydro_grad * dy;
-                diff += -2.0 * drho_dyn * f / rhoj;
-            }
+            if constexpr (kDiffusion)
+                diff += densityDiffusionPair(pair, hydro_grad);
         });
         out.ax[i] = m * ax;
         out.ay[i] = m * ay - ph.gravity;
@@ -91,6 +71,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
         if constexpr (kDiffusion)
             drho += diffusion_coef * m * diff;
         out.drho[i] = drho;
+        // Energy: pressure work (P_i/rho_i^2) times the continuity rate, plus viscous heating.
         if constexpr (kEnergy)
             out.de[i] = m * (pi_over * rhoi * div + visc_heat);
         if constexpr (kXsph) {
@@ -143,25 +124,21 @@ template <bool... Fixed, class F, class... Rest> void withFlags(F&& f, bool firs
 }
 
 template <class Kernel>
-void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const NeighbourList& grid,
-                   const std::vector<double>& p, Rates& out) {
+void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
+                   const NeighbourList& nbrs, const std::vector<double>& p_over_rho2, Rates& out) {
     const Kernel k(cfg.h());
-    const bool visc = cfg.physics.alpha > 0.0 || cfg.physics.beta > 0.0;
-    const bool diff = cfg.physics.delta > 0.0;
-    const bool energy = cfg.physics.energy;
-    const bool xsph = cfg.physics.xsph > 0.0;
     // One instantiation per combination: each switched-off term is compiled out.
     withFlags(
         [&]<bool V, bool D, bool E, bool X>() {
-            fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, grid, p, out);
+            fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, nbrs, p_over_rho2, out);
         },
-        visc, diff, energy, xsph);
+        terms.viscosity, terms.diffusion, terms.energy, terms.xsph);
 }
 
 } // namespace
 
 RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial, const Bounds& box)
-    : cfg_(cfg), box_(box) {
+    : cfg_(cfg), terms_(activeTerms(cfg.physics)), box_(box) {
     rebuildBoundaryGrid(initial);
 }
 
@@ -176,7 +153,6 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
 
 void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times) {
     const std::size_t nf = s.n_fluid;
-    out.resize(nf, cfg_.physics.xsph > 0.0);
     {
         PhaseTimer t(times, PhaseTimes::Neighbours);
         std::size_t lost = 0;
@@ -188,15 +164,19 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     {
         PhaseTimer t(times, PhaseTimes::Pressure);
         pressure_.resize(nf);
-        for (std::size_t i = 0; i < nf; ++i)
+        p_over_rho2_.resize(nf);
+        for (std::size_t i = 0; i < nf; ++i) {
             pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
+            p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
+        }
     }
     {
         PhaseTimer t(times, PhaseTimes::FluidForces);
+        out.resize(nf, terms_.xsph); // lost particles keep these zeros
         if (cfg_.physics.kernel == KernelType::CubicSpline)
-            dispatchFluid<CubicSplineKernel>(s, cfg_, fluid_list_, pressure_, out);
+            dispatchFluid<CubicSplineKernel>(s, cfg_, terms_, fluid_list_, p_over_rho2_, out);
         else
-            dispatchFluid<WendlandC2Kernel>(s, cfg_, fluid_list_, pressure_, out);
+            dispatchFluid<WendlandC2Kernel>(s, cfg_, terms_, fluid_list_, p_over_rho2_, out);
     }
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);

@@ -2,25 +2,17 @@
 // The right-hand side of the SPH equations: given positions, velocities and densities, the
 // density rate (eq. 1, plus optional diffusion), acceleration (eq. 8: pressure and viscosity over
 // fluid neighbours, boundary force eq. 7 or 6 over boundary neighbours, gravity) and, when asked,
-// the internal-energy rate (eq. 3). Evaluated as named, timed phases:
-//   neighbours -> pressure (EOS) -> fluid interactions -> boundary force.
+// the internal-energy rate (eq. 3) and the XSPH correction. Evaluated as named, timed phases:
+//   neighbours -> pressure (EOS, P/rho^2) -> fluid pair terms (physics.hpp) -> boundary force.
 #include "sph/neighbour_grid.hpp"
 #include "sph/neighbour_list.hpp"
 #include "sph/params.hpp"
 #include "sph/particles.hpp"
+#include "sph/phase_timer.hpp"
 
-#include <array>
-#include <string_view>
+#include <vector>
 
 namespace sph {
-
-/// Wall-clock seconds spent in each phase of the step, accumulated over the run.
-struct PhaseTimes {
-    enum Phase { Neighbours, Pressure, FluidForces, BoundaryForce, Integrate, Guards, Count };
-    std::array<double, Count> seconds{};
-    static constexpr std::array<std::string_view, Count> names = {
-        "neighbours", "pressure", "fluid_forces", "boundary_force", "integrate", "guards"};
-};
 
 /// Verlet skin of the fluid neighbour list, in units of h.
 inline constexpr double kNeighbourSkin = 0.2;
@@ -41,6 +33,8 @@ public:
     /// rho_i = sum_j m W_ij / sum_j (m / rho_j) W_ij over fluid neighbours, self included.
     void shepard(ParticleSet& s);
 
+    /// The optional terms evaluate() computes (from the physics settings, fixed for the run).
+    const ActiveTerms& terms() const { return terms_; }
     /// Pressure of every fluid particle from the last evaluate() (Pa).
     const std::vector<double>& pressure() const { return pressure_; }
     /// Grid of the fluid neighbour list: valid for searches up to 2h around current positions.
@@ -48,10 +42,12 @@ public:
 
 private:
     SolverConfig cfg_;
+    ActiveTerms terms_;
     Bounds box_;
     NeighbourList fluid_list_;
     NeighbourGrid boundary_grid_;
     std::vector<double> pressure_;
+    std::vector<double> p_over_rho2_; ///< P/rho^2 of every fluid particle (m^5/(kg s^2))
     std::vector<double> min_dist_;
     std::vector<double> scratch_;
 };
