@@ -19,12 +19,12 @@ void save(IntegratorScratch& o, const ParticleSet& s, bool energy) {
 
 } // namespace
 
-void predictorCorrectorStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bool energy,
-                            IntegratorScratch& o) {
+void predictorHalfStep(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
+                       IntegratorScratch& o) {
     const std::size_t n = s.n_fluid;
+    const bool energy = terms.energy, xsph = terms.xsph;
     save(o, s, energy);
     const double hdt = 0.5 * dt;
-    const bool xsph = !r.xu.empty();
     for (std::size_t i = 0; i < n; ++i) {
         if (s.lost[i])
             continue;
@@ -36,7 +36,13 @@ void predictorCorrectorStep(ParticleSet& s, Rates& r, double dt, const RateFunct
         if (energy)
             s.e[i] = o.e[i] + hdt * r.de[i];
     }
-    f(s, r);
+}
+
+void correctorFullStep(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
+                       const IntegratorScratch& o) {
+    const std::size_t n = s.n_fluid;
+    const bool energy = terms.energy, xsph = terms.xsph;
+    const double hdt = 0.5 * dt;
     for (std::size_t i = 0; i < n; ++i) {
         if (s.lost[i])
             continue;
@@ -48,15 +54,14 @@ void predictorCorrectorStep(ParticleSet& s, Rates& r, double dt, const RateFunct
         if (energy)
             s.e[i] = o.e[i] + dt * r.de[i];
     }
-    f(s, r);
 }
 
-void leapfrogStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bool energy,
-                  IntegratorScratch& half) {
+void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
+                       IntegratorScratch& half) {
     const std::size_t n = s.n_fluid;
+    const bool energy = terms.energy, xsph = terms.xsph;
     save(half, s, energy); // sized here; holds the half-step velocity, density and energy below
     const double hdt = 0.5 * dt;
-    const bool xsph = !r.xu.empty();
     for (std::size_t i = 0; i < n; ++i) {
         if (s.lost[i])
             continue;
@@ -74,7 +79,13 @@ void leapfrogStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bo
         if (energy)
             s.e[i] += dt * r.de[i];
     }
-    f(s, r);
+}
+
+void leapfrogKick(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
+                  const IntegratorScratch& half) {
+    const std::size_t n = s.n_fluid;
+    const bool energy = terms.energy;
+    const double hdt = 0.5 * dt;
     for (std::size_t i = 0; i < n; ++i) {
         if (s.lost[i])
             continue;
@@ -83,6 +94,21 @@ void leapfrogStep(ParticleSet& s, Rates& r, double dt, const RateFunction& f, bo
         s.rho[i] = half.rho[i] + hdt * r.drho[i];
         if (energy)
             s.e[i] = half.e[i] + hdt * r.de[i];
+    }
+}
+
+void integratorStage(IntegratorType type, int stage, ParticleSet& s, const Rates& r, double dt,
+                     const ActiveTerms& terms, IntegratorScratch& scratch) {
+    if (type == IntegratorType::Leapfrog) {
+        if (stage == 0)
+            leapfrogKickDrift(s, r, dt, terms, scratch);
+        else
+            leapfrogKick(s, r, dt, terms, scratch);
+    } else {
+        if (stage == 0)
+            predictorHalfStep(s, r, dt, terms, scratch);
+        else
+            correctorFullStep(s, r, dt, terms, scratch);
     }
 }
 

@@ -4,7 +4,6 @@
 #include "sph/integrator.hpp"
 #include "sph/physics.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -28,8 +27,8 @@ std::string_view stepLimitName(StepLimit l) {
 
 Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bounds& domain,
                        std::string case_name, std::string title)
-    : cfg_(cfg), state_(std::move(initial)), domain_(domain), view_(domain),
-      case_name_(std::move(case_name)), title_(std::move(title)),
+    : cfg_(cfg), terms_(activeTerms(cfg_.physics)), state_(std::move(initial)), domain_(domain),
+      view_(domain), case_name_(std::move(case_name)), title_(std::move(title)),
       evaluator_(cfg_, state_, domain_) {
     state_.lost.resize(state_.size(), 0);
     evaluator_.evaluate(state_, rates_, &times_);
@@ -71,45 +70,56 @@ double Simulation::allowedDt(StepLimit* limit) const {
     return dt;
 }
 
-void Simulation::step(double t_limit) {
-    StepLimit lim;
-    double dt = allowedDt(&lim);
+double Simulation::stepSize(double t_limit, StepLimit& limit, bool& lands) const {
+    double dt = allowedDt(&limit);
     const double dt_cap = t_limit - time_;
     // Land exactly on t_limit (an output time); avoid leaving a sliver step just before it.
-    bool lands = false;
+    lands = false;
     if (dt_cap <= dt) {
         dt = dt_cap;
-        lim = StepLimit::Output;
+        limit = StepLimit::Output;
         lands = true;
     } else if (dt_cap < 1.5 * dt) {
         dt = 0.5 * dt_cap;
     }
-    const RateFunction f = [this](const ParticleSet& s, Rates& r) {
-        evaluator_.evaluate(s, r, &times_);
-    };
-    double rate_s_before = 0;
-    for (int p = PhaseTimes::Neighbours; p <= PhaseTimes::BoundaryForce; ++p)
-        rate_s_before += times_.seconds[p];
-    const auto t0 = std::chrono::steady_clock::now();
-    integratorStep(cfg_.time.integrator, state_, rates_, dt, f, cfg_.physics.energy, scratch_);
-    const double step_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    double rate_s_after = 0;
-    for (int p = PhaseTimes::Neighbours; p <= PhaseTimes::BoundaryForce; ++p)
-        rate_s_after += times_.seconds[p];
-    // The integrate phase is the whole step minus the rate phases it called.
-    times_.seconds[PhaseTimes::Integrate] += step_s - (rate_s_after - rate_s_before);
+    return dt;
+}
+
+void Simulation::step(double t_limit) {
+    const IntegratorType scheme = cfg_.time.integrator;
+    StepLimit lim = StepLimit::Cfl;
+    bool lands = false;
+    double dt = 0;
+    // integrate: the step size, then each update stage of the integrator, and after a stage
+    // that needs them the rates at the new state: neighbours, pressure, fluid_forces (the pair
+    // terms of physics.hpp) and boundary_force, timed inside evaluate().
+    {
+        PhaseTimer t(&times_, PhaseTimes::Integrate);
+        dt = stepSize(t_limit, lim, lands);
+    }
+    for (int stage = 0; stage < kIntegratorStages; ++stage) {
+        {
+            PhaseTimer t(&times_, PhaseTimes::Integrate);
+            integratorStage(scheme, stage, state_, rates_, dt, terms_, scratch_);
+        }
+        if (ratesAfterStage(scheme, stage))
+            evaluator_.evaluate(state_, rates_, &times_);
+    }
     time_ = lands ? t_limit : time_ + dt;
     ++steps_;
-    if (cfg_.physics.shepard_interval > 0 && steps_ % cfg_.physics.shepard_interval == 0)
-        evaluator_.shepard(state_);
     last_dt_ = dt;
     last_limit_ = lim;
     ++limit_counts_[static_cast<std::size_t>(lim)];
-    const auto g0 = std::chrono::steady_clock::now();
-    checkGuards();
-    times_.seconds[PhaseTimes::Guards] +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+    // shepard (when on): density re-initialised every physics.shepard_interval steps.
+    if (terms_.shepard && steps_ % cfg_.physics.shepard_interval == 0) {
+        PhaseTimer t(&times_, PhaseTimes::Shepard);
+        evaluator_.shepard(state_);
+    }
+    // guards: NaN/inf, density range, particles leaving the domain.
+    {
+        PhaseTimer t(&times_, PhaseTimes::Guards);
+        checkGuards();
+    }
 }
 
 void Simulation::dampVelocities(double tau) {

@@ -33,7 +33,7 @@ double errorAt(sph::IntegratorType type, int steps, double T) {
     sph::IntegratorScratch scratch;
     const double dt = T / steps;
     for (int k = 0; k < steps; ++k)
-        sph::integratorStep(type, s, r, dt, oscillator, false, scratch);
+        sph::integratorStep(type, s, r, dt, oscillator, sph::ActiveTerms{}, scratch);
     const double ex = std::abs(s.x[0] - std::cos(T));
     const double ey = std::abs(s.y[0] - 0.5 * std::cos(T));
     const double eu = std::abs(s.u[0] + std::sin(T));
@@ -66,11 +66,33 @@ TEST_P(IntegratorOrder, ForwardThenBackwardReturnsToStart) {
     oscillator(s, r);
     sph::IntegratorScratch scratch;
     for (int k = 0; k < 100; ++k)
-        sph::integratorStep(GetParam(), s, r, 0.01, oscillator, false, scratch);
+        sph::integratorStep(GetParam(), s, r, 0.01, oscillator, sph::ActiveTerms{}, scratch);
     for (int k = 0; k < 100; ++k)
-        sph::integratorStep(GetParam(), s, r, -0.01, oscillator, false, scratch);
+        sph::integratorStep(GetParam(), s, r, -0.01, oscillator, sph::ActiveTerms{}, scratch);
     EXPECT_NEAR(s.x[0], 1.0, 1e-6);
     EXPECT_NEAR(s.u[0], 0.0, 1e-6);
+}
+
+TEST_P(IntegratorOrder, XsphFollowsTheFlagNotTheArrays) {
+    // Reference: x' = x + dt (u + xu) for a = 0 and a constant XSPH correction xu, in both
+    // schemes (leapfrog drift with u½ = u; predictor-corrector dt (u + u')/2 + dt xu). The
+    // correction arrays are filled either way; only ActiveTerms::xsph decides.
+    const sph::RateFunction drift = [](const sph::ParticleSet&, sph::Rates& r) {
+        r.resize(1, true);
+        r.xu[0] = 0.5;
+        r.xv[0] = -0.25;
+    };
+    for (const bool on : {true, false}) {
+        sph::ParticleSet s = oneParticle();
+        s.u[0] = 1.0;
+        sph::Rates r;
+        drift(s, r);
+        sph::IntegratorScratch scratch;
+        sph::integratorStep(GetParam(), s, r, 0.125, drift, sph::ActiveTerms{.xsph = on}, scratch);
+        EXPECT_DOUBLE_EQ(s.x[0], 1.0 + 0.125 * (1.0 + (on ? 0.5 : 0.0)));
+        EXPECT_DOUBLE_EQ(s.y[0], 0.5 + 0.125 * (on ? -0.25 : 0.0));
+        EXPECT_EQ(s.u[0], 1.0); // the correction moves positions only
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, IntegratorOrder,

@@ -3,6 +3,10 @@
 // XSPH's correction vanishes for uniform motion and pulls a particle toward its neighbours'
 // mean velocity.
 #include "sph/rates.hpp"
+#include "sph/simulation.hpp"
+
+#include <chrono>
+#include <numeric>
 
 #include <gtest/gtest.h>
 
@@ -72,6 +76,34 @@ TEST(Xsph, OffMeansNoCorrectionArrays) {
     sph::Rates r;
     ev.evaluate(s, r);
     EXPECT_TRUE(r.xu.empty());
+}
+
+TEST(PhaseTimes, EveryPhaseIsTimedOnceAndShepardOnlyWhenOn) {
+    // Each phase has its own scoped timer and none is derived from another, so the phases sum
+    // to at most the wall time of the steps; Shepard is timed only when it runs.
+    for (const int interval : {0, 5}) {
+        auto cfg = config();
+        cfg.physics.shepard_interval = interval;
+        sph::Simulation sim(cfg, lattice(1000.0), {-0.1, -0.1, 0.2, 0.2});
+        const sph::PhaseTimes before = sim.phaseTimes();
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < 10; ++k)
+            sim.step();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const auto& after = sim.phaseTimes().seconds;
+        double sum = 0;
+        for (int p = 0; p < sph::PhaseTimes::Count; ++p) {
+            const double spent = after[p] - before.seconds[p];
+            sum += spent;
+            if (p == sph::PhaseTimes::Shepard)
+                EXPECT_EQ(spent > 0.0, interval > 0) << sph::PhaseTimes::names[p];
+            else
+                EXPECT_GT(spent, 0.0) << sph::PhaseTimes::names[p];
+        }
+        EXPECT_LE(sum, wall);
+        EXPECT_EQ(sim.terms().shepard, interval > 0);
+    }
 }
 
 } // namespace

@@ -1,7 +1,13 @@
 #pragma once
 // Second-order time integrators over the fluid particles of a ParticleSet. Both take the rates
 // valid for the state on entry and leave the rates valid for the state on exit, so a driver
-// calls `step` repeatedly and the rates are never computed twice for the same state.
+// steps repeatedly and the rates are never computed twice for the same state.
+//
+// A step of either scheme is two update stages with rate evaluations between them:
+//   leapfrog:            stage 0 (kick + drift), rates, stage 1 (kick)
+//   predictor-corrector: stage 0 (half step), rates, stage 1 (full step), rates
+// Simulation::step runs the stages itself so that each is timed as its own phase;
+// integratorStep is the same sequence around a rate function.
 #include "sph/params.hpp"
 #include "sph/particles.hpp"
 
@@ -19,26 +25,48 @@ struct IntegratorScratch {
     std::vector<double> x, y, u, v, rho, e;
 };
 
-/// Monaghan's predictor-corrector (midpoint) scheme, two rate evaluations per step:
-///   half state  x* = x + dt/2 u,  u* = u + dt/2 a,  rho* = rho + dt/2 drho
-///   rates at the half state, then u' = u + dt a*, x' = x + dt (u + u')/2, rho' = rho + dt drho*
-///   rates at the new state (for the next step and the step-size choice).
-void predictorCorrectorStep(ParticleSet& s, Rates& rates, double dt, const RateFunction& f,
-                            bool energy, IntegratorScratch& scratch);
+/// Update stages per step, for both schemes.
+inline constexpr int kIntegratorStages = 2;
 
-/// Kick-drift-kick leapfrog, one rate evaluation per step:
-///   u½ = u + dt/2 a, rho½ = rho + dt/2 drho, x' = x + dt u½,
-///   rates at (x', u + dt a, rho + dt drho) (velocity and density predicted to the new time),
-///   u' = u½ + dt/2 a', rho' = rho½ + dt/2 drho'.
-void leapfrogStep(ParticleSet& s, Rates& rates, double dt, const RateFunction& f, bool energy,
-                  IntegratorScratch& scratch);
+/// Kick-drift-kick leapfrog, stage 0: u½ = u + dt/2 a, rho½ = rho + dt/2 drho (kept in `half`),
+/// x' = x + dt (u½ + XSPH correction), and the state the rates are then evaluated at: velocity
+/// and density predicted to the new time, u + dt a and rho + dt drho.
+void leapfrogKickDrift(ParticleSet& s, const Rates& rates, double dt, const ActiveTerms& terms,
+                       IntegratorScratch& half);
+/// Leapfrog, stage 1, with the rates at the predicted state: u' = u½ + dt/2 a',
+/// rho' = rho½ + dt/2 drho'.
+void leapfrogKick(ParticleSet& s, const Rates& rates, double dt, const ActiveTerms& terms,
+                  const IntegratorScratch& half);
 
+/// Monaghan's predictor-corrector (midpoint) scheme, stage 0: saves the state in `start` and
+/// moves to the half state x* = x + dt/2 (u + XSPH correction), u* = u + dt/2 a,
+/// rho* = rho + dt/2 drho.
+void predictorHalfStep(ParticleSet& s, const Rates& rates, double dt, const ActiveTerms& terms,
+                       IntegratorScratch& start);
+/// Predictor-corrector, stage 1, with the rates at the half state: u' = u + dt a*,
+/// x' = x + dt (u + u')/2 (+ dt XSPH correction), rho' = rho + dt drho*. The rates at the new
+/// state follow (for the next step and the step-size choice).
+void correctorFullStep(ParticleSet& s, const Rates& rates, double dt, const ActiveTerms& terms,
+                       const IntegratorScratch& start);
+
+/// Update stage `stage` (0 or 1) of a step of `type`.
+void integratorStage(IntegratorType type, int stage, ParticleSet& s, const Rates& rates, double dt,
+                     const ActiveTerms& terms, IntegratorScratch& scratch);
+
+/// Whether the rates are evaluated after update stage `stage` of `type`.
+inline bool ratesAfterStage(IntegratorType type, int stage) {
+    return stage == 0 || type == IntegratorType::PredictorCorrector;
+}
+
+/// One whole step: the update stages of `type` with `f` evaluating the rates between them.
 inline void integratorStep(IntegratorType type, ParticleSet& s, Rates& rates, double dt,
-                           const RateFunction& f, bool energy, IntegratorScratch& scratch) {
-    if (type == IntegratorType::Leapfrog)
-        leapfrogStep(s, rates, dt, f, energy, scratch);
-    else
-        predictorCorrectorStep(s, rates, dt, f, energy, scratch);
+                           const RateFunction& f, const ActiveTerms& terms,
+                           IntegratorScratch& scratch) {
+    for (int stage = 0; stage < kIntegratorStages; ++stage) {
+        integratorStage(type, stage, s, rates, dt, terms, scratch);
+        if (ratesAfterStage(type, stage))
+            f(s, rates);
+    }
 }
 
 /// Rate evaluations one step of `type` costs.

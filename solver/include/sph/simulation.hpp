@@ -36,7 +36,10 @@ public:
     /// The step size the criteria allow now (before clamping to an output time).
     double allowedDt(StepLimit* limit = nullptr) const;
 
-    /// One step that does not pass t_limit (and lands on it exactly when it would).
+    /// One step that does not pass t_limit (and lands on it exactly when it would), as timed
+    /// phases (phaseTimes()): integrate (step size and the integrator's update stages),
+    /// neighbours, pressure, fluid_forces and boundary_force (each rate evaluation between
+    /// stages), shepard (every physics.shepard_interval steps, when on), guards.
     /// Throws InstabilityError when a guard trips.
     void step(double t_limit = std::numeric_limits<double>::infinity());
 
@@ -56,6 +59,8 @@ public:
     const SolverConfig& config() const { return cfg_; }
     const Bounds& domain() const { return domain_; }
     const PhaseTimes& phaseTimes() const { return times_; }
+    /// The optional terms this run evaluates (from the physics settings).
+    const ActiveTerms& terms() const { return terms_; }
     std::size_t lostCount() const { return lost_count_; }
     /// Pressure of each fluid particle at the current state (Pa).
     const std::vector<double>& pressure() const { return evaluator_.pressure(); }
@@ -90,11 +95,13 @@ public:
     Snapshot snapshot() const;
 
 private:
+    double stepSize(double t_limit, StepLimit& limit, bool& lands) const;
     void checkGuards();
     void dampVelocities(double tau);
     void finishRelaxation(bool relaxed);
 
     SolverConfig cfg_;
+    ActiveTerms terms_;
     ParticleSet state_;
     Bounds domain_;
     Bounds view_;
