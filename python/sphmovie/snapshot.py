@@ -1,0 +1,209 @@
+"""Reader (and a writer, for tests) of sphmovie snapshot files (``.sphsnap``).
+
+The format is defined in docs/FORMATS.md and written by ``sph::writeSnapshot``
+(snapshot_io.cpp); all numbers are little-endian:
+
+=================  =====================================  ==================================
+field              type                                   meaning
+=================  =====================================  ==================================
+magic              8 bytes                                ``SPHSNAP1`` (the 1 is the version)
+time               f64                                    simulated time (s)
+step               i64                                    steps taken since t = 0
+dx                 f64                                    fluid lattice spacing (m)
+boundary_spacing   f64                                    boundary particle spacing (m)
+rho0               f64                                    reference density (kg/m^3)
+bounds             4 x f64                                xmin, ymin, xmax, ymax (m)
+case name          u32 length + UTF-8 bytes
+title              u32 length + UTF-8 bytes
+n                  u64                                    particle count
+x, y, u, v, p, rho n x f64 each, in this order            SI units
+kind               n x u8                                 0 fluid, 1 boundary
+=================  =====================================  ==================================
+
+Nothing follows the last array: like the C++ reader, this one rejects trailing or missing bytes.
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+MAGIC_PREFIX = b"SPHSNAP"
+VERSION = 1
+MAGIC = MAGIC_PREFIX + str(VERSION).encode("ascii")
+
+#: the same sanity limit as the C++ reader
+MAX_PARTICLES = 1_000_000_000
+
+FLUID = 0
+BOUNDARY = 1
+
+_FIXED = struct.Struct("<8sdqddd4d")  # magic, time, step, dx, boundary_spacing, rho0, bounds
+_U32 = struct.Struct("<I")
+_U64 = struct.Struct("<Q")
+_FLOAT_ARRAYS = ("x", "y", "u", "v", "p", "rho")
+_BYTES_PER_PARTICLE = 8 * len(_FLOAT_ARRAYS) + 1
+
+
+@dataclass(eq=False)
+class Snapshot:
+    """One snapshot: header fields and one numpy array per particle quantity (SI units)."""
+
+    time: float
+    step: int
+    dx: float
+    boundary_spacing: float
+    rho0: float
+    bounds: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax (m)
+    case_name: str
+    title: str
+    x: np.ndarray
+    y: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    p: np.ndarray
+    rho: np.ndarray
+    kind: np.ndarray  # uint8: 0 fluid, 1 boundary
+    path: Path | None = field(default=None, compare=False)
+
+    @property
+    def n(self) -> int:
+        """Number of particles."""
+        return int(self.x.size)
+
+    def __len__(self) -> int:
+        return self.n
+
+    @property
+    def fluid(self) -> np.ndarray:
+        """Boolean mask of the fluid particles."""
+        return self.kind == FLUID
+
+    @property
+    def boundary(self) -> np.ndarray:
+        """Boolean mask of the boundary particles."""
+        return self.kind == BOUNDARY
+
+    @property
+    def speed(self) -> np.ndarray:
+        """Particle speed |u| (m/s)."""
+        return np.hypot(self.u, self.v)
+
+    def __repr__(self) -> str:
+        return (f"Snapshot(t={self.time:g} s, step={self.step}, n={self.n} "
+                f"({int(np.count_nonzero(self.fluid))} fluid), case={self.case_name!r})")
+
+
+class _Cursor:
+    """Sequential reads from a byte buffer; a short read raises ValueError naming the file."""
+
+    def __init__(self, data: bytes, name: str):
+        self.data = data
+        self.name = name
+        self.pos = 0
+
+    def need(self, n: int, what: str) -> None:
+        left = len(self.data) - self.pos
+        if left < n:
+            raise ValueError(
+                f"{self.name}: truncated snapshot file (reading {what}: expected {n} more "
+                f"bytes at offset {self.pos}, the file has {left})")
+
+    def take(self, n: int, what: str) -> bytes:
+        self.need(n, what)
+        b = self.data[self.pos:self.pos + n]
+        self.pos += n
+        return b
+
+    def unpack(self, st: struct.Struct, what: str) -> tuple:
+        return st.unpack(self.take(st.size, what))
+
+    def string(self, what: str) -> str:
+        (n,) = self.unpack(_U32, what + " length")
+        raw = self.take(n, what)
+        try:
+            return raw.decode("utf-8")
+        except UnicodeDecodeError as e:
+            raise ValueError(
+                f"{self.name}: damaged snapshot file ({what} at offset {self.pos - n} is not "
+                f"valid UTF-8: {e.reason})") from None
+
+    def array(self, dtype: str, n: int, what: str) -> np.ndarray:
+        item = np.dtype(dtype).itemsize
+        self.need(n * item, what)
+        a = np.frombuffer(self.data, dtype=dtype, count=n, offset=self.pos).copy()
+        self.pos += n * item
+        return a
+
+
+def parse_snapshot(data: bytes, name: str = "<bytes>") -> Snapshot:
+    """Decodes the bytes of a .sphsnap file; ``name`` is used in error messages."""
+    if len(data) < len(MAGIC) or not data.startswith(MAGIC_PREFIX):
+        raise ValueError(f"{name} is not a sphmovie snapshot (bad magic; expected "
+                         f"{MAGIC.decode()})")
+    if data[:len(MAGIC)] != MAGIC:
+        found = data[len(MAGIC_PREFIX):len(MAGIC)]
+        raise ValueError(f"{name}: unsupported snapshot version {found!r} (this reader "
+                         f"reads version {VERSION}, magic {MAGIC.decode()})")
+    c = _Cursor(data, name)
+    _, time, step, dx, bspacing, rho0, *bounds = c.unpack(_FIXED, "the header")
+    case_name = c.string("the case name")
+    title = c.string("the title")
+    (n,) = c.unpack(_U64, "the particle count")
+    if n > MAX_PARTICLES:
+        raise ValueError(f"{name}: implausible particle count {n} (damaged snapshot file)")
+    expected = c.pos + n * _BYTES_PER_PARTICLE
+    if len(data) != expected:
+        what = "truncated" if len(data) < expected else "trailing bytes after the data in"
+        raise ValueError(
+            f"{name}: {what} snapshot file ({n} particles need {expected} bytes, the file "
+            f"has {len(data)})")
+    arrays = {k: c.array("<f8", n, k) for k in _FLOAT_ARRAYS}
+    kind = c.array("<u1", n, "kind")
+    assert c.pos == len(data)
+    return Snapshot(time=time, step=step, dx=dx, boundary_spacing=bspacing, rho0=rho0,
+                    bounds=tuple(bounds), case_name=case_name, title=title, kind=kind,
+                    **arrays)
+
+
+def read_snapshot(path: str | os.PathLike) -> Snapshot:
+    """Reads a .sphsnap file.
+
+    Raises FileNotFoundError / IsADirectoryError (OSError) when the file cannot be read and
+    ValueError, naming the file, when it is not a valid snapshot (bad magic, unknown version,
+    truncated, trailing bytes, implausible counts).
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(f"cannot read snapshot {path}: it is a directory")
+    data = path.read_bytes()
+    s = parse_snapshot(data, str(path))
+    s.path = path
+    return s
+
+
+def encode_snapshot(s: Snapshot) -> bytes:
+    """The bytes of a .sphsnap file for ``s`` (the inverse of parse_snapshot)."""
+    n = s.x.size
+    for k in _FLOAT_ARRAYS + ("kind",):
+        if getattr(s, k).size != n:
+            raise ValueError(f"snapshot array {k} has {getattr(s, k).size} entries, x has {n}")
+    out = [_FIXED.pack(MAGIC, s.time, s.step, s.dx, s.boundary_spacing, s.rho0, *s.bounds)]
+    for text in (s.case_name, s.title):
+        raw = text.encode("utf-8")
+        out += [_U32.pack(len(raw)), raw]
+    out.append(_U64.pack(n))
+    out += [np.ascontiguousarray(getattr(s, k), dtype="<f8").tobytes() for k in _FLOAT_ARRAYS]
+    out.append(np.ascontiguousarray(s.kind, dtype="<u1").tobytes())
+    return b"".join(out)
+
+
+def write_snapshot(path: str | os.PathLike, s: Snapshot) -> None:
+    """Writes ``s`` as a .sphsnap file (atomically: temporary file + rename)."""
+    from ._io import write_bytes_atomic
+
+    write_bytes_atomic(Path(path), encode_snapshot(s))
