@@ -1,0 +1,61 @@
+"""A tiny real run of the built binary, read back (needs SPHMOVIE_BIN; ctest passes it)."""
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import DATA_DIR, REPO
+
+from sphmovie import Run
+from sphmovie.plot import main
+
+BIN = os.environ.get("SPHMOVIE_BIN", "")
+pytestmark = pytest.mark.skipif(not BIN or not Path(BIN).is_file(),
+                                reason="SPHMOVIE_BIN does not name the built sphmovie binary")
+
+SETTINGS = {"particles.dx": "0.05", "time.end": "0.05", "time.relax": "0",
+            "output.times": "[0,0.05]", "output.movie": "false"}
+REQUIRED = ("particles.dx", "time.end", "output.times")
+
+
+@pytest.fixture(scope="module")
+def real_run(tmp_path_factory):
+    keys = subprocess.run([BIN, "keys"], capture_output=True, text=True, check=True).stdout
+    for k in REQUIRED:
+        assert f"`{k}`" in keys, f"sphmovie keys does not list {k}"
+    sets = [a for k, v in SETTINGS.items() if f"`{k}`" in keys for a in ("--set", f"{k}={v}")]
+    out = tmp_path_factory.mktemp("real") / "dam"
+    r = subprocess.run([BIN, "run", str(REPO / "cases" / "dam_break.toml"), "-o", str(out), *sets],
+                       capture_output=True, text=True, cwd=REPO, timeout=240)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return Run(out)
+
+
+def test_real_run_reads_back(real_run):
+    run = real_run
+    assert run.status == "completed" and run.kind == "dam_break"
+    m = run.metrics
+    assert m["t"][0] == 0 and m["t"][-1] == pytest.approx(0.05)
+    assert np.all(np.isfinite(m["front_x"])) and np.all(m["front_x"] > 0)
+    assert run.index and run.index[0].t == 0 and run.index[-1].t == pytest.approx(0.05)
+    assert sum(e.panel for e in run.index) == 2
+    snaps = list(run)
+    assert len(snaps) == len(run.index)
+    last = snaps[-1]
+    assert last.time == pytest.approx(0.05) and last.step == run.info["steps"]
+    assert last.case_name == run.info["name"]
+    assert last.dx == pytest.approx(0.05)
+    n_fluid = int(np.count_nonzero(last.fluid))
+    assert n_fluid == run.info["n_fluid"] - run.info.get("fluid_lost", 0)
+    assert last.n == n_fluid + int(np.count_nonzero(last.boundary))
+    assert np.all(np.isfinite(last.x)) and np.all(last.rho > 0)
+    assert run.case.is_file()
+
+
+def test_real_run_figure(real_run, tmp_path):
+    out = tmp_path / "dam.png"
+    assert main(["run", str(real_run.dir), "--data", str(DATA_DIR), "--out", str(out),
+                 "-q"]) == 0
+    assert out.stat().st_size > 10_000
