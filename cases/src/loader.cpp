@@ -660,9 +660,10 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
 
     MetricsSpec& ms = sc.metrics;
     const std::string mk = s.str("metrics", "kind");
-    ms.kind = mk == "dam_break" ? MetricsSpec::Kind::DamBreak
-              : mk == "bore"    ? MetricsSpec::Kind::Bore
-                                : MetricsSpec::Kind::None;
+    ms.kind = mk == "dam_break"     ? MetricsSpec::Kind::DamBreak
+              : mk == "bore"        ? MetricsSpec::Kind::Bore
+              : mk == "hydrostatic" ? MetricsSpec::Kind::Hydrostatic
+                                    : MetricsSpec::Kind::None;
     ms.min_neighbours = s.integer("metrics", "min_neighbours");
     ms.column_band = s.has("metrics", "column_band") ? s.num("metrics", "column_band") : 2 * cfg.dx;
     ms.pond_depth = s.num("metrics", "pond_depth");

@@ -82,7 +82,7 @@ std::vector<KeySpec> makeKeys() {
         {"render", "axes", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "draw axes in metres"},
         {"render", "title", T::String, "\"\"", "", -kInf, kInf, false, false, {}, "", "title drawn on every frame"},
 
-        {"metrics", "kind", T::String, "\"none\"", "", -kInf, kInf, false, false, {"none", "dam_break", "bore"}, "", "case-specific columns of metrics.csv"},
+        {"metrics", "kind", T::String, "\"none\"", "", -kInf, kInf, false, false, {"none", "dam_break", "bore", "hydrostatic"}, "", "case-specific columns of metrics.csv"},
         {"metrics", "min_neighbours", T::Int, "2", "", 0, 100, false, false, {}, "", "fluid neighbours a particle needs to count for a front"},
         {"metrics", "column_band", T::Float, "", "2 particles.dx", 0, 100, true, false, {}, "m", "dam: column height measured over 0 <= x < band"},
         {"metrics", "pond_depth", T::Float, "0.1", "", 0, 100, false, false, {}, "m", "bore: still-water depth downstream"},

@@ -178,6 +178,26 @@ std::vector<ErrorMetric> boreErrors(const Scene& sc, const std::vector<Metrics>&
     };
 }
 
+// Water at rest: the start-up transient (the wall layers settling after the relaxation) decays
+// within about a second in the 0.5 m tank; the last quarter of the run is compared.
+std::vector<ErrorMetric> hydrostaticErrors(const std::vector<Metrics>& rows) {
+    const double from = 0.75 * rows.back().t;
+    double ratio = 0, spread = 0;
+    int n = 0;
+    for (const Metrics& m : rows)
+        if (m.t >= from - 1e-9 && m.t > 0) {
+            ratio += m.p_bottom_ratio;
+            spread += m.p_spread;
+            ++n;
+        }
+    return {
+        {"err_hydro_p", n >= 2 ? ratio / n - 1.0 : kNaN,
+         "bottom pressure / (rho0 g depth) - 1, mean over the last quarter of the run"},
+        {"err_hydro_spread", n >= 2 ? spread / n : kNaN,
+         "RMS of p - rho0 g (surface - y) over the fluid / (rho0 g depth), same window"},
+    };
+}
+
 } // namespace
 
 const std::vector<std::pair<double, double>>& martinMoyceFront() {
@@ -211,6 +231,8 @@ std::vector<ErrorMetric> errorMetrics(const Scene& sc, const std::vector<Metrics
         return damBreakErrors(sc, rows);
     case MetricsSpec::Kind::Bore:
         return boreErrors(sc, rows);
+    case MetricsSpec::Kind::Hydrostatic:
+        return hydrostaticErrors(rows);
     case MetricsSpec::Kind::None:
         break;
     }

@@ -94,6 +94,40 @@ Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
             }
         }
         out.bore_height = cnt ? sum / cnt - spec.pond_depth : 0.0;
+    } else if (spec.kind == MetricsSpec::Kind::Hydrostatic) {
+        const double rho0 = cfg.physics.rho0;
+        double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin;
+        for (std::size_t i = 0; i < s.n_fluid; ++i)
+            if (!s.lost[i]) {
+                xmin = std::min(xmin, s.x[i]);
+                xmax = std::max(xmax, s.x[i]);
+                ymin = std::min(ymin, s.y[i]);
+            }
+        const double band0 = xmin + 0.2 * (xmax - xmin), band1 = xmax - 0.2 * (xmax - xmin);
+        const auto central = [&](std::size_t i) { return s.x[i] > band0 && s.x[i] < band1; };
+        double surface = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < s.n_fluid; ++i)
+            if (!s.lost[i] && central(i))
+                surface = std::max(surface, s.y[i] + half);
+        const auto& p = sim.pressure();
+        double pb = 0, yb = 0, dev2 = 0;
+        long nb = 0, nd = 0;
+        for (std::size_t i = 0; i < s.n_fluid; ++i) {
+            if (s.lost[i])
+                continue;
+            const double dev = p[i] - rho0 * g * (surface - s.y[i]);
+            dev2 += dev * dev;
+            ++nd;
+            if (central(i) && s.y[i] < ymin + 1.5 * cfg.dx) {
+                pb += p[i];
+                yb += s.y[i];
+                ++nb;
+            }
+        }
+        const double depth = surface - (ymin - half);
+        out.p_bottom_ratio =
+            nb ? (pb / double(nb)) / (rho0 * g * (surface - yb / double(nb))) : 0.0;
+        out.p_spread = nd && depth > 0 ? std::sqrt(dev2 / double(nd)) / (rho0 * g * depth) : 0.0;
     }
     return out;
 }
@@ -104,6 +138,8 @@ std::string metricsCsvHeader(const MetricsSpec& spec) {
         h += ",front_x,column_height";
     else if (spec.kind == MetricsSpec::Kind::Bore)
         h += ",bore_x,bore_height";
+    else if (spec.kind == MetricsSpec::Kind::Hydrostatic)
+        h += ",p_bottom_ratio,p_spread";
     return h;
 }
 
@@ -115,6 +151,8 @@ std::string metricsCsvRow(const Metrics& m, const MetricsSpec& spec) {
         r += fmt::format(",{:.9g},{:.9g}", m.front_x, m.column_height);
     else if (spec.kind == MetricsSpec::Kind::Bore)
         r += fmt::format(",{:.9g},{:.9g}", m.bore_x, m.bore_height);
+    else if (spec.kind == MetricsSpec::Kind::Hydrostatic)
+        r += fmt::format(",{:.9g},{:.9g}", m.p_bottom_ratio, m.p_spread);
     return r;
 }
 

@@ -9,7 +9,7 @@
 namespace sph {
 
 struct MetricsSpec {
-    enum class Kind { None, DamBreak, Bore };
+    enum class Kind { None, DamBreak, Bore, Hydrostatic };
     Kind kind = Kind::None;
     int min_neighbours = 2;        ///< a particle counts for a front only with this many fluid
                                    ///< neighbours (lone droplets do not)
@@ -28,6 +28,11 @@ struct Metrics {
     std::size_t n_fluid_inside = 0;
     double front_x = 0, column_height = 0; ///< dam break (m)
     double bore_x = 0, bore_height = 0;    ///< bore (m; height above the pond's still surface)
+    /// Water at rest: mean pressure of the two lowest rows of the central 60 % of the fluid's
+    /// width over rho0 g (surface - their mean height), and the RMS of p - rho0 g (surface - y)
+    /// over every fluid particle, over rho0 g times the depth (surface: highest particle top of
+    /// the same central band).
+    double p_bottom_ratio = 0, p_spread = 0;
 };
 
 Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec);
