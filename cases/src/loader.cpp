@@ -786,6 +786,33 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     // A fluid particle sitting on a boundary particle cannot be right: say which block. The
     // boundary points go into a cell grid so the check stays linear in the particle count.
     const double min_gap = 0.5 * std::min(cfg.dx, cfg.boundary_spacing);
+    // Two fluid particles closer than half a spacing (overlapping [[fluid]] blocks) would sit
+    // on each other for good: a pair at r = 0 has no direction, so no force separates them.
+    {
+        std::vector<double> fx(fluid_pts.size()), fy(fluid_pts.size());
+        Bounds fb{1e300, 1e300, -1e300, -1e300};
+        for (std::size_t p = 0; p < fluid_pts.size(); ++p) {
+            fx[p] = fluid_pts[p].x;
+            fy[p] = fluid_pts[p].y;
+            fb = {std::min(fb.xmin, fx[p]), std::min(fb.ymin, fy[p]), std::max(fb.xmax, fx[p]),
+                  std::max(fb.ymax, fy[p])};
+        }
+        NeighbourGrid fgrid;
+        fgrid.build(fx.data(), fy.data(), fx.size(), nullptr, cfg.dx, fb);
+        std::vector<std::size_t> block_of;
+        for (std::size_t b = 0; b < blocks.size(); ++b)
+            block_of.insert(block_of.end(), blocks[b].nx * blocks[b].ny, b);
+        const double gap = 0.5 * cfg.dx;
+        for (std::size_t p = 0; p < fluid_pts.size(); ++p)
+            fgrid.forEachCandidate(fx[p], fy[p], [&](std::size_t q) {
+                if (q > p && std::abs(fx[p] - fx[q]) < gap && std::abs(fy[p] - fy[q]) < gap)
+                    fail(o.file(),
+                         fmt::format("fluid.{} and fluid.{} overlap: they put two fluid particles "
+                                     "at ({:.4f}, {:.4f}) m, closer than half a spacing; make the "
+                                     "blocks meet edge to edge instead",
+                                     block_of[p], block_of[q], fx[p], fy[p]));
+            });
+    }
     if (!bnd.empty()) {
         std::vector<double> bx(bnd.size()), by(bnd.size());
         Bounds bb{1e300, 1e300, -1e300, -1e300};

@@ -187,14 +187,19 @@ void Simulation::checkGuards() {
             ++lost_count_;
             const double speed = std::hypot(state_.u[i], state_.v[i]);
             state_.u[i] = state_.v[i] = 0;
+            // The domain is the walls' box plus a margin: a particle beyond it went through
+            // the wall on that side.
+            const char* side = state_.y[i] < domain_.ymin   ? "the floor (bottom)"
+                               : state_.x[i] < domain_.xmin ? "the left wall"
+                                                            : "the right wall";
             if (static_cast<double>(lost_count_) > ph.max_lost_fraction * static_cast<double>(n))
                 throw InstabilityError(fmt::format(
                     "unstable at step {}, t = {:.6f} s: {} of {} fluid particles have left the "
                     "domain (more than physics.max_lost_fraction = {}); the latest, particle {}, "
-                    "left at ({:.4f}, {:.4f}) m with speed {:.2f} m/s. Particles leaking through "
-                    "a wall: try a smaller particles.boundary_spacing, a larger physics.A or a "
-                    "smaller time.cfl.",
-                    steps_, time_, lost_count_, n, ph.max_lost_fraction, i, state_.x[i],
+                    "went through {} and left at ({:.4f}, {:.4f}) m with speed {:.2f} m/s. "
+                    "Particles leaking through a wall: try a smaller "
+                    "particles.boundary_spacing, a larger physics.A or a smaller time.cfl.",
+                    steps_, time_, lost_count_, n, ph.max_lost_fraction, i, side, state_.x[i],
                     state_.y[i], speed));
         }
     }

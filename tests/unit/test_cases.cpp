@@ -168,6 +168,29 @@ points = [[0.05, 0.2], [0.05, 0.0]]
     EXPECT_NE(msg.find("overlaps"), std::string::npos) << msg;
 }
 
+TEST(Cases, OverlappingFluidBlocksAreRefused) {
+    // Two particles at one position would stay there: no pair force has a direction at r = 0.
+    const std::string msg = errorOf(R"(
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[[fluid]]
+min = [0.05, 0.05]
+max = [0.07, 0.07]
+)");
+    EXPECT_NE(msg.find("fluid.0 and fluid.1 overlap"), std::string::npos) << msg;
+    // Blocks that meet edge to edge are fine.
+    EXPECT_EQ(errorOf(R"(
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[[fluid]]
+min = [0.1, 0.0]
+max = [0.2, 0.05]
+)"),
+              "(no error)");
+}
+
 TEST(Cases, BlockEdgeOnAWallLineIsLeftOutWithANote) {
     // The wall's particle line (dx/2 outside its face at x = 0.09) runs along the block's last
     // column: that column is left out, as at the bore's gate at coarse dx.
