@@ -160,7 +160,7 @@ int plotCommand(const PlotOptions& opt) {
     std::vector<fs::path> out = opt.out;
     if (out.empty())
         out = {opt.run_dir / "metrics.png", opt.run_dir / "metrics.pdf"};
-    std::vector<std::string> args = {"run", opt.run_dir.string(), "--data", SPH_DATA_DIR};
+    std::vector<std::string> args = {"run", "-q", opt.run_dir.string(), "--data", SPH_DATA_DIR};
     for (const auto& o : out) {
         args.push_back("--out");
         args.push_back(o.string());
