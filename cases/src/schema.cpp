@@ -22,7 +22,8 @@ std::vector<KeySpec> makeKeys() {
         {"particles", "boundary_spacing", T::Float, "", "particles.dx / 2", 0, 1, true, false, {}, "m", "spacing of boundary particles along walls and obstacles"},
 
         {"physics", "rho0", T::Float, "1000.0", "", 0, kInf, true, false, {}, "kg/m^3", "reference density"},
-        {"physics", "c0", T::Float, "", "10 sqrt(gravity H), H the deepest fluid block", 0, kInf, true, false, {}, "m/s", "reference sound speed of the weakly compressible EOS"},
+        {"physics", "c0", T::Float, "", "physics.c0_factor sqrt(gravity H), H the deepest fluid block", 0, kInf, true, false, {}, "m/s", "reference sound speed of the weakly compressible EOS"},
+        {"physics", "c0_factor", T::Float, "10.0", "", 0, 1000, true, false, {}, "", "c0 = c0_factor sqrt(g H) when physics.c0 is not given"},
         {"physics", "gravity", T::Float, "9.81", "", 0, 1000, false, false, {}, "m/s^2", "gravity along -y"},
         {"physics", "kernel", T::String, "\"cubic_spline\"", "", -kInf, kInf, false, false, {"cubic_spline", "wendland_c2"}, "", "smoothing kernel"},
         {"physics", "eos", T::String, "\"linear\"", "", -kInf, kInf, false, false, {"linear", "tait"}, "", "equation of state: linear eq. (9) or Tait"},

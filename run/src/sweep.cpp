@@ -24,6 +24,9 @@ namespace {
 const std::vector<std::string> kSweepDefaults = {"output.movie=false", "output.gif=false",
                                                  "output.frames=false", "output.vtk=false"};
 
+/// `--vary quality=draft,paper` varies the preset (not a case key).
+constexpr const char* kQualityKey = "quality";
+
 std::string trim(const std::string& s) {
     const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
     return a == std::string::npos ? std::string{} : s.substr(a, b - a + 1);
@@ -223,8 +226,14 @@ std::vector<std::string> SweepPlan::overridesOf(const PlannedRun& r) const {
     const auto preset = qualitySets(quality);
     out.insert(out.end(), preset.begin(), preset.end());
     out.insert(out.end(), sets.begin(), sets.end());
-    for (const auto& [k, v] : r.values)
-        out.push_back(k + "=" + v);
+    for (const auto& [k, v] : r.values) {
+        if (k == kQualityKey) { // a preset as a varied dimension: its keys, in its place
+            const auto q = qualitySets(v);
+            out.insert(out.end(), q.begin(), q.end());
+        } else {
+            out.push_back(k + "=" + v);
+        }
+    }
     return out;
 }
 

@@ -14,6 +14,7 @@
 namespace sph::run {
 
 /// One --vary KEY=V1,V2,...; values are TOML value texts (commas inside [...] do not split).
+/// KEY may also be `quality`: the runs then take the presets' keys (draft, paper, fine).
 struct Vary {
     std::string key;
     std::vector<std::string> values;
