@@ -15,8 +15,7 @@ namespace sph::app {
 namespace {
 
 std::string describe(const Image& img) {
-    return fmt::format("{} x {} {}", img.width, img.height,
-                       img.channels == 4 ? "RGBA" : (img.channels == 3 ? "RGB" : "?"));
+    return fmt::format("{} x {}", img.width, img.height);
 }
 
 } // namespace
@@ -27,6 +26,11 @@ Image readPngForDiff(const std::string& path) {
         throw InputError(fmt::format("'{}': no such file", path));
     if (std::filesystem::is_directory(path, ec))
         throw InputError(fmt::format("'{}' is a directory, not a PNG file", path));
+    // Not opened at all unless regular: a FIFO would block, a device would never end.
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw InputError(fmt::format("'{}' is not a regular file (a device, FIFO or socket), not "
+                                     "a PNG file",
+                                     path));
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw InputError(fmt::format("'{}': cannot open the file", path));
@@ -37,6 +41,8 @@ Image readPngForDiff(const std::string& path) {
         throw InputError(fmt::format("'{}' is not a PNG file (no PNG signature)", path));
     try {
         return media::readPng(path);
+    } catch (const InputError&) {
+        throw; // over the pixel limit: the message names the file and the limit
     } catch (const Error& e) {
         throw InputError(fmt::format("'{}' is not a readable PNG file: {}", path, e.what()));
     }
@@ -48,14 +54,12 @@ int diffCommand(const DiffOptions& opt) {
         throw InputError(fmt::format("--threshold {}: must lie in [0, 1] (the metric's range; "
                                      "default {})",
                                      opt.threshold, media::kInvisible));
-    const Image a = readPngForDiff(opt.a);
-    const Image b = readPngForDiff(opt.b);
+    // Compared on their colours as they show on a white page, whatever the encoding.
+    const Image a = media::onWhite(readPngForDiff(opt.a));
+    const Image b = media::onWhite(readPngForDiff(opt.b));
     if (a.width != b.width || a.height != b.height)
         throw InputError(fmt::format("image sizes differ: '{}' is {}, '{}' is {} (metric 1)", opt.a,
                                      describe(a), opt.b, describe(b)));
-    if (a.channels != b.channels)
-        throw InputError(fmt::format("channel counts differ: '{}' is {}, '{}' is {} (metric 1)",
-                                     opt.a, describe(a), opt.b, describe(b)));
 
     const media::CompareResult r = media::compareImages(a, b);
     const bool same = r.metric <= threshold;
@@ -83,6 +87,12 @@ int diffCommand(const DiffOptions& opt) {
 std::string diffHelp() {
     return fmt::format(
         R"(compare two PNG images; exit 0 same, 1 different, 2 bad input
+Any PNG encoding: RGB, RGBA, grey, grey+alpha, palette, 1..16 bits, interlaced.
+Both are compared as 8-bit RGB as they show on white: alpha is composited over
+white (an image whose alpha is 255 everywhere is its RGB channels; transparent
+pixels read as white), 16-bit samples are rounded to 8 bits, no gamma or colour
+profile is applied. So one picture in two encodings scores 0. Images over
+{} pixels are refused from their header (exit 2).
 Metric = fraction of pixels that differ (media::compareImages). A pixel differs
 when a channel lies > 16/255 outside the other image's 3x3 neighbourhood range
 and the 5x5 local means disagree by > 16/255, so anti-aliasing noise and edges
@@ -93,10 +103,10 @@ shifted by <= 1 px do not count. Scale:
   > {:<9g}a visible change: one particle moved by its diameter, a changed
              colour (e.g. 0.016 for a 20 px disc moved in a 200x200 image;
              another colour map or frame time ~0.01..0.5)
-  1          different sizes or channel counts (bad input, exit 2)
+  1          different sizes (bad input, exit 2)
 On small images check the differing-pixel count too. Exit 2 also for a missing
 file or one that is not a PNG. --out writes A in faded grey, differences red.)",
-        media::kInvisible, media::kInvisible);
+        media::kMaxPngPixels, media::kInvisible, media::kInvisible);
 }
 
 } // namespace sph::app

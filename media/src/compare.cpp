@@ -10,40 +10,25 @@ namespace sph::media {
 namespace {
 
 bool sameShape(const Image& a, const Image& b) {
+    // 1..4 channels (grey to RGBA): the window means are kept in fixed arrays of 4.
     return a.width == b.width && a.height == b.height && a.channels == b.channels &&
-           a.pixels.size() == b.pixels.size();
+           a.channels >= 1 && a.channels <= 4 && a.pixels.size() == b.pixels.size();
 }
 
-// Marks in `flags` every pixel of `a` whose value is outside the range of `b` around it.
-// Box-filtered copy (per channel mean over a (2r+1)^2 window, clipped at the border), as ints.
-std::vector<int> boxMean(const Image& img, int r) {
-    const int w = img.width, h = img.height, ch = img.channels;
-    std::vector<int> out(img.pixels.size());
-    // Summed-area table with a zero row/column.
-    std::vector<long long> sat(static_cast<std::size_t>(w + 1) * (h + 1) * ch, 0);
-    auto S = [&](int x, int y, int c) -> long long& {
-        return sat[(static_cast<std::size_t>(y) * (w + 1) + x) * ch + c];
-    };
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-            for (int c = 0; c < ch; ++c) {
-                S(x + 1, y + 1, c) = img.at(x, y)[c] + S(x, y + 1, c) + S(x + 1, y, c) - S(x, y, c);
-            }
-        }
+// Per-channel mean of `img` over the (2r+1)^2 window around (x, y), clipped at the border, rounded
+// to the nearest integer. Computed only where the range test flagged a pixel, so the comparison
+// needs no per-pixel buffers beyond the mask.
+void windowMean(const Image& img, int x, int y, int r, int* out) {
+    const int x0 = std::max(0, x - r), x1 = std::min(img.width, x + r + 1);
+    const int y0 = std::max(0, y - r), y1 = std::min(img.height, y + r + 1);
+    const long long n = static_cast<long long>(x1 - x0) * (y1 - y0);
+    for (int c = 0; c < img.channels; ++c) {
+        long long sum = 0;
+        for (int qy = y0; qy < y1; ++qy)
+            for (int qx = x0; qx < x1; ++qx)
+                sum += img.at(qx, qy)[c];
+        out[c] = static_cast<int>((sum + n / 2) / n);
     }
-    for (int y = 0; y < h; ++y) {
-        const int y0 = std::max(0, y - r), y1 = std::min(h, y + r + 1);
-        for (int x = 0; x < w; ++x) {
-            const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1);
-            const long long n = static_cast<long long>(x1 - x0) * (y1 - y0);
-            for (int c = 0; c < ch; ++c) {
-                const long long sum = S(x1, y1, c) - S(x0, y1, c) - S(x1, y0, c) + S(x0, y0, c);
-                out[(static_cast<std::size_t>(y) * w + x) * ch + c] =
-                    static_cast<int>((sum + n / 2) / n);
-            }
-        }
-    }
-    return out;
 }
 
 void markUnexplained(const Image& a, const Image& b, const CompareOptions& opt,
@@ -92,19 +77,21 @@ std::vector<std::uint8_t> differingMask(const Image& a, const Image& b, const Co
     if (o.mean_radius > 0) {
         // Second chance: a pixel whose neighbourhood mean is unchanged is resampling, not a
         // change (sub-pixel shifts of patterns finer than the range test can follow).
-        const auto ma = boxMean(a, o.mean_radius), mb = boxMean(b, o.mean_radius);
         const int t = std::clamp(o.channel_threshold, 0, 255);
         const int ch = a.channels;
-        for (std::size_t i = 0; i < flags.size(); ++i) {
-            if (!flags[i]) {
-                continue;
-            }
-            bool close = true;
-            for (int c = 0; c < ch; ++c) {
-                close = close && std::abs(ma[i * ch + c] - mb[i * ch + c]) <= t;
-            }
-            if (close) {
-                flags[i] = 0;
+        int ma[4], mb[4];
+        for (int y = 0; y < a.height; ++y) {
+            for (int x = 0; x < a.width; ++x) {
+                std::uint8_t& f = flags[static_cast<std::size_t>(y) * a.width + x];
+                if (!f)
+                    continue;
+                windowMean(a, x, y, o.mean_radius, ma);
+                windowMean(b, x, y, o.mean_radius, mb);
+                bool close = true;
+                for (int c = 0; c < ch; ++c)
+                    close = close && std::abs(ma[c] - mb[c]) <= t;
+                if (close)
+                    f = 0;
             }
         }
     }
@@ -156,6 +143,21 @@ CompareResult compareImages(const Image& a, const Image& b, const CompareOptions
     res.metric = static_cast<double>(res.differing_pixels) /
                  (static_cast<double>(a.width) * static_cast<double>(a.height));
     return res;
+}
+
+Image onWhite(const Image& img) {
+    if (img.channels != 4)
+        return img;
+    Image out(img.width, img.height, 3);
+    const std::size_t n = static_cast<std::size_t>(img.width) * img.height;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t* p = img.pixels.data() + 4 * i;
+        const int alpha = p[3];
+        for (int c = 0; c < 3; ++c)
+            out.pixels[3 * i + c] =
+                static_cast<std::uint8_t>((p[c] * alpha + 255 * (255 - alpha) + 127) / 255);
+    }
+    return out;
 }
 
 bool looksSame(const Image& a, const Image& b, const CompareOptions& opt) {

@@ -173,7 +173,8 @@ TEST(DiffCommand, BadInputIsNamed) {
               std::string::npos);
     EXPECT_NE(message(text.string(), a).find("not a PNG"), std::string::npos);
     EXPECT_NE(message(a, small).find("sizes differ"), std::string::npos);
-    EXPECT_NE(message(a, rgba).find("channel counts differ"), std::string::npos);
+    // RGB against RGBA is not bad input: both are compared as they show on white.
+    EXPECT_EQ(message(a, rgba), "no InputError");
     EXPECT_NE(message(a, a, 2.0).find("--threshold"), std::string::npos);
 }
 

@@ -5,3 +5,5 @@ sph_add_gtest(test_media LABEL render SOURCES test_media.cpp LIBS sph_media PkgC
 sph_add_gtest(test_compare LABEL render SOURCES test_compare.cpp LIBS sph_media)
 
 sph_add_gtest(render_resize_tests LABEL render SOURCES test_resize.cpp LIBS sph_media)
+sph_add_gtest(test_png_encodings LABEL render SOURCES test_png_encodings.cpp
+              LIBS sph_media PNG::PNG)

@@ -56,6 +56,12 @@ inline constexpr double kInvisible = 1e-4;
 
 CompareResult compareImages(const Image& a, const Image& b, const CompareOptions& opt = {});
 
+/// The picture as it shows on a white page: an RGBA image composited over white (each channel
+/// (c a + 255 (255 - a)) / 255, rounded) as RGB; any other image unchanged. An image whose alpha
+/// is 255 everywhere comes back as its RGB channels, so RGB and opaque RGBA encodings of one
+/// picture compare equal; fully transparent pixels all read as white, whatever their colour.
+Image onWhite(const Image& img);
+
 /// Convenience: compareImages(a, b, opt).metric <= kInvisible.
 bool looksSame(const Image& a, const Image& b, const CompareOptions& opt = {});
 

@@ -1,5 +1,6 @@
 #pragma once
 // PNG files for sph::Image (8-bit RGB or RGBA).
+#include <cstdint>
 #include <string>
 
 #include "sph/image.hpp"
@@ -11,8 +12,17 @@ namespace sph::media {
 /// Throws sph::IoError (path and reason) on failure, sph::InputError for an unsupported image.
 void writePng(const std::string& path, const Image& img);
 
-/// Reads a PNG of any colour type and bit depth. Palette, grey and 16-bit images are expanded to
-/// 8-bit RGB; images with alpha (or a tRNS chunk) come back as RGBA. Throws sph::IoError.
+/// The largest image readPng decodes: 100 million pixels (10000 x 10000). The count is checked
+/// from the header before anything is allocated or decoded, so a small file claiming a huge image
+/// costs nothing. At the limit `sphmovie diff` needs about 1.5 GB.
+inline constexpr std::uint64_t kMaxPngPixels = 100'000'000;
+
+/// Reads a PNG of any colour type, bit depth and interlacing as its stored values (no gamma or
+/// colour-space conversion): palette and grey images are expanded to 8-bit RGB, 16-bit samples
+/// are rounded to 8 bits (v16 * 255 / 65535), images with alpha (or a tRNS chunk) come back as
+/// RGBA. Throws sph::InputError for an image over kMaxPngPixels, sph::IoError (path and reason)
+/// for anything else that cannot be read: a missing or non-regular file, no PNG signature, a
+/// damaged or truncated stream.
 Image readPng(const std::string& path);
 
 } // namespace sph::media
