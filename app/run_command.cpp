@@ -2,14 +2,17 @@
 
 #include "output_sink.hpp"
 #include "sph/error.hpp"
+#include "sph/run/checkpoint.hpp"
 #include "sph/run/driver.hpp"
 #include "sph/run/run_directory.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <omp.h>
 #include <openssl/evp.h>
 #include <unistd.h>
@@ -23,43 +26,71 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// True when stderr's terminal understands the cursor codes of the in-place progress line: TERM
+/// is set and is not "dumb" (Emacs shells, CI logs and `TERM=dumb` get plain lines).
+bool ansiTerminal() {
+    const char* term = std::getenv("TERM");
+    return term && *term && std::string(term) != "dumb";
+}
+
+/// Progress on stderr while a run steps, only when stderr is a terminal: one line rewritten in
+/// place (every 0.2 s) where the terminal supports it, else a plain line every 5 s. The rate and
+/// the ETA appear once they can be measured (1 s of wall time and one step after t = 0, or after
+/// the time a resumed run starts from); until then the line says so.
 class Progress {
 public:
-    Progress(bool enabled, double end) : on_(enabled && isatty(STDERR_FILENO)), end_(end) {}
+    Progress(bool enabled, double end)
+        : on_(enabled && isatty(STDERR_FILENO)), ansi_(on_ && ansiTerminal()), end_(end) {}
     void update(const Simulation& sim) {
         if (!on_)
             return;
         const auto now = Clock::now();
-        if (now - last_ < std::chrono::milliseconds(200))
+        if (now - last_ < (ansi_ ? std::chrono::milliseconds(200) : std::chrono::seconds(5)))
             return;
         last_ = now;
+        const auto steps = static_cast<long long>(sim.steps());
         if (sim.time() < 0) { // relaxing: the clock runs from -relax to 0
-            std::fprintf(stderr, "\r\033[K  relaxing: t = %.4f s   steps %lld   dt %.2e",
-                         sim.time(), static_cast<long long>(sim.steps()), sim.lastDt());
+            show(fmt::format("relaxing: t = {:.4f} s   steps {}   dt {:.2e}", sim.time(), steps,
+                             sim.lastDt()));
             return;
         }
-        if (!started_) { // rates and ETA count from t = 0, after any relaxation
+        if (!started_) { // rates and ETA count from here, after any relaxation
             started_ = true;
             start_ = now;
+            t0_ = sim.time();
+            steps0_ = steps;
         }
+        std::string line =
+            fmt::format("t = {:.4f} / {:.3f} s   steps {}   dt {:.2e} ({})", sim.time(), end_,
+                        steps, sim.lastDt(), stepLimitName(sim.lastLimit()));
         const double wall = std::chrono::duration<double>(now - start_).count();
-        const double rate = double(sim.steps()) / std::max(wall, 1e-9);
-        const double eta = sim.time() > 0 ? wall * (end_ - sim.time()) / sim.time() : 0.0;
-        std::fprintf(stderr,
-                     "\r\033[K  t = %.4f / %.3f s   steps %lld   %.0f steps/s   dt %.2e (%s)   "
-                     "ETA %.0f s",
-                     sim.time(), end_, static_cast<long long>(sim.steps()), rate, sim.lastDt(),
-                     std::string(stepLimitName(sim.lastLimit())).c_str(), eta);
+        if (wall >= 1.0 && steps > steps0_ && sim.time() > t0_)
+            line += fmt::format("   {:.0f} steps/s   ETA {:.0f} s", double(steps - steps0_) / wall,
+                                wall * (end_ - sim.time()) / (sim.time() - t0_));
+        else
+            line += "   (measuring the rate)";
+        show(line);
     }
     void done() {
-        if (on_)
+        if (pending_)
             std::fprintf(stderr, "\n");
+        pending_ = false;
     }
 
 private:
-    bool on_;
+    void show(const std::string& line) {
+        if (ansi_) {
+            std::fprintf(stderr, "\r\033[K  %s", line.c_str());
+            pending_ = true;
+        } else {
+            std::fprintf(stderr, "  %s\n", line.c_str());
+        }
+    }
+    bool on_, ansi_;
     double end_;
-    bool started_ = false;
+    bool started_ = false, pending_ = false;
+    double t0_ = 0;
+    long long steps0_ = 0;
     Clock::time_point start_ = Clock::now(), last_{};
 };
 
@@ -108,12 +139,52 @@ std::string sha256File(const std::filesystem::path& path) {
 
 namespace {
 
-/// What `sphmovie run` does at each stop: the run directory's files, the pictures, progress.
+/// Set by SIGINT / SIGTERM: the run stops at the end of the current step. A second signal
+/// ends the process at once (default action): files under final names are never half-written
+/// (they are renamed into place whole), so nothing already written is lost.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void onStopSignal(int sig) {
+    if (g_stop_signal != 0) {
+        std::signal(sig, SIG_DFL);
+        std::raise(sig);
+        return;
+    }
+    g_stop_signal = sig;
+}
+
+/// Installs the handlers for the life of a run, and puts the previous ones back.
+class StopSignals {
+public:
+    StopSignals() {
+        g_stop_signal = 0;
+        struct sigaction sa {};
+        sa.sa_handler = onStopSignal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, &old_int_);
+        sigaction(SIGTERM, &sa, &old_term_);
+    }
+    ~StopSignals() {
+        sigaction(SIGINT, &old_int_, nullptr);
+        sigaction(SIGTERM, &old_term_, nullptr);
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+    int signal() const { return g_stop_signal; }
+
+private:
+    struct sigaction old_int_ {
+    }, old_term_{};
+};
+
+/// What `sphmovie run` does at each stop: the run directory's files, the pictures, progress,
+/// checkpoints; and whether a signal asked it to stop.
 class CliSink : public run::RunSink {
 public:
     CliSink(run::RunDirectoryWriter& files, OutputSink& media, Progress& progress, bool quiet,
-            const Scene& sc)
-        : files_(files), media_(media), progress_(progress), quiet_(quiet), sc_(sc) {}
+            const Scene& sc, std::vector<Metrics> rows = {})
+        : files_(files), media_(media), progress_(progress), quiet_(quiet), sc_(sc),
+          rows_(std::move(rows)) {}
     void step(const Simulation& s) override { progress_.update(s); }
     void relaxed(const Simulation& sim) override {
         progress_.done();
@@ -128,7 +199,6 @@ public:
         files_.metrics(m);
         rows_.push_back(m);
     }
-    const std::vector<Metrics>& rows() const { return rows_; }
     void snapshot(const Simulation& sim, const run::Event& ev) override {
         const Snapshot snap = sim.snapshot();
         files_.snapshot(snap, ev.frame, ev.panel);
@@ -137,6 +207,14 @@ public:
         if (ev.panel)
             media_.panel(snap);
     }
+    void checkpoint(const Simulation& sim) override { writeCheckpoint(sim); }
+    bool stopRequested() override { return g_stop_signal != 0; }
+
+    void writeCheckpoint(const Simulation& sim) {
+        run::writeCheckpoint(run::RunFiles{files_.dir()}.checkpoint(),
+                             {run::sha256Hex(sc_.effective_toml), sim.state()});
+    }
+    const std::vector<Metrics>& rows() const { return rows_; }
 
 private:
     run::RunDirectoryWriter& files_;
@@ -147,60 +225,78 @@ private:
     std::vector<Metrics> rows_;
 };
 
+/// The known files of a run directory: a new run (with --force) removes them first.
+void clearRunFiles(const std::filesystem::path& dir) {
+    for (const char* f : {"run.json", "metrics.csv", "series.pvd", "figure.png", "movie.mp4",
+                          "movie.gif", "checkpoint.sphchk", "metrics.png", "metrics.pdf"})
+        std::filesystem::remove(dir / f);
+    for (const char* d : {"snapshots", "vtk", "frames"})
+        std::filesystem::remove_all(dir / d);
+}
+
+/// A run directory holds one run: refuse one that holds another run's files unless --force.
+void prepareRunDirectory(const std::filesystem::path& dir, bool force) {
+    const run::RunFiles f{dir};
+    std::error_code ec;
+    if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+        throw IoError(
+            fmt::format("-o {}: exists and is not a directory; give another -o", dir.string()));
+    const bool other = std::filesystem::exists(f.runJson(), ec) ||
+                       std::filesystem::exists(f.metricsCsv(), ec) ||
+                       std::filesystem::exists(f.snapshots(), ec);
+    if (!other)
+        return;
+    if (!force)
+        throw InputError(fmt::format(
+            "{} holds another run (run.json, metrics.csv or snapshots/); give another -o, "
+            "`--force` to replace that run, or `sphmovie run --resume {}` to continue it",
+            dir.string(), dir.string()));
+    clearRunFiles(dir);
+}
+
 } // namespace
+namespace {
 
-int runCommand(const RunOptions& opt) {
-    if (opt.threads > 0)
-        omp_set_num_threads(opt.threads);
-    const Scene sc = loadScene(opt.case_file, parseSets(opt.sets, opt.quality));
-    if (!opt.quiet)
-        printNotes(sc);
-    const std::filesystem::path dir =
-        opt.out_dir.empty() ? "out" / std::filesystem::path(sc.name) : opt.out_dir;
-    run::RunDirectoryWriter files(dir, sc);
-
-    const std::size_t nf = sc.particles.n_fluid,
-                      nb = sc.particles.nBoundary() - sc.n_gate_particles;
-    say(opt.quiet,
-        fmt::format("sphmovie {}: case '{}' ({})", SPH_VERSION, sc.name, opt.case_file.string()));
-    std::string counts = fmt::format("  particles: {} fluid + {} boundary ({} wall, {} obstacle) "
-                                     "= {}",
-                                     nf, nb, sc.n_wall_particles, sc.n_obstacle_particles, nf + nb);
-    if (sc.reference_particles > 0)
-        counts += fmt::format("; {}: {} of which {} boundary",
-                              sc.reference.empty() ? "reference" : sc.reference,
-                              sc.reference_particles, sc.reference_boundary);
-    say(opt.quiet, counts);
-    say(opt.quiet, fmt::format("  dx = {} m, h = {:.4g} m, c0 = {:.3f} m/s, end = {} s, {} threads",
-                               sc.solver.dx, sc.solver.h(), sc.solver.physics.c0,
-                               sc.solver.time.end, omp_get_max_threads()));
-
+/// The part of `run` and `run --resume` after the set-up: steps the driver, writes the
+/// checkpoints and run.json, finishes the pictures; returns the exit code.
+int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path& dir,
+            run::RunDirectoryWriter& files, run::Driver& driver, OutputSink& media,
+            std::vector<Metrics> rows, const nlohmann::json& base) {
     const auto wall0 = Clock::now();
-    run::Driver driver(sc);
     const Simulation& sim = driver.simulation();
     Progress progress(!opt.quiet, sc.solver.time.end);
-    OutputSink media(dir, sc.output, sc.render, sc.title);
-    CliSink sink(files, media, progress, opt.quiet, sc);
+    CliSink sink(files, media, progress, opt.quiet, sc, std::move(rows));
+    StopSignals signals;
     std::string status = "completed", error;
     try {
-        driver.run(sink);
+        if (driver.run(sink) == run::RunOutcome::Interrupted)
+            status = "interrupted";
     } catch (const InstabilityError& e) {
         status = "unstable";
         error = e.what();
+    } catch (const std::exception& e) {
+        // Disk full, a file that cannot be written, ...: say so in run.json if it can still be
+        // written (the "running" record stays otherwise), then report as usual.
+        progress.done();
+        nlohmann::json j = run::runRecord(sc, sim, "failed", e.what(), sink.rows());
+        j.update(base);
+        try {
+            run::writeRunJson(dir, j);
+        } catch (const std::exception&) {
+        }
+        throw;
     }
     progress.done();
+    const bool can_resume = status == "interrupted" && driver.relaxed() && sim.time() >= 0;
+    if (can_resume)
+        sink.writeCheckpoint(sim);
     std::vector<std::filesystem::path> written;
-    if (status == "completed")
-        written = media.finish();
+    if (status != "unstable")
+        written = media.finish(); // an interrupted run's movie plays, up to where it stopped
     const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
 
     nlohmann::json j = run::runRecord(sc, sim, status, error, sink.rows());
-    j["version"] = SPH_VERSION;
-    j["case_file"] = opt.case_file.string();
-    j["case_sha256"] = sha256File(opt.case_file);
-    j["overrides"] = opt.sets;
-    j["quality"] = opt.quality;
-    j["notes"] = sc.notes;
+    j.update(base);
     j["wall_s"] = wall;
     j["threads"] = omp_get_max_threads();
     const SinkTimes& mt = media.times();
@@ -212,11 +308,28 @@ int runCommand(const RunOptions& opt) {
     j["media_fraction"] = (mt.draw + mt.png + mt.encode + mt.figure) / std::max(wall, 1e-9);
     if (!media.videoCodec().empty())
         j["video_codec"] = media.videoCodec();
+    if (status == "interrupted") {
+        j["interrupted_by"] = signals.signal() == SIGTERM ? "SIGTERM" : "SIGINT";
+        j["resumable"] = can_resume;
+    }
     run::writeRunJson(dir, j);
+    if (status == "completed") { // nothing left to resume
+        std::error_code ec;
+        std::filesystem::remove(run::RunFiles{dir}.checkpoint(), ec);
+    }
 
-    if (status != "completed")
+    if (status == "unstable")
         throw InstabilityError(error + fmt::format(" (metrics up to the failure are in {})",
                                                    run::RunFiles{dir}.metricsCsv().string()));
+    if (status == "interrupted") {
+        std::fprintf(
+            stderr, "\nsphmovie: interrupted at t = %.6g s (%s); %s\n", sim.time(),
+            j["interrupted_by"].get<std::string>().c_str(),
+            can_resume
+                ? fmt::format("continue with: sphmovie run --resume {}", dir.string()).c_str()
+                : "stopped during the relaxation: run it again");
+        return signals.signal() == SIGTERM ? 143 : 130;
+    }
     say(opt.quiet, fmt::format("  done: {} steps to t = {} s in {:.1f} s ({:.0f} steps/s); media "
                                "{:.0f}% of the wall time",
                                sim.steps(), sim.time(), wall, double(sim.steps()) / wall,
@@ -231,6 +344,103 @@ int runCommand(const RunOptions& opt) {
     say(opt.quiet, "  wrote " + rf.metricsCsv().string() + ", " + rf.runJson().string() +
                        (sc.output.vtk ? ", " + rf.pvd().string() : std::string()));
     return 0;
+}
+
+void printHeader(const RunOptions& opt, const Scene& sc, const std::string& what) {
+    const std::size_t nf = sc.particles.n_fluid,
+                      nb = sc.particles.nBoundary() - sc.n_gate_particles;
+    say(opt.quiet,
+        fmt::format("sphmovie {}: {} '{}' ({})", SPH_VERSION, what, sc.name, sc.source.string()));
+    std::string counts = fmt::format("  particles: {} fluid + {} boundary ({} wall, {} obstacle) "
+                                     "= {}",
+                                     nf, nb, sc.n_wall_particles, sc.n_obstacle_particles, nf + nb);
+    if (sc.reference_particles > 0)
+        counts += fmt::format("; {}: {} of which {} boundary",
+                              sc.reference.empty() ? "reference" : sc.reference,
+                              sc.reference_particles, sc.reference_boundary);
+    say(opt.quiet, counts);
+    say(opt.quiet, fmt::format("  dx = {} m, h = {:.4g} m, c0 = {:.3f} m/s, end = {} s, {} threads",
+                               sc.solver.dx, sc.solver.h(), sc.solver.physics.c0,
+                               sc.solver.time.end, omp_get_max_threads()));
+}
+
+int resumeCommand(const RunOptions& opt) {
+    const std::filesystem::path& dir = opt.resume_dir;
+    if (!opt.sets.empty() || !opt.quality.empty() || !opt.case_file.empty())
+        throw InputError("--resume continues a run with its own settings: give no case file, "
+                         "--set or --quality (start a new run for other settings)");
+    run::requireRunDirectory(dir);
+    const auto previous = run::readRunJson(dir);
+    if (previous && previous->value("status", "") == "completed")
+        throw InputError(fmt::format("{} holds a completed run: nothing to resume", dir.string()));
+    const run::RunFiles rf{dir};
+    const run::Checkpoint ck = run::readCheckpoint(rf.checkpoint());
+    std::ifstream in(rf.caseToml(), std::ios::binary);
+    const std::string case_text((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+    const Scene sc = loadSceneFromString(case_text, rf.caseToml().string());
+    if (ck.case_sha256 != run::sha256Hex(sc.effective_toml))
+        throw InputError(fmt::format("{} was written for other settings than {} holds; the run "
+                                     "cannot be resumed (start it again with --force)",
+                                     rf.checkpoint().string(), rf.caseToml().string()));
+    printHeader(opt, sc, "resuming");
+    say(opt.quiet, fmt::format("  from the checkpoint at t = {:.6g} s (step {})", ck.state.time,
+                               ck.state.steps));
+    std::vector<run::IndexEntry> kept;
+    run::RunDirectoryWriter files(dir, sc, ck.state.time, kept);
+    OutputSink media(dir, sc.output, sc.render, sc.title);
+    for (const run::IndexEntry& e : kept) { // the pictures up to the checkpoint, once each
+        const Snapshot s = run::readIndexedSnapshot(dir, e);
+        if (e.frame)
+            media.frame(s);
+        if (e.panel)
+            media.panel(s);
+    }
+    run::Driver driver(sc);
+    driver.resumeFrom(ck.state);
+    std::vector<Metrics> rows = run::readMetricsRows(dir);
+    nlohmann::json base = previous ? *previous : nlohmann::json::object();
+    for (const char* k : {"status", "error", "interrupted_by", "resumable"})
+        base.erase(k);
+    base["resumed_from_t"] = ck.state.time;
+    base["resumes"] = base.value("resumes", 0) + 1;
+    return execute(opt, sc, dir, files, driver, media, std::move(rows), base);
+}
+
+} // namespace
+
+int runCommand(const RunOptions& opt) {
+    if (opt.threads > 0)
+        omp_set_num_threads(opt.threads);
+    if (!opt.resume_dir.empty())
+        return resumeCommand(opt);
+    if (opt.case_file.empty())
+        throw InputError("run needs a case file, e.g. sphmovie run cases/dam_break.toml (or "
+                         "--resume RUN_DIR)");
+    const Scene sc = loadScene(opt.case_file, parseSets(opt.sets, opt.quality));
+    if (!opt.quiet)
+        printNotes(sc);
+    const std::filesystem::path dir =
+        opt.out_dir.empty() ? "out" / std::filesystem::path(sc.name) : opt.out_dir;
+    prepareRunDirectory(dir, opt.force);
+    run::RunDirectoryWriter files(dir, sc);
+    nlohmann::json base;
+    base["version"] = SPH_VERSION;
+    base["case_file"] = opt.case_file.string();
+    base["case_sha256"] = sha256File(opt.case_file);
+    base["overrides"] = opt.sets;
+    base["quality"] = opt.quality;
+    base["notes"] = sc.notes;
+    {
+        nlohmann::json running = base;
+        running["status"] = "running";
+        running["pid"] = static_cast<long>(getpid());
+        run::writeRunJson(dir, running);
+    }
+    printHeader(opt, sc, "case");
+    run::Driver driver(sc);
+    OutputSink media(dir, sc.output, sc.render, sc.title);
+    return execute(opt, sc, dir, files, driver, media, {}, base);
 }
 
 int checkCommand(const std::string& case_file, const std::vector<std::string>& sets,
@@ -249,6 +459,10 @@ int checkCommand(const std::string& case_file, const std::vector<std::string>& s
 int renderCommand(const RenderOptions& opt) {
     run::requireRunDirectory(opt.run_dir);
     const auto entries = run::readSnapshotIndex(opt.run_dir);
+    if (entries.empty())
+        throw IoError(fmt::format("{} lists no snapshots: nothing to render (the run's pictures "
+                                  "are left as they are)",
+                                  run::RunFiles{opt.run_dir}.index().string()));
     const Scene sc = loadScene(run::RunFiles{opt.run_dir}.caseToml(), parseSets(opt.sets));
     const std::filesystem::path dir = opt.out_dir.empty() ? opt.run_dir : opt.out_dir;
     std::filesystem::create_directories(dir);

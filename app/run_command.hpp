@@ -13,10 +13,13 @@ struct RunOptions {
     std::vector<std::string> sets;
     std::string quality; ///< --quality preset ("" = none); its keys apply before `sets`
     bool quiet = false;
-    int threads = 0; ///< 0 = OpenMP default
+    int threads = 0;                  ///< 0 = OpenMP default
+    bool force = false;               ///< replace another run's files in the output directory
+    std::filesystem::path resume_dir; ///< --resume: continue this run from its checkpoint
 };
 
 /// `sphmovie run`: simulate a case, writing metrics, snapshots, VTK, frames, movie and figure.
+/// Exit 130 / 143 when SIGINT / SIGTERM stopped it (resumable with --resume).
 int runCommand(const RunOptions& opt);
 
 struct RenderOptions {

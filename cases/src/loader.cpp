@@ -437,12 +437,28 @@ std::array<double, 2> pair(const toml::node& n) {
     return {a[0].value<double>().value(), a[1].value<double>().value()};
 }
 
+/// case.name names the default output directory out/<name>: a plain file name only, so that it
+/// can never point outside out/ (no separator, no "." or "..", no control characters).
+void checkCaseName(const std::string& name, const std::string& where) {
+    constexpr std::size_t kMaxName = 128;
+    const bool control = std::any_of(name.begin(), name.end(),
+                                     [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+    if (name.empty() || name == "." || name == ".." || name.size() > kMaxName || control ||
+        name.find_first_of("/\\") != std::string::npos)
+        fail(where, fmt::format("case.name = \"{}\" is not a plain file name (it names the default "
+                                "output directory out/<name>): use letters, digits, '_', '-' or "
+                                "'.', at most {} characters, no '/' and not '.' or '..'; to write "
+                                "elsewhere, give -o DIR",
+                                name, kMaxName));
+}
+
 Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     checkDocument(doc, o);
     Settings s(doc, o);
     Scene sc;
 
     sc.name = s.has("case", "name") ? s.str("case", "name") : default_name;
+    checkCaseName(sc.name, s.where("case", "name"));
     sc.title = s.str("case", "title");
     sc.reference = s.str("case", "reference");
     sc.reference_particles = s.integer("case", "reference_particles");
@@ -606,6 +622,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     op.frames = s.boolean("output", "frames");
     op.figure = s.boolean("output", "figure");
     op.vtk = s.boolean("output", "vtk");
+    op.checkpoint_interval = s.num("output", "checkpoint_interval");
     op.figure_columns = s.integer("output", "figure_columns");
     op.figure_width = s.integer("output", "figure_width");
     op.crf = s.integer("output", "crf");
@@ -934,15 +951,44 @@ Scene loadSceneFromString(const std::string& text, const std::string& origin,
     return sc;
 }
 
+/// The largest case file loadScene reads: 1 MiB (the shipped cases are 2-3 kB).
+constexpr std::uintmax_t kMaxCaseFileBytes = 1u << 20;
+
 Scene loadScene(const std::filesystem::path& path, const std::vector<Override>& overrides) {
+    // Checked before opening: a FIFO would block the open, a device (/dev/zero) never ends.
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (!std::filesystem::exists(st))
+        throw InputError(fmt::format("cannot open case file '{}': {}", path.string(),
+                                     ec && ec != std::errc::no_such_file_or_directory
+                                         ? ec.message()
+                                         : std::string("no such file")));
+    if (!std::filesystem::is_regular_file(st))
+        throw InputError(fmt::format(
+            "cannot open case file '{}': not a regular file ({}); give a TOML file", path.string(),
+            std::filesystem::is_directory(st) ? "a directory" : "a device, FIFO or socket"));
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxCaseFileBytes)
+        throw InputError(fmt::format("case file '{}' is {} bytes, more than the limit of {} bytes "
+                                     "(1 MiB); a case file is a few kB of TOML",
+                                     path.string(), size, kMaxCaseFileBytes));
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw InputError(
-            fmt::format("cannot open case file '{}': {}", path.string(),
-                        std::filesystem::exists(path) ? "permission denied" : "no such file"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return loadSceneFromString(ss.str(), path.string(), overrides);
+            fmt::format("cannot open case file '{}': permission denied", path.string()));
+    // Read at most one byte past the limit, in case the file grows while being read.
+    std::string text(kMaxCaseFileBytes + 1, '\0');
+    in.read(text.data(), static_cast<std::streamsize>(text.size()));
+    if (in.bad())
+        throw InputError(fmt::format("cannot read case file '{}'", path.string()));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxCaseFileBytes)
+        throw InputError(fmt::format("case file '{}' is more than the limit of {} bytes (1 MiB)",
+                                     path.string(), kMaxCaseFileBytes));
+    if (text.find('\0') != std::string::npos)
+        throw InputError(
+            fmt::format("case file '{}' holds NUL bytes: not a TOML text file", path.string()));
+    return loadSceneFromString(text, path.string(), overrides);
 }
 
 std::string caseKeyReference() {

@@ -35,8 +35,22 @@ std::vector<Event> schedule(const OutputPlan& plan, double end) {
             merged.push_back(e);
         }
     }
+    if (plan.checkpoint_interval > 0) {
+        double next = plan.checkpoint_interval;
+        for (std::size_t k = 0; k + 1 < merged.size(); ++k) // none at the end: the run is done
+            if (merged[k].t >= next - 1e-9 * std::max(1.0, next)) {
+                merged[k].checkpoint = true;
+                while (next <= merged[k].t + 1e-9 * std::max(1.0, next))
+                    next += plan.checkpoint_interval;
+            }
+    }
     return merged;
 }
+
+namespace {
+/// Thrown from a step callback to leave the stepping loops when the sink asks to stop.
+struct StopRequest {};
+} // namespace
 
 bool needsRelaxation(const Scene& scene) {
     return scene.solver.time.relax > 0 || scene.n_gate_particles > 0;
@@ -51,25 +65,51 @@ Driver::Driver(const Scene& scene)
 void Driver::relax(RunSink& sink) {
     if (relaxed_)
         return;
+    if (needsRelaxation(scene_)) {
+        sim_.relax(scene_.solver.time.relax, scene_.solver.time.relax_tau,
+                   [&](const Simulation& s) {
+                       sink.step(s);
+                       if (sink.stopRequested())
+                           throw StopRequest{};
+                   });
+        relaxed_ = true;
+        sink.relaxed(sim_);
+    }
     relaxed_ = true;
-    if (!needsRelaxation(scene_))
-        return;
-    sim_.relax(scene_.solver.time.relax, scene_.solver.time.relax_tau,
-               [&](const Simulation& s) { sink.step(s); });
-    sink.relaxed(sim_);
 }
 
-void Driver::run(RunSink& sink) {
-    relax(sink);
-    for (const Event& ev : events_) {
-        if (ev.t < sim_.time())
-            continue; // already past (a driver run twice)
-        sim_.advanceTo(ev.t, [&](const Simulation& s) { sink.step(s); });
-        if (ev.metrics)
-            sink.metrics(sim_, measureMetrics(sim_, scene_.metrics));
-        if (ev.snapshot())
-            sink.snapshot(sim_, ev);
+void Driver::resumeFrom(const SimulationState& state) {
+    sim_.restore(state);
+    relaxed_ = true;
+    resumed_ = true;
+}
+
+RunOutcome Driver::run(RunSink& sink) {
+    try {
+        relax(sink);
+        for (const Event& ev : events_) {
+            // Stops already made: by this driver (run twice), or before the checkpoint a
+            // resumed run starts from (it was written after its stop's outputs).
+            if (ev.t < sim_.time() || (resumed_ && ev.t <= sim_.time()))
+                continue;
+            sim_.advanceTo(ev.t, [&](const Simulation& s) {
+                sink.step(s);
+                if (s.time() < ev.t && sink.stopRequested())
+                    throw StopRequest{};
+            });
+            if (ev.metrics)
+                sink.metrics(sim_, measureMetrics(sim_, scene_.metrics));
+            if (ev.snapshot())
+                sink.snapshot(sim_, ev);
+            if (ev.checkpoint)
+                sink.checkpoint(sim_);
+            if (sink.stopRequested() && &ev != &events_.back())
+                return RunOutcome::Interrupted;
+        }
+    } catch (const StopRequest&) {
+        return RunOutcome::Interrupted;
     }
+    return RunOutcome::Completed;
 }
 
 } // namespace sph::run

@@ -33,7 +33,7 @@ RunDirectoryWriter::RunDirectoryWriter(fs::path dir, const Scene& scene)
       metrics_(RunFiles{dir_}.metricsCsv(), metricsCsvHeader(scene.metrics) + "\n"),
       index_(RunFiles{dir_}.index(), std::string(kIndexHeader) + "\n") {
     if (vtk_)
-        pvd_ = std::make_unique<PvdSeries>(RunFiles{dir_}.pvd());
+        vtk_series_ = std::make_unique<VtkSeries>(RunFiles{dir_}.pvd(), "vtk");
 }
 
 void RunDirectoryWriter::metrics(const Metrics& m) {
@@ -46,10 +46,8 @@ void RunDirectoryWriter::snapshot(const Snapshot& s, bool frame, bool panel) {
     writeSnapshot(dir_ / "snapshots" / (name + ".sphsnap"), s);
     index_.append(
         fmt::format("{}.sphsnap,{:.9g},{},{},{}\n", name, s.time, s.step, int(frame), int(panel)));
-    if (vtk_) {
-        writeVtp(dir_ / "vtk" / (name + ".vtp"), s);
-        pvd_->add(s.time, "vtk/" + name + ".vtp");
-    }
+    if (vtk_)
+        vtk_series_->add(s, name);
     io_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -168,6 +166,114 @@ nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::stri
     j["reference"] = ref;
     j["settings"] = nlohmann::json::parse(sc.effective_json);
     return j;
+}
+
+} // namespace sph::run
+
+// ------------------------------------------------------------------------------ resuming
+
+namespace sph::run {
+namespace {
+
+/// The header and the lines of a CSV file whose first field is kept by `keep(line)`.
+std::vector<std::string> csvLines(const fs::path& file, std::string& header) {
+    std::ifstream in(file);
+    if (!in || !std::getline(in, header))
+        throw IoError("cannot read " + file.string() + " to resume the run");
+    std::vector<std::string> out;
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty())
+            out.push_back(line);
+    return out;
+}
+
+double leadingTime(const std::string& line) {
+    return std::strtod(line.c_str(), nullptr);
+}
+
+} // namespace
+
+RunDirectoryWriter::Previous RunDirectoryWriter::readPrevious(const fs::path& dir) {
+    Previous p;
+    std::string header;
+    p.metrics_rows = csvLines(RunFiles{dir}.metricsCsv(), header);
+    p.index = readSnapshotIndex(dir);
+    return p;
+}
+
+RunDirectoryWriter::RunDirectoryWriter(fs::path dir, const Scene& scene, double t,
+                                       std::vector<IndexEntry>& kept)
+    : RunDirectoryWriter(dir, scene, t, kept, readPrevious(dir)) {}
+
+// `previous` is read before the delegated constructor starts the files afresh.
+RunDirectoryWriter::RunDirectoryWriter(fs::path dir, const Scene& scene, double t,
+                                       std::vector<IndexEntry>& kept, Previous previous)
+    : RunDirectoryWriter(std::move(dir), scene) {
+    const double eps = 1e-9 * std::max(1.0, std::abs(t));
+    for (const std::string& row : previous.metrics_rows)
+        if (leadingTime(row) <= t + eps)
+            metrics_.append(row + "\n");
+    kept.clear();
+    for (const IndexEntry& e : previous.index) {
+        const fs::path snap = RunFiles{dir_}.snapshots() / e.file;
+        if (e.t > t + eps) {
+            std::error_code ec;
+            fs::remove(snap, ec);
+            continue;
+        }
+        index_.append(
+            fmt::format("{},{:.9g},{},{},{}\n", e.file, e.t, e.step, int(e.frame), int(e.panel)));
+        if (vtk_)
+            vtk_series_->add(readSnapshot(snap), fs::path(e.file).stem().string());
+        kept.push_back(e);
+    }
+    count_ = int(kept.size());
+}
+
+std::vector<Metrics> readMetricsRows(const fs::path& run_dir) {
+    std::string header;
+    const auto lines = csvLines(RunFiles{run_dir}.metricsCsv(), header);
+    std::vector<std::string> names;
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');)
+        names.push_back(c);
+    static const std::vector<std::pair<std::string, double Metrics::*>> kColumns = {
+        {"t", &Metrics::t},
+        {"dt", &Metrics::dt},
+        {"ekin", &Metrics::ekin},
+        {"epot", &Metrics::epot},
+        {"eint", &Metrics::eint},
+        {"umax", &Metrics::umax},
+        {"rho_min", &Metrics::rho_min},
+        {"rho_max", &Metrics::rho_max},
+        {"front_x", &Metrics::front_x},
+        {"column_height", &Metrics::column_height},
+        {"bore_x", &Metrics::bore_x},
+        {"bore_height", &Metrics::bore_height},
+        {"p_bottom_ratio", &Metrics::p_bottom_ratio},
+        {"p_spread", &Metrics::p_spread}};
+    std::vector<Metrics> rows;
+    for (const std::string& line : lines) {
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        for (std::string c; std::getline(ss, c, ',');)
+            cells.push_back(c);
+        if (cells.size() != names.size())
+            break; // a torn last record
+        Metrics m;
+        for (std::size_t k = 0; k < names.size(); ++k) {
+            const double v = std::strtod(cells[k].c_str(), nullptr);
+            for (const auto& [name, member] : kColumns)
+                if (name == names[k])
+                    m.*member = v;
+            if (names[k] == "steps")
+                m.steps = std::int64_t(v);
+            if (names[k] == "n_fluid_inside")
+                m.n_fluid_inside = std::size_t(v);
+        }
+        rows.push_back(m);
+    }
+    return rows;
 }
 
 } // namespace sph::run

@@ -3,12 +3,16 @@
 #include "sph/atomic_file.hpp"
 #include "sph/error.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
 #include <iterator>
+#include <type_traits>
+#include <zlib.h>
 
 namespace sph {
 namespace {
@@ -51,6 +55,7 @@ public:
         pos_ += n * sizeof(T);
     }
     bool atEnd() const { return pos_ == d_.size(); }
+    std::size_t remaining() const { return d_.size() - pos_; }
 
 private:
     void need(std::size_t n) const {
@@ -116,9 +121,37 @@ Snapshot readSnapshot(const std::filesystem::path& path) {
     s.bounds.ymax = r.get<double>();
     s.case_name = r.getString();
     s.title = r.getString();
+    // Every value is checked before it is used: the count against the bytes the file holds
+    // (before anything is allocated), the header and particle values for being finite and in
+    // range. A damaged snapshot is an I/O fault naming the file.
+    auto damaged = [&](const std::string& what) {
+        return IoError(fmt::format("{}: {}; the snapshot is damaged (re-run the case to write it "
+                                   "again)",
+                                   path.string(), what));
+    };
     const auto n = r.get<std::uint64_t>();
-    if (n > 1'000'000'000ULL)
-        throw IoError(path.string() + ": implausible particle count " + std::to_string(n));
+    constexpr std::uint64_t kBytesPerParticle = 6 * sizeof(double) + sizeof(ParticleKind);
+    if (n == 0)
+        throw damaged("particle count 0");
+    if (n > r.remaining() / kBytesPerParticle)
+        throw damaged(fmt::format("particle count {} does not fit the {} bytes of particle data "
+                                  "the file holds ({} bytes per particle: truncated, or a wrong "
+                                  "count)",
+                                  n, r.remaining(), kBytesPerParticle));
+    if (!std::isfinite(s.time))
+        throw damaged(fmt::format("time {} is not finite", s.time));
+    if (s.step < 0)
+        throw damaged(fmt::format("step {} is negative", s.step));
+    for (const double v : {s.dx, s.boundary_spacing, s.rho0})
+        if (!std::isfinite(v) || !(v > 0))
+            throw damaged(fmt::format("dx {}, boundary spacing {} and rho0 {} must be finite and "
+                                      "positive",
+                                      s.dx, s.boundary_spacing, s.rho0));
+    const Bounds& b = s.bounds;
+    if (!std::isfinite(b.xmin) || !std::isfinite(b.ymin) || !std::isfinite(b.xmax) ||
+        !std::isfinite(b.ymax) || !(b.xmin < b.xmax) || !(b.ymin < b.ymax))
+        throw damaged(fmt::format("bounds x {}..{}, y {}..{} are not a finite rectangle", b.xmin,
+                                  b.xmax, b.ymin, b.ymax));
     r.getArray(s.x, n);
     r.getArray(s.y, n);
     r.getArray(s.u, n);
@@ -128,42 +161,159 @@ Snapshot readSnapshot(const std::filesystem::path& path) {
     r.getArray(s.kind, n);
     if (!r.atEnd())
         throw IoError(path.string() + ": trailing bytes after the snapshot data");
+    const std::pair<const char*, const std::vector<double>*> arrays[] = {
+        {"x", &s.x}, {"y", &s.y}, {"u", &s.u}, {"v", &s.v}, {"p", &s.p}, {"rho", &s.rho}};
+    for (const auto& [name, a] : arrays)
+        for (std::size_t i = 0; i < n; ++i)
+            if (!std::isfinite((*a)[i]))
+                throw damaged(fmt::format("particle {}: {} = {} is not finite", i, name, (*a)[i]));
+    for (std::size_t i = 0; i < n; ++i)
+        if (s.kind[i] != ParticleKind::Fluid && s.kind[i] != ParticleKind::Boundary)
+            throw damaged(fmt::format("particle {}: kind {} (0 fluid and 1 boundary are the only "
+                                      "kinds)",
+                                      i, static_cast<int>(s.kind[i])));
     return s;
 }
 
-void writeVtp(const std::filesystem::path& path, const Snapshot& s) {
+// --- VTK (docs/FORMATS.md, "VTK") ------------------------------------------------------------
+
+namespace {
+
+/// Uncompressed bytes per zlib block, as VTK's own writers use.
+constexpr std::uint64_t kVtkBlock = 1 << 15;
+
+template <class T> constexpr const char* vtkType() {
+    if constexpr (std::is_same_v<T, double>)
+        return "Float64";
+    else if constexpr (std::is_same_v<T, float>)
+        return "Float32";
+    else if constexpr (std::is_same_v<T, std::int64_t>)
+        return "Int64";
+    else
+        return "UInt8";
+}
+
+/// The <AppendedData> of a VTK XML file: each array as VTK's zlib compressor writes it, a UInt64
+/// header (number of blocks, block size, size of a partial last block or 0, each block's
+/// compressed size) followed by the blocks.
+class AppendedData {
+public:
+    /// Appends `v` and returns the DataArray tag that names it (`attrs`: Name and the rest).
+    template <class T> std::string array(const std::vector<T>& v, const std::string& attrs) {
+        const std::size_t offset = b_.size();
+        add(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(T));
+        return fmt::format("<DataArray type=\"{}\" {} format=\"appended\" offset=\"{}\"/>\n",
+                           vtkType<T>(), attrs, offset);
+    }
+    const std::string& bytes() const { return b_; }
+
+private:
+    void add(const unsigned char* data, std::uint64_t size) {
+        const std::uint64_t blocks = (size + kVtkBlock - 1) / kVtkBlock;
+        std::vector<std::uint64_t> header{blocks, kVtkBlock, size % kVtkBlock};
+        std::string z;
+        for (std::uint64_t k = 0; k < blocks; ++k) {
+            const std::uint64_t n = std::min(kVtkBlock, size - k * kVtkBlock);
+            uLongf zn = compressBound(static_cast<uLong>(n));
+            const std::size_t at = z.size();
+            z.resize(at + zn);
+            if (compress2(reinterpret_cast<Bytef*>(z.data() + at), &zn, data + k * kVtkBlock,
+                          static_cast<uLong>(n), Z_BEST_SPEED) != Z_OK)
+                throw IoError("zlib could not compress a VTK array");
+            z.resize(at + zn);
+            header.push_back(zn);
+        }
+        b_.append(reinterpret_cast<const char*>(header.data()), header.size() * sizeof(header[0]));
+        b_ += z;
+    }
+    std::string b_;
+};
+
+/// a[i] as T for each picked particle i.
+template <class T, class A>
+std::vector<T> picked(const std::vector<A>& a, const std::vector<std::size_t>& pick) {
+    std::vector<T> out(pick.size());
+    for (std::size_t k = 0; k < pick.size(); ++k)
+        out[k] = static_cast<T>(a[pick[k]]);
+    return out;
+}
+
+/// (a, b, 0) as T for each picked particle: VTK's points and vectors are 3D.
+template <class T>
+std::vector<T> planar(const std::vector<double>& a, const std::vector<double>& b,
+                      const std::vector<std::size_t>& pick) {
+    std::vector<T> out(3 * pick.size(), T(0));
+    for (std::size_t k = 0; k < pick.size(); ++k) {
+        out[3 * k] = static_cast<T>(a[pick[k]]);
+        out[3 * k + 1] = static_cast<T>(b[pick[k]]);
+    }
+    return out;
+}
+
+} // namespace
+
+void writeVtp(const std::filesystem::path& path, const Snapshot& s, ParticleKind block) {
     const std::size_t n = s.size();
-    std::string b;
-    b.reserve(n * 120 + 1024);
-    b += "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
-         "byte_order=\"LittleEndian\">\n<PolyData>\n";
-    b += fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n", n, n);
-    b += "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    if (s.id.size() != n || !(s.h > 0))
+        throw InputError(fmt::format("cannot write {}: the snapshot has {} ids for {} particles "
+                                     "and smoothing length {} (a snapshot read from a .sphsnap "
+                                     "file carries neither)",
+                                     path.string(), s.id.size(), n, s.h));
+    std::vector<std::size_t> pick;
     for (std::size_t i = 0; i < n; ++i)
-        b += fmt::format("{:.9g} {:.9g} 0\n", s.x[i], s.y[i]);
-    b += "</DataArray>\n</Points>\n<Verts>\n"
-         "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i)
-        b += fmt::format("{}\n", i);
-    b += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i)
-        b += fmt::format("{}\n", i + 1);
-    b += "</DataArray>\n</Verts>\n<PointData Scalars=\"pressure\" Vectors=\"velocity\">\n";
-    b += "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
-         "format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i)
-        b += fmt::format("{:.7g} {:.7g} 0\n", s.u[i], s.v[i]);
-    b += "</DataArray>\n<DataArray type=\"Float64\" Name=\"pressure\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i)
-        b += fmt::format("{:.7g}\n", s.p[i]);
-    b += "</DataArray>\n<DataArray type=\"Float64\" Name=\"density\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i)
-        b += fmt::format("{:.9g}\n", s.rho[i]);
-    b += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"kind\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i)
-        b += fmt::format("{}\n", static_cast<int>(s.kind[i]));
-    b += "</DataArray>\n</PointData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+        if (s.kind[i] == block)
+            pick.push_back(i);
+    const std::size_t m = pick.size();
+    const bool fluid = block == ParticleKind::Fluid;
+    const double spacing = fluid ? s.dx : s.boundary_spacing;
+    std::vector<std::uint8_t> kind(m, static_cast<std::uint8_t>(block));
+    std::vector<std::int64_t> cells(m), offsets(m);
+    for (std::size_t k = 0; k < m; ++k) {
+        cells[k] = static_cast<std::int64_t>(k);
+        offsets[k] = static_cast<std::int64_t>(k + 1);
+    }
+
+    AppendedData app;
+    std::string b = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+                    "byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+                    "compressor=\"vtkZLibDataCompressor\">\n<PolyData>\n<FieldData>\n";
+    b += app.array(std::vector<double>{s.time}, "Name=\"TimeValue\" NumberOfTuples=\"1\"");
+    b += "</FieldData>\n";
+    b += fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" "
+                     "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
+                     m, m);
+    b += fluid ? "<PointData Scalars=\"pressure\" Vectors=\"velocity\">\n" : "<PointData>\n";
+    b += app.array(picked<std::int64_t>(s.id, pick), "Name=\"id\" NumberOfComponents=\"1\"");
+    b += app.array(kind, "Name=\"kind\" NumberOfComponents=\"1\"");
+    b += app.array(std::vector<double>(m, s.rho0 * spacing * spacing),
+                   "Name=\"mass\" NumberOfComponents=\"1\"");
+    b += app.array(std::vector<double>(m, s.h), "Name=\"h\" NumberOfComponents=\"1\"");
+    if (fluid) { // Float32: 7 digits, a third off the file (docs/FORMATS.md)
+        b += app.array(planar<float>(s.u, s.v, pick), "Name=\"velocity\" NumberOfComponents=\"3\"");
+        b += app.array(picked<float>(s.p, pick), "Name=\"pressure\" NumberOfComponents=\"1\"");
+        b += app.array(picked<float>(s.rho, pick), "Name=\"density\" NumberOfComponents=\"1\"");
+    }
+    b += "</PointData>\n<Points>\n";
+    b += app.array(planar<double>(s.x, s.y, pick), "Name=\"Points\" NumberOfComponents=\"3\"");
+    b += "</Points>\n<Verts>\n";
+    b += app.array(cells, "Name=\"connectivity\" NumberOfComponents=\"1\"");
+    b += app.array(offsets, "Name=\"offsets\" NumberOfComponents=\"1\"");
+    b += "</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
+    b += app.bytes();
+    b += "\n</AppendedData>\n</VTKFile>\n";
     writeFileAtomic(path, b);
+}
+
+void writeVtm(const std::filesystem::path& path, const std::string& fluid_vtp,
+              const std::string& boundary_vtp) {
+    writeFileAtomic(path, fmt::format("<?xml version=\"1.0\"?>\n<VTKFile "
+                                      "type=\"vtkMultiBlockDataSet\" version=\"1.0\" "
+                                      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+                                      "<vtkMultiBlockDataSet>\n"
+                                      "<DataSet index=\"0\" name=\"fluid\" file=\"{}\"/>\n"
+                                      "<DataSet index=\"1\" name=\"boundary\" file=\"{}\"/>\n"
+                                      "</vtkMultiBlockDataSet>\n</VTKFile>\n",
+                                      fluid_vtp, boundary_vtp));
 }
 
 PvdSeries::PvdSeries(const std::filesystem::path& path)
@@ -173,8 +323,41 @@ PvdSeries::PvdSeries(const std::filesystem::path& path)
           "</Collection>\n</VTKFile>\n") {}
 
 void PvdSeries::add(double time, const std::string& relative_file) {
-    file_.append(fmt::format("<DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
-                             time, relative_file));
+    file_.append(fmt::format("<DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", time,
+                             relative_file));
+}
+
+VtkSeries::VtkSeries(const std::filesystem::path& pvd, const std::string& vtk_subdir)
+    : vtk_dir_(pvd.parent_path() / vtk_subdir), vtk_subdir_(vtk_subdir), pvd_(pvd) {}
+
+void VtkSeries::add(const Snapshot& s, const std::string& name) {
+    const std::string fluid = name + "_fluid.vtp";
+    writeVtp(vtk_dir_ / fluid, s, ParticleKind::Fluid);
+    std::vector<std::int64_t> id;
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.kind[i] == ParticleKind::Boundary) {
+            id.push_back(s.id[i]);
+            x.push_back(s.x[i]);
+            y.push_back(s.y[i]);
+        }
+    if (boundary_file_.empty() || id != boundary_id_ || x != boundary_x_ || y != boundary_y_) {
+        boundary_file_ = name + "_boundary.vtp";
+        writeVtp(vtk_dir_ / boundary_file_, s, ParticleKind::Boundary);
+        boundary_id_ = std::move(id);
+        boundary_x_ = std::move(x);
+        boundary_y_ = std::move(y);
+    }
+    writeVtm(vtk_dir_ / (name + ".vtm"), fluid, boundary_file_);
+    pvd_.add(s.time, vtk_subdir_ + "/" + name + ".vtm");
+}
+
+void VtkSeries::relist(double time, const std::string& name) {
+    const auto vtm = vtk_dir_ / (name + ".vtm");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(vtm, ec))
+        throw IoError("cannot list " + vtm.string() + " in the ParaView series: no such file");
+    pvd_.add(time, vtk_subdir_ + "/" + name + ".vtm");
 }
 
 } // namespace sph

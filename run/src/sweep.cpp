@@ -2,6 +2,7 @@
 
 #include "sph/atomic_file.hpp"
 #include "sph/error.hpp"
+#include "sph/run/checkpoint.hpp"
 #include "sph/run/run_directory.hpp"
 #include "sph/scene.hpp"
 
@@ -10,7 +11,6 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <openssl/evp.h>
 #include <set>
 #include <sstream>
 
@@ -71,16 +71,6 @@ std::string readText(const fs::path& p) {
     if (!in)
         throw IoError("cannot read " + p.string());
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-std::string sha256Text(const std::string& text) {
-    unsigned char md[EVP_MAX_MD_SIZE];
-    unsigned int len = 0;
-    EVP_Digest(text.data(), text.size(), md, &len, EVP_sha256(), nullptr);
-    std::string hex;
-    for (unsigned int i = 0; i < len; ++i)
-        hex += fmt::format("{:02x}", md[i]);
-    return hex;
 }
 
 /// Columns of a run's metrics.csv by name.
@@ -240,7 +230,8 @@ std::vector<std::string> SweepPlan::overridesOf(const PlannedRun& r) const {
 std::vector<std::string> jobArguments(const fs::path& dir, const SweepPlan& plan,
                                       const PlannedRun& r, const fs::path& exe) {
     const fs::path rd = fs::absolute(dir) / "runs" / r.id;
-    return {exe.string(), "run", (rd / "case.toml").string(), "-o", rd.string(),
+    // --force: a run that failed or was stopped left its files there; this run replaces them.
+    return {exe.string(), "run", (rd / "case.toml").string(), "-o", rd.string(), "--force",
             "-q",         "-j",  std::to_string(plan.threads)};
 }
 
@@ -346,7 +337,7 @@ bool runFinished(const fs::path& dir, const PlannedRun& r) {
         return false;
     const std::string status = j->value("status", "");
     return (status == "completed" || status == "unstable") &&
-           j->value("case_sha256", "") == sha256Text(readText(rd / "case.toml"));
+           j->value("case_sha256", "") == sha256Hex(readText(rd / "case.toml"));
 }
 
 SweepResult collect(const fs::path& dir, const SweepPlan& plan) {

@@ -17,6 +17,21 @@ bool NeighbourList::update(const double* x, const double* y, std::size_t n,
         if (moved2 <= limit2)
             return false;
     }
+    build(x, y, n, skip, skipped, radius, skin, box);
+    return true;
+}
+
+void NeighbourList::restore(const State& st, double radius, double skin, const Bounds& box) {
+    if (!st.valid) {
+        valid_ = false;
+        return;
+    }
+    build(st.x0.data(), st.y0.data(), st.x0.size(), st.skip.empty() ? nullptr : st.skip.data(),
+          st.skipped, radius, skin, box);
+}
+
+void NeighbourList::build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+                          std::size_t skipped, double radius, double skin, const Bounds& box) {
     const double reach = radius + skin, reach2 = reach * reach;
     grid_.build(x, y, n, skip, reach, box);
     count_.assign(n, 0);
@@ -50,13 +65,16 @@ bool NeighbourList::update(const double* x, const double* y, std::size_t n,
     }
     x0_.assign(x, x + n);
     y0_.assign(y, y + n);
+    if (skip)
+        skip0_.assign(skip, skip + n);
+    else
+        skip0_.clear();
     n_ = n;
     skipped_ = skipped;
     radius_ = radius;
     skin_ = skin;
     valid_ = true;
     ++builds_;
-    return true;
 }
 
 } // namespace sph

@@ -151,6 +151,12 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
     boundary_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), cell, box_);
 }
 
+void RateEvaluator::restore(const State& st, const ParticleSet& s) {
+    rebuildBoundaryGrid(s);
+    fluid_list_.restore(st.neighbours, 2.0 * cfg_.h(), kNeighbourSkin * cfg_.h(), box_);
+    pressure_ = st.pressure;
+}
+
 void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times) {
     const std::size_t nf = s.n_fluid;
     {

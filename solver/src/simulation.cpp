@@ -214,6 +214,7 @@ Snapshot Simulation::snapshot() const {
     s.dx = cfg_.dx;
     s.boundary_spacing = cfg_.boundary_spacing;
     s.rho0 = cfg_.physics.rho0;
+    s.h = cfg_.h();
     s.bounds = view_;
     // Removed gate particles are not part of the picture; lost fluid stays (frozen where it left).
     std::size_t n = 0;
@@ -230,10 +231,46 @@ Snapshot Simulation::snapshot() const {
         s.v[k] = state_.v[i];
         s.rho[k] = state_.rho[i];
         s.kind[k] = state_.kind[i];
+        s.id[k] = static_cast<std::int64_t>(i);
         s.p[k] = i < state_.n_fluid ? pressureFromDensity(state_.rho[i], cfg_.physics) : 0.0;
         ++k;
     }
     return s;
+}
+
+SimulationState Simulation::state() const {
+    SimulationState st;
+    st.particles = state_;
+    st.rates = rates_;
+    st.time = time_;
+    st.last_dt = last_dt_;
+    st.relax_residual = relax_residual_;
+    st.steps = steps_;
+    st.relax_steps = relax_steps_;
+    st.last_limit = last_limit_;
+    st.limit_counts = limit_counts_;
+    st.lost_count = lost_count_;
+    st.evaluator = evaluator_.state();
+    return st;
+}
+
+void Simulation::restore(const SimulationState& st) {
+    if (st.particles.size() != state_.size() || st.particles.n_fluid != state_.n_fluid)
+        throw Error(fmt::format("the checkpoint holds {} particles ({} fluid), the case {} ({}): "
+                                "it belongs to another case or resolution",
+                                st.particles.size(), st.particles.n_fluid, state_.size(),
+                                state_.n_fluid));
+    state_ = st.particles;
+    rates_ = st.rates;
+    time_ = st.time;
+    last_dt_ = st.last_dt;
+    relax_residual_ = st.relax_residual;
+    steps_ = st.steps;
+    relax_steps_ = st.relax_steps;
+    last_limit_ = st.last_limit;
+    limit_counts_ = st.limit_counts;
+    lost_count_ = st.lost_count;
+    evaluator_.restore(st.evaluator, state_);
 }
 
 } // namespace sph

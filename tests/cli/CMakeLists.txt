@@ -13,7 +13,7 @@ sph_cli_test(RunCli.Version unit 0 "sphmovie" --version)
 # A run pushed far past its stable step (CFL 1.9, cold start) must stop with a diagnosis naming
 # the step, time, particle and quantity, not write garbage frames.
 sph_cli_test(RunCli.UnstableRunStopsWithDiagnosis validation 3 "unstable at step"
-             run ${_case} -o ${_out}/unstable -q --set time.cfl=1.9 --set time.relax=0
+             run ${_case} -o ${_out}/unstable --force -q --set time.cfl=1.9 --set time.relax=0
              --set time.end=0.6 --set output.times=[] --set output.movie=false)
 
 # `sphmovie sweep` end to end (local runs, restart, plan + GNU parallel + collect, unstable and
@@ -26,4 +26,39 @@ endif()
 add_test(NAME SweepCli.EndToEnd
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:sphmovie> ${_case}
                  ${_out}/sweep ${_plots})
-set_tests_properties(SweepCli.EndToEnd PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(SweepCli.EndToEnd PROPERTIES LABELS validation TIMEOUT 600)
+
+# Interrupt (SIGINT, SIGTERM, SIGKILL) and resume, bitwise against an uninterrupted run; the
+# movie of an interrupted run decodes (sph_probe_movie decodes every frame with libavcodec).
+add_executable(sph_probe_movie probe_movie.cpp)
+target_link_libraries(sph_probe_movie PRIVATE PkgConfig::LIBAV)
+add_test(NAME ResumeCli.SignalsAndResume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:sphmovie>
+                 $<TARGET_FILE:sph_probe_movie> ${_case} ${_out}/resume)
+set_tests_properties(ResumeCli.SignalsAndResume PROPERTIES LABELS validation TIMEOUT 600)
+
+# Hostile inputs (issue 9): a table of case files, --set values, PNGs, damaged run directories,
+# usage errors, unwritable output locations and exhausted resources, each with its exit code and
+# message (tests/cli/hostile_inputs.sh); bash completion; the progress line on a terminal.
+add_test(NAME HostileInputs.Table
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.sh $<TARGET_FILE:sphmovie> ${_case}
+                 ${_out}/hostile)
+set_tests_properties(HostileInputs.Table PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME Completion.Bash
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh $<TARGET_FILE:sphmovie>
+                 ${_out}/completion)
+set_tests_properties(Completion.Bash PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME Progress.Terminal
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_test.sh $<TARGET_FILE:sphmovie> ${_case}
+                 ${_out}/progress)
+set_tests_properties(Progress.Terminal PROPERTIES LABELS unit TIMEOUT 120)
+sph_cli_test(HelpCli.ListsCommandsAndExitCodes unit 0 "Exit codes:" help)
+sph_cli_test(HelpCli.Command unit 0 "--threads" help run)
+sph_cli_test(HelpCli.UnknownCommand unit 2 "sphmovie: error: unknown command 'rnu' (did you mean 'run'?)" rnu)
+sph_cli_test(HelpCli.ParseErrorsHavePrefix unit 2 "sphmovie: error: sphmovie diff: b is required" diff a.png)
+
+# Disk full on a small tmpfs (skipped where mounting is not allowed).
+add_test(NAME DiskFullCli.WholeRecords
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:sphmovie> ${_case})
+set_tests_properties(DiskFullCli.WholeRecords PROPERTIES LABELS unit TIMEOUT 120
+                     SKIP_RETURN_CODE 77)

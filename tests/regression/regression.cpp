@@ -124,10 +124,12 @@ const RunResult& cachedRun(const RunSpec& spec) {
 namespace {
 
 render::Renderer& rendererFor(int width, int height) {
-    static std::unique_ptr<render::Renderer> r;
-    if (!r || r->width() != width || r->height() != height)
-        r = std::make_unique<render::Renderer>(width, height);
-    return *r;
+    // Never destroyed: at exit Mesa's own handlers may already have torn its state down, and a
+    // context destroyed after them crashes in OSMesaMakeCurrent (seen under ctest).
+    static auto* r = new std::unique_ptr<render::Renderer>();
+    if (!*r || (*r)->width() != width || (*r)->height() != height)
+        *r = std::make_unique<render::Renderer>(width, height);
+    return **r;
 }
 
 } // namespace

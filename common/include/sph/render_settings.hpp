@@ -35,6 +35,9 @@ struct OutputPlan {
     bool frames = false; ///< write frames/NNNNN.png
     bool figure = true;  ///< write figure.png from `times`
     bool vtk = true;     ///< write .vtp + .pvd at snapshot times
+    /// A checkpoint at the first output stop after every this much simulated time (s); 0 = only
+    /// when interrupted. Checkpoints add no stops, so they never change the results.
+    double checkpoint_interval = 0.05;
     int figure_columns = 3;
     int figure_width = 1800; ///< figure sheet width in pixels
     int crf = 20;            ///< H.264 constant rate factor

@@ -25,7 +25,9 @@ struct Snapshot {
     double dx = 0.01;      ///< fluid lattice spacing (m): a fluid particle's drawn diameter
     double boundary_spacing = 0.01; ///< boundary particle spacing (m): its drawn diameter
     double rho0 = 1000;             ///< reference density (kg/m^3)
-    Bounds bounds;                  ///< the case's domain (walls included), for camera fitting
+    /// Smoothing length h = h_factor dx (m); 0 when unknown (a .sphsnap file does not store it).
+    double h = 0;
+    Bounds bounds; ///< the case's domain (walls included), for camera fitting
 
     // One entry per particle, fluid first. SI units.
     std::vector<double> x, y; ///< position (m)
@@ -33,9 +35,16 @@ struct Snapshot {
     std::vector<double> p;    ///< pressure (Pa)
     std::vector<double> rho;  ///< density (kg/m^3)
     std::vector<ParticleKind> kind;
+    /// The particle's index in the solver's state: stable across the snapshots of a run (the
+    /// state never reorders; the gate particles removed at t = 0 leave gaps). Empty in a snapshot
+    /// read from a .sphsnap file, which does not store it; resize() numbers new entries by index.
+    std::vector<std::int64_t> id;
 
     std::size_t size() const { return x.size(); }
     void resize(std::size_t n) {
+        for (std::size_t i = id.size(); i < n; ++i)
+            id.push_back(static_cast<std::int64_t>(i));
+        id.resize(n);
         x.resize(n);
         y.resize(n);
         u.resize(n);

@@ -1,10 +1,11 @@
 #pragma once
 // Snapshot files. The binary format (.sphsnap, little-endian) is what `sphmovie render` reads back;
-// the VTK PolyData (.vtp) files and their .pvd time series are for ParaView. docs/FORMATS.md
-// documents both byte for byte.
+// the VTK files (a .vtm multiblock of fluid and boundary .vtp PolyData per snapshot, and their .pvd
+// time series) are for ParaView. docs/FORMATS.md documents both byte for byte.
 #include "sph/append_file.hpp"
 #include "sph/snapshot.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -14,11 +15,20 @@ namespace sph {
 void writeSnapshot(const std::filesystem::path& path, const Snapshot& s);
 Snapshot readSnapshot(const std::filesystem::path& path);
 
-/// ASCII VTK XML PolyData: points, one vertex cell each, point data velocity, pressure, density,
-/// kind (0 fluid, 1 boundary).
-void writeVtp(const std::filesystem::path& path, const Snapshot& s);
+/// One block of a snapshot, the particles of `block` kind, as VTK XML PolyData (.vtp): binary
+/// appended data (UInt64 headers, zlib-compressed), a FieldData `TimeValue`, points (z = 0), one
+/// vertex cell per particle and the point arrays that mean something for that kind: `id`, `kind`,
+/// `mass`, `h` for both, `velocity`, `pressure`, `density` for fluid only. Throws InputError when
+/// the snapshot has no ids or no smoothing length (one read from a .sphsnap file), IoError when
+/// the file cannot be written. Layout: docs/FORMATS.md.
+void writeVtp(const std::filesystem::path& path, const Snapshot& s, ParticleKind block);
 
-/// A ParaView collection (.pvd) of .vtp files, kept valid after every add: entries are appended
+/// A vtkMultiBlockDataSet file (.vtm) of two blocks named "fluid" and "boundary": `fluid_vtp` and
+/// `boundary_vtp`, file names relative to the .vtm's directory.
+void writeVtm(const std::filesystem::path& path, const std::string& fluid_vtp,
+              const std::string& boundary_vtp);
+
+/// A ParaView collection (.pvd) of VTK files, kept valid after every add: entries are appended
 /// in front of the closing tags, and nothing written before is rewritten.
 class PvdSeries {
 public:
@@ -27,6 +37,30 @@ public:
 
 private:
     AppendFile file_;
+};
+
+/// The VTK files of a run: for each snapshot NNNNN, `vtk_subdir`/NNNNN.vtm (next to the .pvd `pvd`)
+/// naming NNNNN_fluid.vtp and the boundary block, and an entry in `pvd`, which lists the .vtm files
+/// with their times. The boundary does not move: its block is
+/// written once, as NNNNN_boundary.vtp of the first snapshot that has it, and every later .vtm
+/// names that file until the boundary particles change (ids or positions).
+class VtkSeries {
+public:
+    VtkSeries(const std::filesystem::path& pvd, const std::string& vtk_subdir);
+    /// Writes snapshot `s` as `name` (NNNNN) and lists it in the .pvd.
+    void add(const Snapshot& s, const std::string& name);
+    /// Lists a snapshot written before (by an interrupted run being resumed: its NNNNN.vtm and
+    /// blocks are on disk) in the .pvd without writing it again; a snapshot read back from a
+    /// .sphsnap file could not be, it has no ids. Throws IoError when NNNNN.vtm is missing.
+    void relist(double time, const std::string& name);
+
+private:
+    std::filesystem::path vtk_dir_;
+    std::string vtk_subdir_;
+    PvdSeries pvd_;
+    std::string boundary_file_;
+    std::vector<std::int64_t> boundary_id_;
+    std::vector<double> boundary_x_, boundary_y_;
 };
 
 } // namespace sph

@@ -29,10 +29,25 @@ public:
     const NeighbourGrid& grid() const { return grid_; }
     std::size_t builds() const { return builds_; }
 
+    /// What the list was built from: with it, restore() makes the same list again (a bitwise
+    /// resume from a checkpoint needs the same neighbour order, not just a valid list).
+    struct State {
+        std::vector<double> x0, y0;     ///< positions at the last build
+        std::vector<std::uint8_t> skip; ///< skip flags at the last build (empty: none)
+        std::size_t skipped = 0;
+        bool valid = false;
+    };
+    State state() const { return {x0_, y0_, skip0_, skipped_, valid_}; }
+    /// Rebuilds from `st` (radius, skin and box as update() takes them).
+    void restore(const State& st, double radius, double skin, const Bounds& box);
+
 private:
+    void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+               std::size_t skipped, double radius, double skin, const Bounds& box);
     NeighbourGrid grid_;
     std::vector<std::uint32_t> start_, list_, count_;
     std::vector<double> x0_, y0_;
+    std::vector<std::uint8_t> skip0_;
     std::size_t n_ = 0, skipped_ = 0, builds_ = 0;
     double radius_ = 0, skin_ = 0;
     bool valid_ = false;

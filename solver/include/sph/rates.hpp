@@ -40,6 +40,16 @@ public:
     /// Grid of the fluid neighbour list: valid for searches up to 2h around current positions.
     const NeighbourGrid& fluidGrid() const { return fluid_list_.grid(); }
 
+    /// What evaluate() carries from one call to the next (the neighbour list's build, the last
+    /// pressures): a checkpoint holds it so that a resumed run is bitwise the uninterrupted one.
+    struct State {
+        NeighbourList::State neighbours;
+        std::vector<double> pressure;
+    };
+    State state() const { return {fluid_list_.state(), pressure_}; }
+    /// Restores `st` for the particles `s` (whose gate flags and losses it must match).
+    void restore(const State& st, const ParticleSet& s);
+
 private:
     SolverConfig cfg_;
     ActiveTerms terms_;

@@ -19,6 +19,19 @@ namespace sph {
 enum class StepLimit { Cfl, Force, Boundary, Fixed, Output };
 std::string_view stepLimitName(StepLimit l);
 
+/// Everything a bitwise resume needs: the particle state, the rates the next step starts from
+/// (leapfrog carries them), the step bookkeeping and the rate evaluator's carried state.
+struct SimulationState {
+    ParticleSet particles;
+    Rates rates;
+    double time = 0, last_dt = 0, relax_residual = 0;
+    std::int64_t steps = 0, relax_steps = 0;
+    StepLimit last_limit = StepLimit::Cfl;
+    std::array<std::int64_t, 5> limit_counts{};
+    std::size_t lost_count = 0;
+    RateEvaluator::State evaluator;
+};
+
 class Simulation {
 public:
     /// `domain` bounds the case (walls included); fluid particles that leave it sideways or
@@ -93,6 +106,11 @@ public:
     void setViewBounds(const Bounds& view) { view_ = view; }
 
     Snapshot snapshot() const;
+
+    /// The state to checkpoint, and its restoration (into a simulation built from the same
+    /// case: throws Error when the particle counts differ).
+    SimulationState state() const;
+    void restore(const SimulationState& st);
 
 private:
     double stepSize(double t_limit, StepLimit& limit, bool& lands) const;

@@ -14,15 +14,18 @@ namespace sph::run {
 /// One stop of the output schedule and what is due there.
 struct Event {
     double t = 0;
-    bool metrics = false; ///< a metrics row
-    bool frame = false;   ///< a movie / PNG-sequence frame
-    bool panel = false;   ///< a figure panel
+    bool metrics = false;    ///< a metrics row
+    bool frame = false;      ///< a movie / PNG-sequence frame
+    bool panel = false;      ///< a figure panel
+    bool checkpoint = false; ///< a checkpoint is due (after the stop's outputs)
     bool snapshot() const { return frame || panel; }
 };
 
 /// The stops of a run to `end`: a metrics row every plan.metrics_interval (k * interval, from 0),
 /// a frame every plan.frame_interval when the plan writes a movie, GIF or PNG frames, a panel at
 /// each of plan.times, and a metrics row at `end`. Stops within 1e-9 max(1, t) s are one stop.
+/// The first stop at or after every plan.checkpoint_interval (before `end`) carries a checkpoint;
+/// checkpoints add no stops of their own.
 std::vector<Event> schedule(const OutputPlan& plan, double end);
 
 /// What a run reports while it goes. Every callback defaults to nothing.
@@ -37,7 +40,14 @@ public:
     virtual void metrics(const Simulation&, const Metrics&) {}
     /// A frame and/or a panel is due; sim.snapshot() is the picture (made only if wanted).
     virtual void snapshot(const Simulation&, const Event&) {}
+    /// A checkpoint is due (after the stop's other outputs).
+    virtual void checkpoint(const Simulation&) {}
+    /// Asked after every step: true stops the run (Driver::run returns Interrupted) at the end
+    /// of the step, or after the outputs of the stop the step landed on.
+    virtual bool stopRequested() { return false; }
 };
+
+enum class RunOutcome { Completed, Interrupted };
 
 /// The relaxation rule: a scene settles before t = 0 when it asks for a relaxation time
 /// (time.relax > 0) or has gates to remove at t = 0.
@@ -52,12 +62,16 @@ public:
     void relax(RunSink& sink);
     /// Relaxes if not done yet, then steps through schedule() to time.end, calling the sink at
     /// each stop. Throws InstabilityError (from the guards) when the run goes unstable; what
-    /// the sink received until then stays valid.
-    void run(RunSink& sink);
-    void run() {
+    /// the sink received until then stays valid. Returns Interrupted when the sink asked to
+    /// stop (during the relaxation: the relaxation is not finished and a resume restarts it).
+    RunOutcome run(RunSink& sink);
+    RunOutcome run() {
         RunSink none;
-        run(none);
+        return run(none);
     }
+    /// Continues from a checkpointed state (taken after the relaxation): run() then skips the
+    /// stops at or before its time, and the results are bitwise those of an uninterrupted run.
+    void resumeFrom(const SimulationState& state);
 
     Simulation& simulation() { return sim_; }
     const Simulation& simulation() const { return sim_; }
@@ -70,6 +84,7 @@ private:
     Simulation sim_;
     std::vector<Event> events_;
     bool relaxed_ = false;
+    bool resumed_ = false;
 };
 
 /// Every metrics row of a run, in order (for tests and sweeps that only need the numbers).

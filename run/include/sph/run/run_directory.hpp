@@ -1,8 +1,8 @@
 #pragma once
 // A run directory, written and read in one place: case.toml, metrics.csv, snapshots/NNNNN.sphsnap
-// with snapshots/index.csv, vtk/NNNNN.vtp with series.pvd, and run.json. `sphmovie run` writes
-// one through RunDirectoryWriter; `sphmovie render`, `sweep --collect` and the Python package
-// read them back. Formats: docs/FORMATS.md.
+// with snapshots/index.csv, vtk/NNNNN.vtm (fluid and boundary .vtp blocks) with series.pvd, and
+// run.json. `sphmovie run` writes one through RunDirectoryWriter; `sphmovie render`,
+// `sweep --collect` and the Python package read them back. Formats: docs/FORMATS.md.
 #include "sph/append_file.hpp"
 #include "sph/metrics.hpp"
 #include "sph/scene.hpp"
@@ -33,8 +33,16 @@ public:
     /// starts metrics.csv, snapshots/index.csv and, with VTK on, series.pvd.
     RunDirectoryWriter(std::filesystem::path dir, const Scene& scene);
 
+    /// Continues the run directory `dir` of an interrupted run from simulated time `t`: keeps
+    /// the metrics rows and snapshots (with their VTK files) at or before `t`, removes the later
+    /// ones (written after the checkpoint by a run that was then killed), and appends from
+    /// there. `kept` receives the index entries kept, in order.
+    RunDirectoryWriter(std::filesystem::path dir, const Scene& scene, double t,
+                       std::vector<IndexEntry>& kept);
+
     void metrics(const Metrics& m);
-    /// Writes snapshots/NNNNN.sphsnap (and vtk/NNNNN.vtp) and appends its index record.
+    /// Writes snapshots/NNNNN.sphsnap (and, with VTK on, vtk/NNNNN.vtm with its fluid and boundary
+    /// .vtp blocks, listed in series.pvd) and appends its index record.
     void snapshot(const Snapshot& s, bool frame, bool panel);
 
     const std::filesystem::path& dir() const { return dir_; }
@@ -47,9 +55,16 @@ private:
     MetricsSpec spec_;
     bool vtk_;
     AppendFile metrics_, index_;
-    std::unique_ptr<PvdSeries> pvd_;
+    std::unique_ptr<VtkSeries> vtk_series_;
     int count_ = 0;
     double io_s_ = 0;
+    struct Previous { ///< what a resumed run directory held
+        std::vector<std::string> metrics_rows;
+        std::vector<IndexEntry> index;
+    };
+    static Previous readPrevious(const std::filesystem::path& dir);
+    RunDirectoryWriter(std::filesystem::path dir, const Scene& scene, double t,
+                       std::vector<IndexEntry>& kept, Previous previous);
 };
 
 /// The files of a run directory, by name (one place for the layout).
@@ -61,6 +76,7 @@ struct RunFiles {
     std::filesystem::path snapshots() const { return dir / "snapshots"; }
     std::filesystem::path index() const { return dir / "snapshots" / "index.csv"; }
     std::filesystem::path pvd() const { return dir / "series.pvd"; }
+    std::filesystem::path checkpoint() const { return dir / "checkpoint.sphchk"; }
 };
 
 /// Throws InputError unless `dir` holds case.toml and snapshots/index.csv.
@@ -69,6 +85,9 @@ void requireRunDirectory(const std::filesystem::path& dir);
 /// Reads snapshots/index.csv. Throws IoError naming the file and line for a malformed record or
 /// a snapshot name that is not a plain file name inside snapshots/.
 std::vector<IndexEntry> readSnapshotIndex(const std::filesystem::path& run_dir);
+
+/// The rows of a run's metrics.csv, columns matched by name (a torn last line is dropped).
+std::vector<Metrics> readMetricsRows(const std::filesystem::path& run_dir);
 
 /// The snapshot an index entry names.
 Snapshot readIndexedSnapshot(const std::filesystem::path& run_dir, const IndexEntry& e);

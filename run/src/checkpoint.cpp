@@ -1,0 +1,157 @@
+#include "sph/run/checkpoint.hpp"
+
+#include "binary_io.hpp"
+#include "sph/atomic_file.hpp"
+
+#include <fmt/format.h>
+#include <fstream>
+#include <openssl/evp.h>
+
+namespace sph::run {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '1'};
+
+template <class T> void putVec(binary::Writer& w, const std::vector<T>& v) {
+    w.putArray(v);
+}
+
+void putParticles(binary::Writer& w, const ParticleSet& p) {
+    w.put(static_cast<std::uint64_t>(p.n_fluid));
+    putVec(w, p.x);
+    putVec(w, p.y);
+    putVec(w, p.u);
+    putVec(w, p.v);
+    putVec(w, p.rho);
+    putVec(w, p.e);
+    std::vector<std::uint8_t> kind(p.kind.size());
+    for (std::size_t i = 0; i < kind.size(); ++i)
+        kind[i] = static_cast<std::uint8_t>(p.kind[i]);
+    putVec(w, kind);
+    putVec(w, p.lost);
+    putVec(w, p.gate);
+}
+
+ParticleSet getParticles(binary::Reader& r, const std::string& path) {
+    ParticleSet p;
+    p.n_fluid = r.get<std::uint64_t>();
+    p.x = r.getArray<double>();
+    p.y = r.getArray<double>();
+    p.u = r.getArray<double>();
+    p.v = r.getArray<double>();
+    p.rho = r.getArray<double>();
+    p.e = r.getArray<double>();
+    const auto kind = r.getArray<std::uint8_t>();
+    p.lost = r.getArray<std::uint8_t>();
+    p.gate = r.getArray<std::uint8_t>();
+    const std::size_t n = p.x.size();
+    for (const std::size_t m : {p.y.size(), p.u.size(), p.v.size(), p.rho.size(), p.e.size(),
+                                kind.size(), p.lost.size(), p.gate.size()})
+        if (m != n)
+            throw IoError(path + ": damaged checkpoint (particle arrays of different lengths)");
+    if (p.n_fluid > n)
+        throw IoError(path + ": damaged checkpoint (more fluid particles than particles)");
+    p.kind.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (kind[i] > 1)
+            throw IoError(path + ": damaged checkpoint (particle kind " + std::to_string(kind[i]) +
+                          ")");
+        p.kind[i] = static_cast<ParticleKind>(kind[i]);
+    }
+    return p;
+}
+
+} // namespace
+
+std::string sha256Hex(const std::string& text) {
+    unsigned char md[EVP_MAX_MD_SIZE];
+    unsigned int len = 0;
+    EVP_Digest(text.data(), text.size(), md, &len, EVP_sha256(), nullptr);
+    std::string hex;
+    for (unsigned int i = 0; i < len; ++i)
+        hex += fmt::format("{:02x}", md[i]);
+    return hex;
+}
+
+void writeCheckpoint(const std::filesystem::path& file, const Checkpoint& c) {
+    const SimulationState& s = c.state;
+    binary::Writer w;
+    w.raw(kMagic, 8);
+    w.putString(c.case_sha256);
+    w.put(s.time);
+    w.put(s.last_dt);
+    w.put(s.relax_residual);
+    w.put(s.steps);
+    w.put(s.relax_steps);
+    w.put(static_cast<std::int32_t>(s.last_limit));
+    for (auto n : s.limit_counts)
+        w.put(n);
+    w.put(static_cast<std::uint64_t>(s.lost_count));
+    putParticles(w, s.particles);
+    putVec(w, s.rates.ax);
+    putVec(w, s.rates.ay);
+    putVec(w, s.rates.drho);
+    putVec(w, s.rates.de);
+    putVec(w, s.rates.xu);
+    putVec(w, s.rates.xv);
+    w.put(s.rates.min_boundary_distance);
+    const auto& nb = s.evaluator.neighbours;
+    putVec(w, nb.x0);
+    putVec(w, nb.y0);
+    putVec(w, nb.skip);
+    w.put(static_cast<std::uint64_t>(nb.skipped));
+    w.put(static_cast<std::uint8_t>(nb.valid));
+    putVec(w, s.evaluator.pressure);
+    writeFileAtomic(file, w.bytes());
+}
+
+Checkpoint readCheckpoint(const std::filesystem::path& file) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec))
+        throw IoError("no checkpoint " + file.string() +
+                      " (the run was stopped before its first checkpoint; run it again)");
+    std::ifstream in(file, std::ios::binary);
+    std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (data.size() < 8 || std::memcmp(data.data(), kMagic, 8) != 0)
+        throw IoError(file.string() + " is not a sphmovie checkpoint (bad magic)");
+    binary::Reader r(std::move(data), file.string());
+    (void)r.get<std::uint64_t>();
+    Checkpoint c;
+    SimulationState& s = c.state;
+    c.case_sha256 = r.getString();
+    s.time = r.get<double>();
+    s.last_dt = r.get<double>();
+    s.relax_residual = r.get<double>();
+    s.steps = r.get<std::int64_t>();
+    s.relax_steps = r.get<std::int64_t>();
+    const auto limit = r.get<std::int32_t>();
+    if (limit < 0 || limit > 4)
+        throw IoError(file.string() + ": damaged checkpoint (step limit " + std::to_string(limit) +
+                      ")");
+    s.last_limit = static_cast<StepLimit>(limit);
+    for (auto& n : s.limit_counts)
+        n = r.get<std::int64_t>();
+    s.lost_count = r.get<std::uint64_t>();
+    s.particles = getParticles(r, file.string());
+    s.rates.ax = r.getArray<double>();
+    s.rates.ay = r.getArray<double>();
+    s.rates.drho = r.getArray<double>();
+    s.rates.de = r.getArray<double>();
+    s.rates.xu = r.getArray<double>();
+    s.rates.xv = r.getArray<double>();
+    s.rates.min_boundary_distance = r.get<double>();
+    auto& nb = s.evaluator.neighbours;
+    nb.x0 = r.getArray<double>();
+    nb.y0 = r.getArray<double>();
+    nb.skip = r.getArray<std::uint8_t>();
+    nb.skipped = r.get<std::uint64_t>();
+    nb.valid = r.get<std::uint8_t>() != 0;
+    s.evaluator.pressure = r.getArray<double>();
+    if (!r.atEnd())
+        throw IoError(file.string() + ": damaged checkpoint (trailing bytes)");
+    if (!std::isfinite(s.time))
+        throw IoError(file.string() + ": damaged checkpoint (time is not finite)");
+    return c;
+}
+
+} // namespace sph::run

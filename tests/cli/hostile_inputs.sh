@@ -1,0 +1,197 @@
+#!/usr/bin/env bash
+# Hostile inputs through the real command line: case files, --set values, PNGs, damaged run
+# directories, usage errors, output locations that cannot be written and exhausted resources.
+# Each row of the table below gives the exit code, a text the output must contain and the command;
+# every failing row must also print one "sphmovie: error:" line, no C++ type name, and finish
+# within the timeout (a FIFO or /dev/zero must not hang). The exit codes are those of
+# `sphmovie help`: 0 ok, 1 images differ, 2 bad input or usage, 4 file-system fault, 6 resources.
+# Usage: hostile_inputs.sh SPHMOVIE CASE OUTDIR
+set -uo pipefail
+S=$(realpath "$1") CASE=$(realpath "$2") OUT=$3
+rm -rf "$OUT" && mkdir -p "$OUT" && cd "$OUT" || exit 1
+fail() { echo "FAIL: $*" >&2; exit 1; }
+command -v python3 > /dev/null || fail "python3 is needed to write the fixtures (scripts/setup.sh installs it)"
+
+# --- fixtures ------------------------------------------------------------------------------
+TINY=(--set time.end=0.02 --set time.relax=0 --set particles.dx=0.05 --set 'output.times=[0.02]'
+      --set output.movie=false --set output.vtk=false -q)
+"$S" run "$CASE" "${TINY[@]}" -o good_run > good_run.log 2>&1 || { cat good_run.log; fail "tiny run"; }
+SNAP=good_run/snapshots/00000.sphsnap
+[ -f "$SNAP" ] || fail "the tiny run wrote no $SNAP"
+for d in zero_count huge_count nan_time inf_bounds nan_x kind7 truncated bad_magic no_snapshot \
+         no_case; do
+    cp -r good_run "run_$d"
+done
+rm run_no_snapshot/snapshots/00000.sphsnap run_no_case/case.toml
+
+mkfifo fifo.toml fifo.png
+mkdir dir.toml dir.png
+: > empty.png
+echo "not an image" > text.png
+touch a_file
+python3 - "$CASE" "$SNAP" << 'EOF'
+import struct, sys, zlib
+case, snap = sys.argv[1], sys.argv[2]
+text = open(case).read()
+open("big.toml", "w").write(text + ("# padding\n" * 120000))       # > 1 MiB, valid TOML
+open("nul.toml", "w").write(text + "\0\n")
+open("garbage.toml", "wb").write(bytes(range(1, 256)) * 4)          # no NUL: the parser refuses it
+open("misspelt_table.toml", "w").write(text + "\n[phsyics]\nalpha = 0.1\n")
+
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+def png(w, h, colour, depth, rows, extra=b""):
+    ihdr = struct.pack(">IIBBBBB", w, h, depth, colour, 0, 0, 0)
+    raw = b"".join(b"\0" + r for r in rows)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + extra +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+W, H = 8, 6
+grey = [[(17 * (x + y)) % 256 for x in range(W)] for y in range(H)]
+rgb = [bytes(v for g in row for v in (g, g, g)) for row in grey]
+open("rgb.png", "wb").write(png(W, H, 2, 8, rgb))
+open("rgba.png", "wb").write(png(W, H, 6, 8, [bytes(v for g in row for v in (g, g, g, 255)) for row in grey]))
+open("grey.png", "wb").write(png(W, H, 0, 8, [bytes(row) for row in grey]))
+open("grey16.png", "wb").write(png(W, H, 0, 16, [b"".join(struct.pack(">H", g * 257) for g in row) for row in grey]))
+levels = sorted({g for row in grey for g in row})
+plte = chunk(b"PLTE", b"".join(bytes((g, g, g)) for g in levels))
+open("palette.png", "wb").write(png(W, H, 3, 8, [bytes(levels.index(g) for g in row) for row in grey], plte))
+open("small.png", "wb").write(png(4, 4, 2, 8, [bytes(12) for _ in range(4)]))
+other = [bytes(255 - v for v in r) for r in rgb]
+open("other.png", "wb").write(png(W, H, 2, 8, other))
+# 30000 x 30000 in a file of about 74 bytes: the pixel count is refused from the header.
+huge = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 30000, 30000, 8, 2, 0, 0, 0)) + \
+    chunk(b"IDAT", zlib.compress(b"\0")) + chunk(b"IEND", b"")
+open("huge.png", "wb").write(huge)
+good = open("rgb.png", "rb").read()
+open("truncated.png", "wb").write(good[: len(good) - 20])
+bad = bytearray(good); bad[29] ^= 0xFF                                  # IHDR's CRC
+open("bad_crc.png", "wb").write(bytes(bad))
+
+# Damaged snapshots (docs/FORMATS.md): header fields at fixed offsets, then two strings, n, arrays.
+data = bytearray(open(snap, "rb").read())
+off = 80
+for _ in range(2):
+    off += 4 + struct.unpack_from("<I", data, off)[0]
+n_at = off
+n = struct.unpack_from("<Q", data, n_at)[0]
+x_at = n_at + 8
+kind_at = x_at + 6 * 8 * n
+def damaged(name, edit):
+    d = bytearray(data); edit(d)
+    open(f"run_{name}/snapshots/00000.sphsnap", "wb").write(bytes(d))
+damaged("zero_count", lambda d: struct.pack_into("<Q", d, n_at, 0))
+damaged("huge_count", lambda d: struct.pack_into("<Q", d, n_at, 1 << 40))
+damaged("nan_time", lambda d: struct.pack_into("<d", d, 8, float("nan")))
+damaged("inf_bounds", lambda d: struct.pack_into("<d", d, 64, float("inf")))
+damaged("nan_x", lambda d: struct.pack_into("<d", d, x_at + 8 * 3, float("nan")))
+damaged("kind7", lambda d: d.__setitem__(kind_at + 1, 7))
+damaged("truncated", lambda d: d.__delitem__(slice(len(d) - 100, len(d))))
+damaged("bad_magic", lambda d: d.__setitem__(slice(0, 8), b"NOTASNAP"))
+EOF
+[ $? = 0 ] || fail "fixtures"
+
+# --- the table: exit code | text the output must contain | command ($T is sphmovie under a
+# timeout; a command is evaluated in a subshell, so a ulimit limits its own row only) ----------
+T="timeout 30 $S"
+RUN="$T run $CASE --set time.end=0.02 --set time.relax=0 --set particles.dx=0.05 -q"
+TABLE=$(cat << EOF
+2 | not a regular file (a device, FIFO or socket) | $T check fifo.toml
+2 | not a regular file (a device, FIFO or socket) | $T check /dev/zero
+2 | not a regular file (a directory)              | $T check dir.toml
+2 | more than the limit of 1048576 bytes          | $T check big.toml
+2 | holds NUL bytes                               | $T check nul.toml
+2 | TOML syntax error                             | $T check garbage.toml
+2 | did you mean 'physics'                        | $T check misspelt_table.toml
+2 | no such file                                  | $T check no_such_case.toml
+2 | is not a plain file name                      | $T check $CASE --set case.name=/abs/path
+2 | is not a plain file name                      | $T check $CASE --set case.name=../..
+2 | is not a plain file name                      | $T check $CASE --set case.name=a/b
+2 | is not a plain file name                      | $T run $CASE --set case.name=.. -q
+2 | particles.dx = nan is out of range            | $T check $CASE --set particles.dx=nan
+2 | time.end = inf is out of range                | $T check $CASE --set time.end=inf
+2 | must be a number                              | $T check $CASE --set time.cfl=abc
+2 | expected key=value                            | $T check $CASE --set nokey
+2 | did you mean 'physics.alpha'                  | $T check $CASE --set physics.alpah=0.1
+2 | must be an array of numbers                   | $T check $CASE --set 'output.times=[0.1,"x"]'
+2 | more than 2e+07 is not supported              | $T check $CASE --set particles.dx=0.0001
+2 | refused before decoding                       | $T diff huge.png huge.png
+2 | not a readable PNG                            | $T diff truncated.png rgb.png
+2 | not a readable PNG                            | $T diff rgb.png bad_crc.png
+2 | not a PNG file                                | $T diff text.png rgb.png
+2 | not a PNG file                                | $T diff empty.png rgb.png
+2 | is a directory                                | $T diff dir.png rgb.png
+2 | is not a regular file                         | $T diff fifo.png rgb.png
+2 | is not a regular file                         | $T diff /dev/zero rgb.png
+2 | image sizes differ                            | $T diff rgb.png small.png
+2 | --threshold 2: must lie in [0, 1]             | $T diff rgb.png rgb.png --threshold 2
+0 | metric 0                                      | $T diff rgb.png rgba.png
+0 | metric 0                                      | $T diff grey.png palette.png
+0 | metric 0                                      | $T diff grey16.png rgba.png
+1 | images differ                                 | $T diff rgb.png other.png
+4 | particle count 0                              | $T render run_zero_count -q
+4 | does not fit the                              | $T render run_huge_count -q
+4 | time nan is not finite                        | $T render run_nan_time -q
+4 | are not a finite rectangle                    | $T render run_inf_bounds -q
+4 | particle 3: x = nan is not finite             | $T render run_nan_x -q
+4 | particle 1: kind 7                            | $T render run_kind7 -q
+4 | run_truncated/snapshots/00000.sphsnap         | $T render run_truncated -q
+4 | bad magic                                     | $T render run_bad_magic -q
+4 | run_no_snapshot/snapshots/00000.sphsnap       | $T render run_no_snapshot -q
+2 | is not a sphmovie run directory               | $T render run_no_case -q
+2 | is not a sphmovie run directory               | $T render no_such_run -q
+2 | unknown command 'rnu' (did you mean 'run'?)   | $T rnu $CASE
+2 | did you mean '--quiet'                        | $T run $CASE --quite
+2 | unknown option '--bogus' for 'sphmovie run'   | $T run --bogus
+2 | did you mean '--threshold'                    | $T diff rgb.png rgb.png --treshold 0.1
+2 | a command is required                         | $T
+2 | case                                          | $T run
+2 | sphmovie diff: b is required                  | $T diff rgb.png
+2 | unknown command 'rnu'                         | $T help rnu
+2 | only bash is supported                        | $T completion zsh
+2 | 0 is not a count in 1..1024                   | $RUN -j 0 -o j0
+2 | 100000 is not a count in 1..1024              | $RUN -j 100000 -o j100000
+2 | abc is not a count in 1..1024                 | $RUN -j abc -o jabc
+2 | 5000 is not a count in 1..1024                | $T sweep $CASE --vary time.cfl=0.1,0.2 --jobs 5000 -o sweep_jobs
+2 | OMP_NUM_THREADS=100000                        | OMP_NUM_THREADS=100000 $RUN -o omp100000
+4 | Not a directory                               | $RUN -o a_file/run
+4 | /dev/null                                     | $RUN -o /dev/null
+4 | /proc/no_such_dir                             | $RUN -o /proc/no_such_dir/run
+4 | cannot write PNG a_file/diff.png              | $T diff rgb.png other.png --out a_file/diff.png
+6 | out of memory                                 | ulimit -v 600000 ; $T check $CASE --set particles.dx=0.0002
+6 | out of resources                              | ulimit -v 800000; OMP_STACKSIZE=200M $RUN -j 16 -o threads --set 'output.times=[]' --set output.movie=false
+EOF
+)
+
+rows=0 failed=0
+while IFS='|' read -r rc text cmd; do
+    rc=$(echo "$rc" | xargs) text=$(echo "$text" | sed 's/^ *//; s/ *$//')
+    [ -z "$rc" ] && continue
+    rows=$((rows + 1))
+    ( eval "$cmd" ) > row.out 2>&1
+    got=$?
+    problem=""
+    [ "$got" = "$rc" ] || problem="exit $got, expected $rc"
+    grep -qF -- "$text" row.out || problem="${problem:+$problem; }no '$text' in the output"
+    if [ "$rc" != 0 ] && [ "$rc" != 1 ]; then
+        grep -q '^sphmovie: error: ' row.out || problem="${problem:+$problem; }no 'sphmovie: error:' line"
+        [ "$(grep -c '^sphmovie: error: ' row.out)" -le 1 ] || problem="${problem:+$problem; }more than one error line"
+    fi
+    if grep -qE 'std::|basic_string|what\(\)|terminate called|_M_' row.out; then
+        problem="${problem:+$problem; }a C++ name in the output"
+    fi
+    if [ -n "$problem" ]; then
+        failed=$((failed + 1))
+        echo "FAIL [$cmd]: $problem"
+        sed 's/^/    /' row.out | head -5
+    else
+        echo "ok   [$rc] $cmd"
+    fi
+done <<< "$TABLE"
+
+# Bad -j values are refused before anything is written.
+for d in j0 j100000 jabc sweep_jobs omp100000; do
+    [ ! -e "$d" ] || { echo "FAIL: '$d' was created although the thread count was refused"; failed=$((failed + 1)); }
+done
+echo "$rows hostile inputs, $failed failed"
+[ "$rows" -ge 30 ] || fail "the table has fewer than 30 rows"
+[ "$failed" = 0 ]

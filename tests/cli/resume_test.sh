@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Interrupt and resume, with real signals (issue "runs that lose nothing"): a dam break at
+# dx = 0.01 m (0.1 s relaxation, 0.3 s) run whole, then stopped by SIGINT, SIGTERM and SIGKILL
+# and resumed; every snapshot, metrics.csv and the movie must equal the uninterrupted run's byte
+# for byte, the interrupted movie must decode, and a run directory must hold one run.
+# Usage: resume_test.sh SPHMOVIE PROBE_MOVIE CASE OUTDIR
+set -uo pipefail
+EXE=$1 PROBE=$2 CASE=$3 OUT=$4
+rm -rf "$OUT" && mkdir -p "$OUT"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+ARGS=(--set time.relax=0.1 --set time.end=0.3 --set output.vtk=false -q -j 1)
+status() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" "$1/run.json"; }
+# Waits until metrics.csv has more than $2 rows (so the run is past t = 0 and, from 7 rows on, past
+# its first checkpoint at 0.05 s), then sends signal $3 to pid $4.
+signal_after_rows() {
+    local dir=$1 rows=$2 sig=$3 pid=$4
+    for _ in $(seq 600); do
+        [ -f "$dir/metrics.csv" ] && [ "$(wc -l < "$dir/metrics.csv")" -gt "$rows" ] && break
+        sleep 0.05
+    done
+    kill "-$sig" "$pid"
+}
+same_as_whole() {
+    local dir=$1
+    for f in "$OUT/whole/snapshots/"*.sphsnap; do
+        cmp -s "$f" "$dir/snapshots/$(basename "$f")" || fail "$dir: $(basename "$f") differs from the uninterrupted run"
+    done
+    [ "$(ls "$OUT/whole/snapshots" | wc -l)" = "$(ls "$dir/snapshots" | wc -l)" ] || fail "$dir: snapshot count"
+    cmp -s "$OUT/whole/metrics.csv" "$dir/metrics.csv" || fail "$dir: metrics.csv differs"
+    cmp -s "$OUT/whole/movie.mp4" "$dir/movie.mp4" || fail "$dir: movie.mp4 differs"
+    cmp -s "$OUT/whole/figure.png" "$dir/figure.png" || fail "$dir: figure.png differs"
+    [ ! -e "$dir/checkpoint.sphchk" ] || fail "$dir: a completed run keeps no checkpoint"
+}
+
+"$EXE" run "$CASE" -o "$OUT/whole" "${ARGS[@]}" || fail "uninterrupted run exit $?"
+frames=$(grep -c ',1,[01]$' "$OUT/whole/snapshots/index.csv")
+"$PROBE" "$OUT/whole/movie.mp4" | grep -q "^frames $frames " || fail "whole movie does not hold its $frames frames"
+
+# SIGINT: stops at the end of the step, movie finished, checkpoint, exit 130, then resume.
+"$EXE" run "$CASE" -o "$OUT/int" "${ARGS[@]}" 2> "$OUT/int.err" & pid=$!
+signal_after_rows "$OUT/int" 8 INT $pid; wait $pid; rc=$?
+[ $rc = 130 ] || fail "SIGINT: exit $rc, expected 130"
+[ "$(status "$OUT/int")" = interrupted ] || fail "SIGINT: run.json status $(status "$OUT/int")"
+grep -q 'continue with: sphmovie run --resume' "$OUT/int.err" || fail "no resume hint: $(cat "$OUT/int.err")"
+[ -s "$OUT/int/checkpoint.sphchk" ] || fail "SIGINT: no checkpoint"
+n=$(grep -c ',1,[01]$' "$OUT/int/snapshots/index.csv")
+"$PROBE" "$OUT/int/movie.mp4" | grep -q "^frames $n " || fail "interrupted movie does not play its $n frames"
+"$EXE" run --resume "$OUT/int" -q || fail "resume after SIGINT exit $?"
+same_as_whole "$OUT/int"
+
+# SIGTERM: exit 143, resumable the same way.
+"$EXE" run "$CASE" -o "$OUT/term" "${ARGS[@]}" 2> /dev/null & pid=$!
+signal_after_rows "$OUT/term" 12 TERM $pid; wait $pid; rc=$?
+[ $rc = 143 ] || fail "SIGTERM: exit $rc, expected 143"
+"$EXE" run --resume "$OUT/term" -q || fail "resume after SIGTERM exit $?"
+same_as_whole "$OUT/term"
+
+# SIGKILL: nothing runs at exit; the resume starts from the last periodic checkpoint and drops
+# what was written after it.
+"$EXE" run "$CASE" -o "$OUT/kill" "${ARGS[@]}" & pid=$!
+signal_after_rows "$OUT/kill" 15 KILL $pid; wait $pid 2> /dev/null
+[ "$(status "$OUT/kill")" = running ] || fail "SIGKILL: run.json should still say running"
+[ ! -e "$OUT/kill/movie.mp4" ] || fail "SIGKILL: a movie under its final name"
+"$EXE" run --resume "$OUT/kill" -q || fail "resume after SIGKILL exit $?"
+same_as_whole "$OUT/kill"
+
+# A run directory holds one run.
+"$EXE" run "$CASE" -o "$OUT/whole" "${ARGS[@]}" 2> "$OUT/again.err"; rc=$?
+[ $rc = 2 ] && grep -q -- '--force' "$OUT/again.err" || fail "a second run into a run directory: exit $rc"
+"$EXE" run --resume "$OUT/whole" 2> "$OUT/done.err"; rc=$?
+[ $rc = 2 ] && grep -q 'nothing to resume' "$OUT/done.err" || fail "resume of a completed run: exit $rc"
+"$EXE" run "$CASE" -o "$OUT/whole" "${ARGS[@]}" --set time.end=0.1 --force || fail "--force exit $?"
+[ "$(ls "$OUT/whole/snapshots" | wc -l)" -lt 20 ] || fail "--force kept the old run's snapshots"
+echo "resume tests passed"
