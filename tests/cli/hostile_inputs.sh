@@ -8,6 +8,7 @@
 # Usage: hostile_inputs.sh SPHMOVIE CASE OUTDIR
 set -uo pipefail
 S=$(realpath "$1") CASE=$(realpath "$2") OUT=$3
+umount "$OUT/read_only" 2> /dev/null # left mounted by an interrupted run
 rm -rf "$OUT" && mkdir -p "$OUT" && cd "$OUT" || exit 1
 fail() { echo "FAIL: $*" >&2; exit 1; }
 command -v python3 > /dev/null || fail "python3 is needed to write the fixtures (scripts/setup.sh installs it)"
@@ -144,7 +145,7 @@ TABLE=$(cat << EOF
 2 | unknown option '--bogus' for 'sphmovie run'   | $T run --bogus
 2 | did you mean '--threshold'                    | $T diff rgb.png rgb.png --treshold 0.1
 2 | a command is required                         | $T
-2 | case                                          | $T run
+2 | needs a case file                             | $T run
 2 | sphmovie diff: b is required                  | $T diff rgb.png
 2 | unknown command 'rnu'                         | $T help rnu
 2 | only bash is supported                        | $T completion zsh
@@ -161,6 +162,28 @@ TABLE=$(cat << EOF
 6 | out of resources                              | ulimit -v 800000; OMP_STACKSIZE=200M $RUN -j 16 -o threads --set 'output.times=[]' --set output.movie=false
 EOF
 )
+
+# Where the machine allows it: a directory this user may not write (as root, through setpriv as
+# nobody: root writes anywhere) and a read-only file system (a tmpfs mounted read-only).
+mkdir no_write && chmod 555 no_write
+AS_OTHER=""
+if [ "$(id -u)" = 0 ]; then
+    command -v setpriv > /dev/null && AS_OTHER="setpriv --reuid=65534 --regid=65534 --clear-groups"
+else
+    AS_OTHER=" "
+fi
+if [ -n "$AS_OTHER" ]; then
+    TABLE+=$'\n'"4 | Permission denied | $AS_OTHER $RUN -o no_write/run"
+else
+    echo "note: running as root without setpriv: the unwritable-directory row is left out"
+fi
+mkdir read_only
+if mount -t tmpfs -o ro,size=64k tmpfs read_only 2> /dev/null; then
+    trap 'umount read_only 2> /dev/null' EXIT
+    TABLE+=$'\n'"4 | Read-only file system | $RUN -o read_only/run"
+else
+    echo "note: cannot mount a tmpfs here: the read-only file-system row is left out"
+fi
 
 rows=0 failed=0
 while IFS='|' read -r rc text cmd; do
