@@ -257,9 +257,9 @@ SimulationState Simulation::state() const {
 void Simulation::restore(const SimulationState& st) {
     if (st.particles.size() != state_.size() || st.particles.n_fluid != state_.n_fluid)
         throw IoError(fmt::format("the checkpoint holds {} particles ({} fluid), the case {} ({}): "
-                                "it belongs to another case or resolution",
-                                st.particles.size(), st.particles.n_fluid, state_.size(),
-                                state_.n_fluid));
+                                  "it belongs to another case or resolution",
+                                  st.particles.size(), st.particles.n_fluid, state_.size(),
+                                  state_.n_fluid));
     state_ = st.particles;
     rates_ = st.rates;
     time_ = st.time;
