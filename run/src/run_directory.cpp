@@ -223,8 +223,8 @@ RunDirectoryWriter::RunDirectoryWriter(fs::path dir, const Scene& scene, double 
         }
         index_.append(
             fmt::format("{},{:.9g},{},{},{}\n", e.file, e.t, e.step, int(e.frame), int(e.panel)));
-        if (vtk_)
-            vtk_series_->add(readSnapshot(snap), fs::path(e.file).stem().string());
+        if (vtk_) // its VTK files are on disk (a .sphsnap read back has no ids to write them)
+            vtk_series_->relist(e.t, fs::path(e.file).stem().string());
         kept.push_back(e);
     }
     count_ = int(kept.size());

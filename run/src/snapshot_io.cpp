@@ -352,12 +352,12 @@ void VtkSeries::add(const Snapshot& s, const std::string& name) {
     pvd_.add(s.time, vtk_subdir_ + "/" + name + ".vtm");
 }
 
-void VtkSeries::relist(double time, const std::string& name) {
-    const auto vtm = vtk_dir_ / (name + ".vtm");
+bool VtkSeries::relist(double time, const std::string& name) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(vtm, ec))
-        throw IoError("cannot list " + vtm.string() + " in the ParaView series: no such file");
+    if (!std::filesystem::is_regular_file(vtk_dir_ / (name + ".vtm"), ec))
+        return false;
     pvd_.add(time, vtk_subdir_ + "/" + name + ".vtm");
+    return true;
 }
 
 } // namespace sph

@@ -375,10 +375,10 @@ TEST(Vtk, ResumedSeriesRelistsWrittenStepsWithoutRewritingThem) {
     }
     const auto written = fs::last_write_time(dir / "vtk/00000_fluid.vtp");
     sph::VtkSeries resumed(dir / "series.pvd", "vtk");
-    resumed.relist(0.125, "00000");
+    EXPECT_TRUE(resumed.relist(0.125, "00000"));
+    EXPECT_FALSE(resumed.relist(0.2, "00007")); // never written: not listed
     s.time = 0.25;
     resumed.add(s, "00001");
-    EXPECT_THROW(resumed.relist(0.5, "00007"), sph::IoError);
     EXPECT_EQ(fs::last_write_time(dir / "vtk/00000_fluid.vtp"), written);
     expectPvd(dir / "series.pvd", {{0.125, "vtk/00000.vtm"}, {0.25, "vtk/00001.vtm"}});
     // A resumed series does not know the boundary block written before: it writes its own.
@@ -448,6 +448,29 @@ TEST(Vtk, RunDirectoryBlocksCarryTheSolverIdsAfterTheGateIsRemoved) {
     const double bs = sc.solver.boundary_spacing;
     EXPECT_EQ(wall.arrays.at("mass").bytes,
               raw(std::vector<double>(wall_ids.size(), sc.solver.physics.rho0 * bs * bs)));
+}
+
+TEST(Vtk, ResumedRunDirectoryListsTheKeptSnapshotsAgain) {
+    const auto dir = freshDir("sph_vtk_resume");
+    const auto sc = coarseDamBreak({});
+    sph::run::Driver driver(sc);
+    auto snap = driver.simulation().snapshot();
+    {
+        sph::run::RunDirectoryWriter files(dir, sc);
+        for (double t : {0.0, 0.1, 0.2}) {
+            snap.time = t;
+            files.snapshot(snap, true, false);
+        }
+    }
+    std::vector<sph::run::IndexEntry> kept;
+    sph::run::RunDirectoryWriter resumed(dir, sc, 0.1, kept); // keeps t = 0 and 0.1
+    ASSERT_EQ(kept.size(), 2u);
+    snap.time = 0.15;
+    resumed.snapshot(snap, true, false);
+    expectPvd(dir / "series.pvd",
+              {{0.0, "vtk/00000.vtm"}, {0.1, "vtk/00001.vtm"}, {0.15, "vtk/00002.vtm"}});
+    EXPECT_EQ(readVtk(dir / "vtk/00002_fluid.vtp").arrays.at("TimeValue").bytes,
+              raw(std::vector<double>{0.15}));
 }
 
 /// pvpython on PATH, or empty.

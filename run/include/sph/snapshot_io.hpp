@@ -51,8 +51,9 @@ public:
     void add(const Snapshot& s, const std::string& name);
     /// Lists a snapshot written before (by an interrupted run being resumed: its NNNNN.vtm and
     /// blocks are on disk) in the .pvd without writing it again; a snapshot read back from a
-    /// .sphsnap file could not be, it has no ids. Throws IoError when NNNNN.vtm is missing.
-    void relist(double time, const std::string& name);
+    /// .sphsnap file could not be, it has no ids. Returns false, listing nothing, when NNNNN.vtm
+    /// is missing (a run killed between a snapshot and its VTK files).
+    bool relist(double time, const std::string& name);
 
 private:
     std::filesystem::path vtk_dir_;
