@@ -540,6 +540,8 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     ph.delta_hydrostatic = s.boolean("physics", "delta_hydrostatic");
     ph.boundary = s.str("physics", "boundary") == "lennard_jones" ? BoundaryModel::LennardJones
                                                                   : BoundaryModel::TangMao;
+    ph.wall_model =
+        s.str("physics", "wall_model") == "adami" ? WallModel::Adami : WallModel::ForceOnly;
     ph.A = s.num("physics", "A");
     ph.n = s.num("physics", "n");
     ph.r0 = s.has("physics", "r0") ? s.num("physics", "r0") : cfg.dx;

@@ -33,6 +33,7 @@ std::vector<KeySpec> makeKeys() {
         {"physics", "delta", T::Float, "0.1", "", 0, 1, false, false, {}, "", "density diffusion (delta-SPH) coefficient; 0 = off"},
         {"physics", "delta_hydrostatic", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "diffuse only the dynamic part of the density"},
         {"physics", "boundary", T::String, "\"tang_mao\"", "", -kInf, kInf, false, false, {"tang_mao", "lennard_jones"}, "", "boundary force: eq. (7) or eq. (6)"},
+        {"physics", "wall_model", T::String, "\"force_only\"", "", -kInf, kInf, false, false, {"force_only", "adami"}, "", "wall particles in the boundary force only (the paper), or also in the pressure and continuity sums with a pressure extrapolated from the fluid (Adami et al. 2012)"},
         {"physics", "A", T::Float, "600.0", "", 0, kInf, true, false, {}, "m/s^2", "eq. (7) strength (force per unit mass)"},
         {"physics", "n", T::Float, "4.0", "", 0, 16, true, false, {}, "", "eq. (7) exponent"},
         {"physics", "r0", T::Float, "", "particles.dx (the initial particle spacing)", 0, 1, true, false, {}, "m", "boundary force cut-off"},

@@ -112,6 +112,107 @@ void boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const Neighbo
     }
 }
 
+/// Wall particles' volumes (wallVolume), from the boundary particles around each one.
+template <class Kernel>
+void wallVolumes(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& wall_grid,
+                 std::vector<double>& volume) {
+    const Kernel k(cfg.h());
+    const double support2 = k.support() * k.support();
+    const std::size_t nb = s.nBoundary();
+    volume.assign(nb, 0.0);
+    for (std::size_t b = 0; b < nb; ++b) {
+        const std::size_t w = s.n_fluid + b;
+        if (s.lost[w])
+            continue;
+        double sum = 0;
+        wall_grid.forEachCandidate(s.x[w], s.y[w], [&](std::size_t j) {
+            const double dx = s.x[w] - s.x[j], dy = s.y[w] - s.y[j], r2 = dx * dx + dy * dy;
+            if (r2 < support2)
+                sum += k.W(std::sqrt(r2));
+        });
+        volume[b] = wallVolume(cfg.dx, cfg.boundary_spacing, sum);
+    }
+}
+
+/// Wall pressures extrapolated from the fluid (wallPressureSummand, wallPressure) and their
+/// densities (EOS), for every active boundary particle.
+template <class Kernel>
+void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& fluid_grid,
+                   const std::vector<double>& pressure, std::vector<double>& rho_w,
+                   std::vector<double>& p_over_rho2_w) {
+    const Kernel k(cfg.h());
+    const PhysicsParams& ph = cfg.physics;
+    const double support2 = k.support() * k.support();
+    const auto nb = static_cast<std::ptrdiff_t>(s.nBoundary());
+    rho_w.assign(s.nBoundary(), ph.rho0);
+    p_over_rho2_w.assign(s.nBoundary(), 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t bb = 0; bb < nb; ++bb) {
+        const auto b = static_cast<std::size_t>(bb);
+        const std::size_t w = s.n_fluid + b;
+        if (s.lost[w])
+            continue;
+        double num = 0, den = 0;
+        fluid_grid.forEachCandidate(s.x[w], s.y[w], [&](std::size_t f) {
+            if (s.lost[f])
+                return;
+            const double dx = s.x[w] - s.x[f], dy = s.y[w] - s.y[f], r2 = dx * dx + dy * dy;
+            if (r2 >= support2)
+                return;
+            const double W = k.W(std::sqrt(r2));
+            num += wallPressureSummand(pressure[f], s.rho[f], ph.gravity, dy, W);
+            den += W;
+        });
+        const double p = wallPressure(num, den);
+        rho_w[b] = densityFromPressure(p, ph);
+        p_over_rho2_w[b] = pressureOverDensity2(p, rho_w[b]);
+    }
+}
+
+/// The wall particles' share of each fluid particle's pressure and continuity sums: the same
+/// pair terms as between fluid particles (momentumPair with pressurePair, continuityPair), with
+/// the wall's mass rho_w V_w, at rest. Added to `out`.
+template <class Kernel>
+void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& wall_grid,
+                      const std::vector<double>& p_over_rho2, const std::vector<double>& volume,
+                      const std::vector<double>& rho_w, const std::vector<double>& p_over_rho2_w,
+                      Rates& out) {
+    const Kernel k(cfg.h());
+    const double support2 = k.support() * k.support();
+    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        if (s.lost[i])
+            continue;
+        const double xi = s.x[i], yi = s.y[i], rhoi = s.rho[i];
+        double ax = 0, ay = 0, div = 0;
+        wall_grid.forEachCandidate(xi, yi, [&](std::size_t w) {
+            const double dx = xi - s.x[w], dy = yi - s.y[w], r2 = dx * dx + dy * dy;
+            if (r2 >= support2)
+                return;
+            const std::size_t b = w - s.n_fluid;
+            const double mw = rho_w[b] * volume[b];
+            const FluidPair pair{.dx = dx,
+                                 .dy = dy,
+                                 .r2 = r2,
+                                 .F = kernelGradientFactor(k, std::sqrt(r2)),
+                                 .du = s.u[i],
+                                 .dv = s.v[i],
+                                 .rho_i = rhoi,
+                                 .rho_j = rho_w[b]};
+            const Eigen::Vector2d a =
+                momentumPair(pair, pressurePair(p_over_rho2[i], p_over_rho2_w[b]));
+            ax += mw * a.x();
+            ay += mw * a.y();
+            div += mw * continuityPair(pair);
+        });
+        out.ax[i] += ax;
+        out.ay[i] += ay;
+        out.drho[i] += rhoi * div;
+    }
+}
+
 /// Calls f.template operator()<b1, b2, ...>() with the runtime flags turned into template ones.
 template <bool... Fixed, class F> void withFlags(F&& f) {
     f.template operator()<Fixed...>();
@@ -149,6 +250,13 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
         skip[i] = i < s.n_fluid || s.lost[i];
     const double cell = std::max(cfg_.physics.r0, 1e-12);
     boundary_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), cell, box_);
+    if (terms_.wall_pressure) {
+        wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * cfg_.h(), box_);
+        if (cfg_.physics.kernel == KernelType::CubicSpline)
+            wallVolumes<CubicSplineKernel>(s, cfg_, wall_grid_, wall_volume_);
+        else
+            wallVolumes<WendlandC2Kernel>(s, cfg_, wall_grid_, wall_volume_);
+    }
 }
 
 void RateEvaluator::restore(const State& st, const ParticleSet& s) {
@@ -175,6 +283,14 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
             pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
             p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
         }
+        if (terms_.wall_pressure) {
+            if (cfg_.physics.kernel == KernelType::CubicSpline)
+                wallPressures<CubicSplineKernel>(s, cfg_, fluid_list_.grid(), pressure_, wall_rho_,
+                                                 wall_p_over_rho2_);
+            else
+                wallPressures<WendlandC2Kernel>(s, cfg_, fluid_list_.grid(), pressure_, wall_rho_,
+                                                wall_p_over_rho2_);
+        }
     }
     {
         PhaseTimer t(times, PhaseTimes::FluidForces);
@@ -192,6 +308,14 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         else
             boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_, out,
                                                         min_dist_);
+        if (terms_.wall_pressure) {
+            if (cfg_.physics.kernel == KernelType::CubicSpline)
+                wallInteractions<CubicSplineKernel>(s, cfg_, wall_grid_, p_over_rho2_, wall_volume_,
+                                                    wall_rho_, wall_p_over_rho2_, out);
+            else
+                wallInteractions<WendlandC2Kernel>(s, cfg_, wall_grid_, p_over_rho2_, wall_volume_,
+                                                   wall_rho_, wall_p_over_rho2_, out);
+        }
         double dmin2 = std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < nf; ++i)
             dmin2 = std::min(dmin2, min_dist_[i]);

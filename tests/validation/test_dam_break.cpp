@@ -78,3 +78,37 @@ TEST(DamBreak, FrontAndColumnAgainstMartinMoyce) {
 }
 
 } // namespace
+
+namespace {
+
+TEST(DamBreak, AdamiWallsColumnHeightOverTheWholeRun) {
+    // physics.wall_model = "adami" (docs/WALLS.md): the wall particles join the pressure and
+    // continuity sums, the one-sided pull into the wall and with it the wall's friction go, and
+    // the wall column no longer stands proud: the column height follows Martin & Moyce over the
+    // whole run (measured worst 0.023 a at dx = 0.01, against 0.106 a with eq. (7) alone).
+    const auto run = sph::testing::runCase(
+        "cases/dam_break.toml",
+        {sph::parseOverride("physics.wall_model=adami"), sph::parseOverride("output.times=[]")});
+    const double a = 0.5, g = run.scene.solver.physics.gravity, tscale = std::sqrt(a / g);
+    EXPECT_EQ(run.lost, 0u);
+    double worst = 0;
+    int n = 0;
+    for (const auto& [T, H] : sph::run::martinMoyceHeight()) {
+        const double t = T * tscale;
+        if (t > run.rows.back().t || T > 2.6)
+            break;
+        const double hs = sph::run::interpolateRows(run.rows, t, &sph::Metrics::column_height) / a;
+        std::printf("  adami: tau %.2f  H(M&M) %.2f  H(SPH) %.3f  %+.3f\n", T, H, hs, hs - H);
+        worst = std::max(worst, std::abs(hs - H));
+        ++n;
+    }
+    ASSERT_GE(n, 5);
+    std::printf("dam break, adami walls: column height vs Martin & Moyce over %d points, worst "
+                "|dH| %.3f\n",
+                n, worst);
+    // Tolerance 0.03 a (issue 12's target): the height is read off particles (dx/2 = 0.01 a) and
+    // the experiment from a plot (about 0.02 a).
+    EXPECT_LT(worst, 0.03);
+}
+
+} // namespace

@@ -9,12 +9,13 @@
 
 namespace {
 
-sph::ParticleSet runOn(int threads) {
+sph::ParticleSet runOn(int threads, const char* wall_model = "force_only") {
     omp_set_num_threads(threads);
     const auto sc =
         sph::loadScene(std::string(SPH_SOURCE_DIR) + "/cases/dam_break.toml",
                        {sph::parseOverride("time.relax=0.1"), sph::parseOverride("time.end=0.2"),
-                        sph::parseOverride("output.times=[0.2]")});
+                        sph::parseOverride("output.times=[0.2]"),
+                        sph::parseOverride(std::string("physics.wall_model=") + wall_model)});
     sph::run::Driver driver(sc);
     driver.run();
     return driver.simulation().particles();
@@ -27,6 +28,17 @@ bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
 TEST(Determinism, OneAndTwoThreadsGiveIdenticalStates) {
     const auto a = runOn(1);
     const auto b = runOn(2);
+    EXPECT_TRUE(sameBits(a.x, b.x));
+    EXPECT_TRUE(sameBits(a.y, b.y));
+    EXPECT_TRUE(sameBits(a.u, b.u));
+    EXPECT_TRUE(sameBits(a.v, b.v));
+    EXPECT_TRUE(sameBits(a.rho, b.rho));
+}
+
+TEST(Determinism, AdamiWallsOneAndTwoThreadsGiveIdenticalStates) {
+    // The wall pressures are gathered per wall particle, the wall sums per fluid particle.
+    const auto a = runOn(1, "adami");
+    const auto b = runOn(2, "adami");
     EXPECT_TRUE(sameBits(a.x, b.x));
     EXPECT_TRUE(sameBits(a.y, b.y));
     EXPECT_TRUE(sameBits(a.u, b.u));

@@ -7,6 +7,9 @@ namespace sph {
 
 enum class EosType { Linear, Tait };
 enum class BoundaryModel { TangMao, LennardJones };
+/// What the wall particles take part in: eq. (7)/(6) only (the paper), or also the pressure and
+/// continuity sums with a pressure extrapolated from the fluid (Adami, Hu & Adams 2012).
+enum class WallModel { ForceOnly, Adami };
 enum class IntegratorType { PredictorCorrector, Leapfrog };
 
 struct PhysicsParams {
@@ -21,6 +24,7 @@ struct PhysicsParams {
     double delta = 0.1;            ///< density diffusion coefficient (delta-SPH); 0 = off
     bool delta_hydrostatic = true; ///< subtract the hydrostatic density difference in diffusion
     BoundaryModel boundary = BoundaryModel::TangMao;
+    WallModel wall_model = WallModel::ForceOnly;
     double A = 600.0;    ///< eq. (7) strength (m/s^2, force per unit mass)
     double n = 4.0;      ///< eq. (7) exponent
     double r0 = 0.01;    ///< cut-off distance of the boundary force (m)
@@ -38,11 +42,12 @@ struct PhysicsParams {
 /// evaluator compiles the others out of its pair loop, the integrator moves particles with the
 /// XSPH velocity only when it is on, and the step filters the density only when Shepard is on.
 struct ActiveTerms {
-    bool viscosity = false; ///< artificial viscosity (alpha > 0 or beta > 0)
-    bool diffusion = false; ///< density diffusion (delta > 0)
-    bool energy = false;    ///< internal energy, eq. (3)
-    bool xsph = false;      ///< XSPH position correction (xsph > 0)
-    bool shepard = false;   ///< Shepard density re-initialisation (shepard_interval > 0)
+    bool viscosity = false;     ///< artificial viscosity (alpha > 0 or beta > 0)
+    bool diffusion = false;     ///< density diffusion (delta > 0)
+    bool energy = false;        ///< internal energy, eq. (3)
+    bool xsph = false;          ///< XSPH position correction (xsph > 0)
+    bool shepard = false;       ///< Shepard density re-initialisation (shepard_interval > 0)
+    bool wall_pressure = false; ///< wall particles in the pressure and continuity sums (adami)
 };
 
 inline ActiveTerms activeTerms(const PhysicsParams& p) {
@@ -50,7 +55,8 @@ inline ActiveTerms activeTerms(const PhysicsParams& p) {
             .diffusion = p.delta > 0.0,
             .energy = p.energy,
             .xsph = p.xsph > 0.0,
-            .shepard = p.shepard_interval > 0};
+            .shepard = p.shepard_interval > 0,
+            .wall_pressure = p.wall_model == WallModel::Adami};
 }
 
 struct TimeParams {

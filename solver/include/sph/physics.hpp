@@ -176,4 +176,36 @@ inline Eigen::Vector2d xsphPair(const FluidPair& p, double W) {
     return Eigen::Vector2d(-p.du * w, -p.dv * w);
 }
 
+// ---- Wall particles in the fluid sums (physics.wall_model = "adami") ---------------------------
+// Adami, Hu & Adams (2012), J. Comput. Phys. 231, 7057: a wall particle w within the kernel
+// support of fluid particle i takes part in i's pressure and continuity sums with a pressure
+// extrapolated from the fluid around it and the density of that pressure (EOS), so that the
+// fluid next to a wall sees a whole kernel; eq. (7) stays as the no-penetration force. The wall
+// is at rest (a_w = 0, u_w = 0) and free-slip (no viscosity with the wall).
+
+/// One fluid neighbour f's summand of the wall pressure's numerator,
+/// p_w = sum_f (p_f + rho_f g . r_wf) W_wf / sum_f W_wf (Pa/m^2), with g the gravity vector
+/// (0, -gravity) and r_wf = x_w - x_f; `W` = W_wf (1/m^2). Below the fluid (r_wf_y < 0) the
+/// hydrostatic part raises p_w above p_f by rho_f gravity |dy|.
+inline double wallPressureSummand(double p_f, double rho_f, double gravity, double r_wf_y,
+                                  double W) {
+    return (p_f - rho_f * gravity * r_wf_y) * W;
+}
+
+/// The wall pressure from the sums (Pa): num / den, clamped at zero (a wall pushes, it never
+/// pulls fluid onto itself), zero for a wall particle with no fluid in its support (den = 0).
+inline double wallPressure(double num, double den) {
+    return den > 0.0 ? std::max(0.0, num / den) : 0.0;
+}
+
+/// Volume a wall particle stands for (m^2): the fluid spacing times its spacing along the wall
+/// for a particle line (a layer one fluid spacing thick: with h = 1.3 dx that completes the
+/// first fluid column's kernel to 99 %), and 1 / sum_k W_wk over the wall particles around it
+/// where they are denser than that (a filled obstacle, corners). `wall_number_density` =
+/// sum_k W_wk, self included (1/m^2).
+inline double wallVolume(double dx, double spacing, double wall_number_density) {
+    const double layer = dx * spacing;
+    return wall_number_density > 0.0 ? std::min(layer, 1.0 / wall_number_density) : layer;
+}
+
 } // namespace sph

@@ -60,6 +60,11 @@ private:
     std::vector<double> p_over_rho2_; ///< P/rho^2 of every fluid particle (m^5/(kg s^2))
     std::vector<double> min_dist_;
     std::vector<double> scratch_;
+    // physics.wall_model = "adami" only (empty otherwise), indexed by boundary particle - n_fluid:
+    NeighbourGrid wall_grid_;              ///< active boundary particles, cell = kernel support
+    std::vector<double> wall_volume_;      ///< m^2 (wallVolume)
+    std::vector<double> wall_rho_;         ///< kg/m^3, from the extrapolated pressure (EOS)
+    std::vector<double> wall_p_over_rho2_; ///< P_w/rho_w^2 (m^5/(kg s^2))
 };
 
 } // namespace sph
