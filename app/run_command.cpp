@@ -1,6 +1,7 @@
 #include "run_command.hpp"
 
 #include "output_sink.hpp"
+#include "output_worker.hpp"
 #include "sph/error.hpp"
 #include "sph/run/checkpoint.hpp"
 #include "sph/run/driver.hpp"
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 #include <openssl/evp.h>
@@ -177,13 +179,41 @@ private:
     }, old_term_{};
 };
 
+/// A run's outputs on a thread of their own: the snapshot and VTK files and the pictures. The
+/// output sink is made, fed and finished on that thread (it owns the GL context).
+struct Outputs {
+    std::unique_ptr<OutputSink> media; // declared first: the worker stops before it goes
+    OutputWorker worker;
+    Outputs(const std::filesystem::path& dir, const Scene& sc) {
+        worker.post([this, dir, &sc] {
+            media = std::make_unique<OutputSink>(dir, sc.output, sc.render, sc.title);
+        });
+    }
+    ~Outputs() {
+        try {
+            worker.post([this] { media.reset(); });
+            worker.drain();
+        } catch (...) { // a failed job: the error was reported; media goes on this thread
+        }
+    }
+    Outputs(const Outputs&) = delete;
+    Outputs& operator=(const Outputs&) = delete;
+    /// Closes the movies and writes the figure (after everything queued).
+    std::vector<std::filesystem::path> finish() {
+        std::vector<std::filesystem::path> written;
+        worker.post([&] { written = media->finish(); });
+        worker.drain();
+        return written;
+    }
+};
+
 /// What `sphmovie run` does at each stop: the run directory's files, the pictures, progress,
 /// checkpoints; and whether a signal asked it to stop.
 class CliSink : public run::RunSink {
 public:
-    CliSink(run::RunDirectoryWriter& files, OutputSink& media, Progress& progress, bool quiet,
+    CliSink(run::RunDirectoryWriter& files, Outputs& out, Progress& progress, bool quiet,
             const Scene& sc, std::vector<Metrics> rows = {})
-        : files_(files), media_(media), progress_(progress), quiet_(quiet), sc_(sc),
+        : files_(files), out_(out), progress_(progress), quiet_(quiet), sc_(sc),
           rows_(std::move(rows)) {}
     void step(const Simulation& s) override { progress_.update(s); }
     void relaxed(const Simulation& sim) override {
@@ -200,14 +230,21 @@ public:
         rows_.push_back(m);
     }
     void snapshot(const Simulation& sim, const run::Event& ev) override {
-        const Snapshot snap = sim.snapshot();
-        files_.snapshot(snap, ev.frame, ev.panel);
-        if (ev.frame)
-            media_.frame(snap);
-        if (ev.panel)
-            media_.panel(snap);
+        // The copy is the only work left on the solver's thread; files and pictures are the
+        // output thread's, in the order of the stops.
+        auto snap = std::make_shared<const Snapshot>(sim.snapshot());
+        out_.worker.post([this, snap, frame = ev.frame, panel = ev.panel] {
+            files_.snapshot(*snap, frame, panel);
+            if (frame)
+                out_.media->frame(*snap);
+            if (panel)
+                out_.media->panel(*snap);
+        });
     }
-    void checkpoint(const Simulation& sim) override { writeCheckpoint(sim); }
+    void checkpoint(const Simulation& sim) override {
+        out_.worker.drain(); // a checkpoint must not get ahead of the snapshots before it
+        writeCheckpoint(sim);
+    }
     bool stopRequested() override { return g_stop_signal != 0; }
 
     void writeCheckpoint(const Simulation& sim) {
@@ -218,7 +255,7 @@ public:
 
 private:
     run::RunDirectoryWriter& files_;
-    OutputSink& media_;
+    Outputs& out_;
     Progress& progress_;
     bool quiet_;
     const Scene& sc_;
@@ -260,12 +297,12 @@ namespace {
 /// The part of `run` and `run --resume` after the set-up: steps the driver, writes the
 /// checkpoints and run.json, finishes the pictures; returns the exit code.
 int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path& dir,
-            run::RunDirectoryWriter& files, run::Driver& driver, OutputSink& media,
+            run::RunDirectoryWriter& files, run::Driver& driver, Outputs& out,
             std::vector<Metrics> rows, const nlohmann::json& base) {
     const auto wall0 = Clock::now();
     const Simulation& sim = driver.simulation();
     Progress progress(!opt.quiet, sc.solver.time.end);
-    CliSink sink(files, media, progress, opt.quiet, sc, std::move(rows));
+    CliSink sink(files, out, progress, opt.quiet, sc, std::move(rows));
     StopSignals signals;
     std::string status = "completed", error;
     try {
@@ -292,7 +329,10 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
         sink.writeCheckpoint(sim);
     std::vector<std::filesystem::path> written;
     if (status != "unstable")
-        written = media.finish(); // an interrupted run's movie plays, up to where it stopped
+        written = out.finish(); // an interrupted run's movie plays, up to where it stopped
+    else
+        out.worker.drain(); // the snapshots up to the failure
+    const OutputSink& media = *out.media;
     const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
 
     nlohmann::json j = run::runRecord(sc, sim, status, error, sink.rows());
@@ -304,7 +344,8 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
                           {"png", mt.png},
                           {"encode", mt.encode},
                           {"figure", mt.figure},
-                          {"snapshot_io", files.ioSeconds()}};
+                          {"snapshot_io", files.ioSeconds()},
+                          {"solver_waited", out.worker.waitedSeconds()}};
     j["media_fraction"] = (mt.draw + mt.png + mt.encode + mt.figure) / std::max(wall, 1e-9);
     if (!media.videoCodec().empty())
         j["video_codec"] = media.videoCodec();
@@ -388,14 +429,15 @@ int resumeCommand(const RunOptions& opt) {
                                ck.state.steps));
     std::vector<run::IndexEntry> kept;
     run::RunDirectoryWriter files(dir, sc, ck.state.time, kept);
-    OutputSink media(dir, sc.output, sc.render, sc.title);
-    for (const run::IndexEntry& e : kept) { // the pictures up to the checkpoint, once each
-        const Snapshot s = run::readIndexedSnapshot(dir, e);
-        if (e.frame)
-            media.frame(s);
-        if (e.panel)
-            media.panel(s);
-    }
+    Outputs out(dir, sc);
+    for (const run::IndexEntry& e : kept) // the pictures up to the checkpoint, once each
+        out.worker.post([&out, &dir, e] {
+            const Snapshot s = run::readIndexedSnapshot(dir, e);
+            if (e.frame)
+                out.media->frame(s);
+            if (e.panel)
+                out.media->panel(s);
+        });
     run::Driver driver(sc);
     driver.resumeFrom(ck.state);
     std::vector<Metrics> rows = run::readMetricsRows(dir);
@@ -404,7 +446,7 @@ int resumeCommand(const RunOptions& opt) {
         base.erase(k);
     base["resumed_from_t"] = ck.state.time;
     base["resumes"] = base.value("resumes", 0) + 1;
-    return execute(opt, sc, dir, files, driver, media, std::move(rows), base);
+    return execute(opt, sc, dir, files, driver, out, std::move(rows), base);
 }
 
 } // namespace
@@ -439,8 +481,8 @@ int runCommand(const RunOptions& opt) {
     }
     printHeader(opt, sc, "case");
     run::Driver driver(sc);
-    OutputSink media(dir, sc.output, sc.render, sc.title);
-    return execute(opt, sc, dir, files, driver, media, {}, base);
+    Outputs out(dir, sc);
+    return execute(opt, sc, dir, files, driver, out, {}, base);
 }
 
 int checkCommand(const std::string& case_file, const std::vector<std::string>& sets,

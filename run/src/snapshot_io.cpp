@@ -341,6 +341,14 @@ void VtkSeries::add(const Snapshot& s, const std::string& name) {
             x.push_back(s.x[i]);
             y.push_back(s.y[i]);
         }
+    if (boundary_relisted_) {
+        // Continuing a resumed series: the boundary file the kept .vtm files name is this
+        // boundary (it does not change after t = 0, where every snapshot is taken).
+        boundary_relisted_ = false;
+        boundary_id_ = id;
+        boundary_x_ = x;
+        boundary_y_ = y;
+    }
     if (boundary_file_.empty() || id != boundary_id_ || x != boundary_x_ || y != boundary_y_) {
         boundary_file_ = name + "_boundary.vtp";
         writeVtp(vtk_dir_ / boundary_file_, s, ParticleKind::Boundary);
@@ -354,9 +362,22 @@ void VtkSeries::add(const Snapshot& s, const std::string& name) {
 
 bool VtkSeries::relist(double time, const std::string& name) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(vtk_dir_ / (name + ".vtm"), ec))
+    const auto vtm = vtk_dir_ / (name + ".vtm");
+    if (!std::filesystem::is_regular_file(vtm, ec))
         return false;
     pvd_.add(time, vtk_subdir_ + "/" + name + ".vtm");
+    // The boundary block it names goes on being named by the next snapshots, as it would have
+    // in a run that was not interrupted.
+    std::ifstream in(vtm);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string key = "name=\"boundary\" file=\"";
+    if (const auto at = text.find(key); at != std::string::npos) {
+        const auto start = at + key.size(), end = text.find('"', start);
+        if (end != std::string::npos) {
+            boundary_file_ = text.substr(start, end - start);
+            boundary_relisted_ = true;
+        }
+    }
     return true;
 }
 

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Interrupt and resume, with real signals (issue "runs that lose nothing"): a dam break at
 # dx = 0.01 m (0.1 s relaxation, 0.3 s) run whole, then stopped by SIGINT, SIGTERM and SIGKILL
-# and resumed; every snapshot, metrics.csv and the movie must equal the uninterrupted run's byte
+# and resumed; every snapshot, metrics.csv, the VTK series and the movie must equal the uninterrupted run's byte
 # for byte, the interrupted movie must decode, and a run directory must hold one run.
 # Usage: resume_test.sh SPHMOVIE PROBE_MOVIE CASE OUTDIR
 set -uo pipefail
 EXE=$1 PROBE=$2 CASE=$3 OUT=$4
 rm -rf "$OUT" && mkdir -p "$OUT"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-ARGS=(--set time.relax=0.1 --set time.end=0.3 --set output.vtk=false -q -j 1)
+ARGS=(--set time.relax=0.1 --set time.end=0.3 -q -j 1)
 status() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" "$1/run.json"; }
 # Waits until metrics.csv has more than $2 rows (so the run is past t = 0 and, from 7 rows on, past
 # its first checkpoint at 0.05 s), then sends signal $3 to pid $4.
@@ -29,6 +29,10 @@ same_as_whole() {
     cmp -s "$OUT/whole/metrics.csv" "$dir/metrics.csv" || fail "$dir: metrics.csv differs"
     cmp -s "$OUT/whole/movie.mp4" "$dir/movie.mp4" || fail "$dir: movie.mp4 differs"
     cmp -s "$OUT/whole/figure.png" "$dir/figure.png" || fail "$dir: figure.png differs"
+    cmp -s "$OUT/whole/series.pvd" "$dir/series.pvd" || fail "$dir: series.pvd differs"
+    for f in "$OUT/whole/vtk/"*; do
+        cmp -s "$f" "$dir/vtk/$(basename "$f")" || fail "$dir: vtk/$(basename "$f") differs"
+    done
     [ ! -e "$dir/checkpoint.sphchk" ] || fail "$dir: a completed run keeps no checkpoint"
 }
 

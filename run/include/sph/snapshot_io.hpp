@@ -62,6 +62,7 @@ private:
     std::string boundary_file_;
     std::vector<std::int64_t> boundary_id_;
     std::vector<double> boundary_x_, boundary_y_;
+    bool boundary_relisted_ = false; ///< boundary_file_ came from relist(): adopt the next one
 };
 
 } // namespace sph
