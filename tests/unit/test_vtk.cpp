@@ -381,8 +381,10 @@ TEST(Vtk, ResumedSeriesRelistsWrittenStepsWithoutRewritingThem) {
     resumed.add(s, "00001");
     EXPECT_EQ(fs::last_write_time(dir / "vtk/00000_fluid.vtp"), written);
     expectPvd(dir / "series.pvd", {{0.125, "vtk/00000.vtm"}, {0.25, "vtk/00001.vtm"}});
-    // A resumed series does not know the boundary block written before: it writes its own.
-    EXPECT_EQ(vtmBlocks(dir / "vtk/00001.vtm").at("boundary"), "00001_boundary.vtp");
+    // A resumed series goes on naming the boundary block the kept steps name, as the
+    // uninterrupted series does (the boundary does not change after t = 0).
+    EXPECT_EQ(vtmBlocks(dir / "vtk/00001.vtm").at("boundary"), "00000_boundary.vtp");
+    EXPECT_FALSE(fs::exists(dir / "vtk/00001_boundary.vtp"));
 }
 
 sph::Scene coarseDamBreak(std::vector<std::string> sets) {
