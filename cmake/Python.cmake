@@ -87,7 +87,7 @@ else()
     endif()
     message(STATUS "Python for sphmovie's package: none (no interpreter could import numpy "
                    "and matplotlib; tried ${_tried}). Run scripts/setup.sh, which installs "
-                   "python3-numpy, python3-matplotlib and python3-pytest, or pass "
+                   "python3-numpy, python3-pandas, python3-matplotlib and python3-pytest, or pass "
                    "-DSPH_PYTHON_EXECUTABLE=/path/to/python3.")
 endif()
 

@@ -1,19 +1,19 @@
 # Runs python/tests with pytest (ctest's python_pytest). Fails with a message naming the fix when
-# the interpreter is missing or cannot import numpy, matplotlib or pytest.
+# the interpreter is missing or cannot import numpy, pandas, matplotlib or pytest.
 #   cmake -DPYTHON=... -DPYTHON_DIR=<source>/python [-DSPHMOVIE_BIN=...] [-DWORK_DIR=...] -P run_pytest.cmake
-string(CONCAT fix "run scripts/setup.sh (it installs python3, python3-numpy, python3-matplotlib and "
-        "python3-pytest and reconfigures the build), or configure with "
+string(CONCAT fix "run scripts/setup.sh (it installs python3, python3-numpy, python3-pandas, "
+        "python3-matplotlib and python3-pytest and reconfigures the build), or configure with "
         "-DSPH_PYTHON_EXECUTABLE=/path/to/python3")
 if(NOT PYTHON)
     message(FATAL_ERROR "python_pytest: no Python interpreter with numpy and matplotlib was "
                         "found when the build was configured; ${fix}")
 endif()
-execute_process(COMMAND "${PYTHON}" -c "import numpy, matplotlib, pytest"
+execute_process(COMMAND "${PYTHON}" -c "import numpy, pandas, matplotlib, pytest"
                 RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
     string(STRIP "${err}" err)
     string(REGEX REPLACE ".*\n" "" err "${err}")  # the last line of a traceback
-    message(FATAL_ERROR "python_pytest: ${PYTHON} cannot import numpy, matplotlib and pytest "
+    message(FATAL_ERROR "python_pytest: ${PYTHON} cannot import numpy, pandas, matplotlib and pytest "
                         "(${err}); ${fix}")
 endif()
 

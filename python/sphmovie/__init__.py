@@ -1,14 +1,29 @@
 """sphmovie's Python package: read run directories and snapshot files, and draw figures.
 
->>> from sphmovie import Run, read_snapshot
->>> run = Run("out/dam_break")
->>> run.metrics["front_x"], run.info["status"], run.snapshot(-1).x
+>>> import sphmovie
+>>> run = sphmovie.read_run("out/dam_break")       # settings, metrics and index (pandas)
+>>> run.metrics["front_x"].iloc[-1], run.settings["physics"]["alpha"], len(run.index)
+>>> s = sphmovie.read_snapshot(run.index.path.iloc[-1])   # numpy arrays: s.x, s.p, s.kind
+>>> sphmovie.plot_run(run).savefig("metrics.png")  # metrics against the references
 
-``python3 -m sphmovie.plot`` draws sweeps and runs (``python3 -m sphmovie`` for the usage).
+``Run`` is the numpy-only reader behind ``read_run`` (lazy, no pandas). The figures need
+matplotlib; they are imported on first use. ``python3 -m sphmovie.plot`` draws sweeps and runs
+(``python3 -m sphmovie`` for the usage).
 """
 
-from .run import Run, SnapshotEntry
+from .run import Run, RunData, SnapshotEntry, read_run
 from .snapshot import Snapshot, read_snapshot, write_snapshot
 
-__all__ = ["Run", "SnapshotEntry", "Snapshot", "read_snapshot", "write_snapshot"]
+__all__ = ["Run", "RunData", "SnapshotEntry", "Snapshot", "read_run", "read_snapshot",
+           "write_snapshot", "plot_run", "plot_energy", "plot_sweep", "save_figure"]
 __version__ = "0.1.0"
+
+_PLOT_NAMES = ("plot_run", "plot_energy", "plot_sweep", "save_figure")
+
+
+def __getattr__(name):  # the figures import matplotlib only when asked for
+    if name in _PLOT_NAMES:
+        from . import plot
+
+        return getattr(plot, name)
+    raise AttributeError(f"module 'sphmovie' has no attribute {name!r}")

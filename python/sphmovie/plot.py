@@ -717,6 +717,38 @@ def run_figure(run: Run, data_dir: Path | None, title: str | None = None) -> Fig
     return energy_figure(run, title)
 
 
+def _as_run(run) -> Run:
+    if isinstance(run, Run):
+        return run
+    inner = getattr(run, "run", None)  # a RunData from read_run
+    return inner if isinstance(inner, Run) else Run(run)
+
+
+def plot_run(run, data_dir: str | os.PathLike | None = None,
+             title: str | None = None) -> Figure:
+    """A run's metrics against its references, as a matplotlib Figure (Agg, no display needed):
+    a dam break's front and column height against Martin & Moyce (1952), a bore's front and
+    height against Stoker, energies and the largest speed for other cases.
+
+    ``run`` is a run directory, a :class:`Run` or what :func:`sphmovie.read_run` returns.
+    ``data_dir`` holds martin_moyce_1952_square_{front,height}.csv (the project's tests/data,
+    the default when this package runs from the source tree). ``fig.savefig("a.png")`` or
+    :func:`save_figure` writes it."""
+    r = _as_run(run)
+    d = Path(data_dir) if data_dir is not None else default_data_dir()
+    return run_figure(r, d, title)
+
+
+def plot_energy(run, title: str | None = None) -> Figure:
+    """A run's kinetic, potential and internal energy and its largest speed against time."""
+    return energy_figure(_as_run(run), title)
+
+
+def plot_sweep(sweep_csv: str | os.PathLike, title: str | None = None) -> Figure:
+    """A sweep.csv's errors against wall time, one panel per err_* column, Pareto front marked."""
+    return sweep_figure(read_sweep(sweep_csv), title)
+
+
 # --- command line ------------------------------------------------------------------------
 
 def _parser() -> argparse.ArgumentParser:

@@ -215,3 +215,76 @@ class Run:
         except (TypeError, IndexError, ValueError):
             return default
         return a if a > 0 and math.isfinite(a) else default
+
+
+# --- read_run: the run as pandas tables ----------------------------------------------------
+
+INDEX_COLUMNS = ("file", "t", "step", "frame", "panel")
+
+
+@dataclass(frozen=True)
+class RunData:
+    """What :func:`read_run` returns: a run directory's settings, metrics and snapshot index as
+    plain Python and pandas objects, read once, with the :class:`Run` behind them.
+
+    ``settings``  run.json's "settings" (every case key after defaults and overrides; {} without
+                  run.json, e.g. a run still going)
+    ``info``      the whole run.json ({} without it): status, counts, timings, errors, reference
+    ``metrics``   metrics.csv as a pandas DataFrame, one column per field (empty fields NaN)
+    ``index``     snapshots/index.csv as a DataFrame: file (str), t (float), step (int),
+                  frame, panel (bool), path (the snapshot file's full path)
+    ``run``       the :class:`Run` it was read with (lazy snapshot access, references, ...)
+    """
+
+    dir: Path
+    settings: dict
+    info: dict
+    metrics: "pandas.DataFrame"  # noqa: F821 (pandas is imported by read_run)
+    index: "pandas.DataFrame"  # noqa: F821
+    run: Run
+
+    def snapshot(self, i: int) -> Snapshot:
+        """The i-th snapshot of the index (negative i counts from the end), as numpy arrays."""
+        return self.run.snapshot(i)
+
+    def setting(self, dotted: str, default=None):
+        """A setting by its case key, e.g. ``"physics.gravity"`` (see :meth:`Run.setting`)."""
+        return self.run.setting(dotted, default)
+
+    @property
+    def status(self) -> str:
+        return self.run.status
+
+
+def read_run(directory: str | os.PathLike) -> RunData:
+    """Read a run directory (``sphmovie run CASE -o DIR``): settings, metrics (pandas), the
+    snapshot index (pandas). Needs pandas (Debian's python3-pandas). Raises FileNotFoundError,
+    NotADirectoryError or ValueError for a path that is not a readable run directory."""
+    try:
+        import pandas as pd
+    except ImportError as e:
+        raise ImportError(f"read_run needs pandas ({e}); install Debian's python3-pandas, or use "
+                          f"sphmovie.Run, which needs numpy only") from None
+    run = Run(directory)
+    info = run.info if (run.dir / "run.json").is_file() else {}
+    settings = info.get("settings", {}) if isinstance(info, dict) else {}
+    if (run.dir / "metrics.csv").is_file():
+        metrics = pd.DataFrame({k: v for k, v in run.metrics.items()})
+    else:
+        metrics = pd.DataFrame()
+    if (run.dir / "snapshots" / "index.csv").is_file():
+        entries = run.index
+        index = pd.DataFrame({
+            "file": pd.Series([e.file for e in entries], dtype=object),
+            "t": pd.Series([e.t for e in entries], dtype=float),
+            "step": pd.Series([e.step for e in entries], dtype="int64"),
+            "frame": pd.Series([e.frame for e in entries], dtype=bool),
+            "panel": pd.Series([e.panel for e in entries], dtype=bool),
+            "path": pd.Series([str(run.snapshot_dir / e.file) for e in entries], dtype=object),
+        })
+    else:
+        index = pd.DataFrame({k: pd.Series(dtype=d) for k, d in
+                              (("file", object), ("t", float), ("step", "int64"),
+                               ("frame", bool), ("panel", bool), ("path", object))})
+    return RunData(dir=run.dir, settings=settings, info=info, metrics=metrics, index=index,
+                   run=run)
