@@ -9,6 +9,10 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
+# output.snapshot_format = "h5part" (libhdf5-dev, 1.10 on Debian 12). FindHDF5 test-compiles a C
+# program for its C component, so C is enabled here (the project itself is C++ only).
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)

@@ -624,6 +624,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     op.frames = s.boolean("output", "frames");
     op.figure = s.boolean("output", "figure");
     op.vtk = s.boolean("output", "vtk");
+    op.snapshot_format = s.str("output", "snapshot_format");
     op.checkpoint_interval = s.num("output", "checkpoint_interval");
     op.figure_columns = s.integer("output", "figure_columns");
     op.figure_width = s.integer("output", "figure_width");

@@ -67,6 +67,7 @@ std::vector<KeySpec> makeKeys() {
         {"output", "frames", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "write frames/NNNNN.png"},
         {"output", "figure", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "write figure.png from output.times"},
         {"output", "vtk", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "write .vtp files and a .pvd series"},
+        {"output", "snapshot_format", T::String, "\"sphsnap\"", "", -kInf, kInf, false, false, {"sphsnap", "h5part"}, "", "snapshots/ files: sphmovie's .sphsnap, or H5Part (HDF5) for SPLASH, h5py, VisIt"},
         {"output", "checkpoint_interval", T::Float, "0.05", "", 0, 1e6, false, false, {}, "s", "a checkpoint (for --resume) at the first output stop after every this much simulated time; 0 = only when interrupted"},
         {"output", "figure_columns", T::Int, "3", "", 1, 16, false, false, {}, "", "figure sheet columns"},
         {"output", "figure_width", T::Int, "1800", "", 200, 16384, false, false, {}, "px", "figure sheet width"},

@@ -12,9 +12,9 @@ matplotlib; they are imported on first use. ``python3 -m sphmovie.plot`` draws s
 """
 
 from .run import Run, RunData, SnapshotEntry, read_run
-from .snapshot import Snapshot, read_snapshot, write_snapshot
+from .snapshot import Snapshot, read_h5part, read_snapshot, write_snapshot
 
-__all__ = ["Run", "RunData", "SnapshotEntry", "Snapshot", "read_run", "read_snapshot",
+__all__ = ["Run", "RunData", "SnapshotEntry", "Snapshot", "read_run", "read_snapshot", "read_h5part",
            "write_snapshot", "plot_run", "plot_energy", "plot_sweep", "save_figure"]
 __version__ = "0.1.0"
 

@@ -69,6 +69,8 @@ class Snapshot:
     rho: np.ndarray
     kind: np.ndarray  # uint8: 0 fluid, 1 boundary
     path: Path | None = field(default=None, compare=False)
+    id: np.ndarray | None = None  # int64 particle ids: .h5part files only (None from .sphsnap)
+    h: float = 0.0  # smoothing length (m): .h5part files only (0 = unknown)
 
     @property
     def n(self) -> int:
@@ -170,8 +172,50 @@ def parse_snapshot(data: bytes, name: str = "<bytes>") -> Snapshot:
                     **arrays)
 
 
+def read_h5part(path: str | os.PathLike) -> Snapshot:
+    """Reads a .h5part snapshot (``output.snapshot_format = "h5part"``; docs/FORMATS.md): needs
+    h5py (Debian's python3-h5py). Raises ImportError without it, ValueError naming the file when
+    it is not a sphmovie H5Part snapshot."""
+    try:
+        import h5py
+    except ImportError as e:
+        raise ImportError(f"reading {path} needs h5py ({e}); install Debian's python3-h5py "
+                          f"(or write .sphsnap snapshots: output.snapshot_format = "
+                          f"\"sphsnap\")") from None
+    path = Path(path)
+
+    def text(v) -> str:
+        return v.decode("utf-8") if isinstance(v, bytes) else str(v)
+
+    try:
+        with h5py.File(path, "r") as f:
+            a = f.attrs
+            g = f["Step#0"]
+            arrays = {k: np.asarray(g[name][()], dtype=np.float64) for k, name in
+                      (("x", "x"), ("y", "y"), ("u", "vx"), ("v", "vy"), ("p", "p"),
+                       ("rho", "rho"))}
+            kind = np.asarray(g["kind"][()]).astype(np.uint8)
+            ids = np.asarray(g["id"][()], dtype=np.int64)
+            s = Snapshot(time=float(g.attrs["time"]), step=int(g.attrs["step"]),
+                         dx=float(a["dx"]), boundary_spacing=float(a["boundary_spacing"]),
+                         rho0=float(a["rho0"]),
+                         bounds=tuple(float(b) for b in np.asarray(a["bounds"]).ravel()),
+                         case_name=text(a["case_name"]), title=text(a["title"]), kind=kind,
+                         id=ids, h=float(g.attrs["h"]), path=path, **arrays)
+    except (KeyError, TypeError) as e:
+        raise ValueError(f"{path}: not a sphmovie H5Part snapshot ({e})") from None
+    except OSError as e:
+        if not path.exists() or path.is_dir():
+            raise
+        raise ValueError(f"{path}: not an HDF5 file ({e})") from None
+    n = s.x.size
+    if any(getattr(s, k).size != n for k in _FLOAT_ARRAYS + ("kind", "id")):
+        raise ValueError(f"{path}: the Step#0 datasets do not all hold {n} values")
+    return s
+
+
 def read_snapshot(path: str | os.PathLike) -> Snapshot:
-    """Reads a .sphsnap file.
+    """Reads a .sphsnap file, or a .h5part file (with h5py; see read_h5part).
 
     Raises FileNotFoundError / IsADirectoryError (OSError) when the file cannot be read and
     ValueError, naming the file, when it is not a valid snapshot (bad magic, unknown version,
@@ -180,6 +224,8 @@ def read_snapshot(path: str | os.PathLike) -> Snapshot:
     path = Path(path)
     if path.is_dir():
         raise IsADirectoryError(f"cannot read snapshot {path}: it is a directory")
+    if path.suffix == ".h5part":
+        return read_h5part(path)
     data = path.read_bytes()
     s = parse_snapshot(data, str(path))
     s.path = path

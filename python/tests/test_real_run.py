@@ -59,3 +59,42 @@ def test_real_run_figure(real_run, tmp_path):
     assert main(["run", str(real_run.dir), "--data", str(DATA_DIR), "--out", str(out),
                  "-q"]) == 0
     assert out.stat().st_size > 10_000
+
+
+def test_real_run_h5part_matches_sphsnap(real_run, tmp_path):
+    """output.snapshot_format = "h5part": the same case's snapshots as .h5part files (read with
+    h5py) hold the .sphsnap run's values bit for bit, plus ids, h and mass; `sphmovie render`
+    reads them back."""
+    h5py = pytest.importorskip("h5py", reason="python3-h5py reads .h5part snapshots")
+    from sphmovie import read_run
+
+    keys = subprocess.run([BIN, "keys"], capture_output=True, text=True, check=True).stdout
+    if "`output.snapshot_format`" not in keys:
+        pytest.skip("this sphmovie has no output.snapshot_format")
+    sets = [a for k, v in SETTINGS.items() if f"`{k}`" in keys for a in ("--set", f"{k}={v}")]
+    out = tmp_path / "dam_h5"
+    r = subprocess.run([BIN, "run", str(REPO / "cases" / "dam_break.toml"), "-o", str(out), *sets,
+                        "--set", "output.snapshot_format=h5part"],
+                       capture_output=True, text=True, cwd=REPO, timeout=240)
+    assert r.returncode == 0, r.stdout + r.stderr
+    h5 = read_run(out)
+    assert list(h5.index.file) == [f.replace(".sphsnap", ".h5part") for f in
+                                   (e.file for e in real_run.index)]
+    for i in range(len(h5.index)):
+        a, b = real_run.snapshot(i), h5.snapshot(i)
+        assert (a.time, a.step, a.case_name, a.title, a.bounds) == \
+            (b.time, b.step, b.case_name, b.title, b.bounds)
+        for k in ("x", "y", "u", "v", "p", "rho", "kind"):
+            np.testing.assert_array_equal(getattr(a, k), getattr(b, k), err_msg=k)
+        assert b.h == pytest.approx(1.3 * b.dx, rel=0.5) and b.id.dtype == np.int64
+        assert len(np.unique(b.id)) == b.n
+    with h5py.File(h5.index.path.iloc[-1], "r") as f:
+        g = f["Step#0"]
+        assert set(g) == {"x", "y", "vx", "vy", "rho", "p", "kind", "id", "h", "mass"}
+        fluid = g["kind"][()] == 0
+        assert np.allclose(g["mass"][()][fluid], f.attrs["rho0"] * f.attrs["dx"] ** 2)
+        assert g.attrs["time"] == g.attrs["TimeValue"] == h5.index.t.iloc[-1]
+    rr = subprocess.run([BIN, "render", str(out), "-o", str(tmp_path / "re")],
+                        capture_output=True, text=True, timeout=240)
+    assert rr.returncode == 0, rr.stdout + rr.stderr
+    assert (tmp_path / "re" / "figure.png").stat().st_size > 10_000

@@ -30,6 +30,7 @@ fs::path prepared(const fs::path& dir, const Scene& scene) {
 
 RunDirectoryWriter::RunDirectoryWriter(fs::path dir, const Scene& scene)
     : dir_(prepared(dir, scene)), spec_(scene.metrics), vtk_(scene.output.vtk),
+      h5part_(scene.output.snapshot_format == "h5part"),
       metrics_(RunFiles{dir_}.metricsCsv(), metricsCsvHeader(scene.metrics) + "\n"),
       index_(RunFiles{dir_}.index(), std::string(kIndexHeader) + "\n") {
     if (vtk_)
@@ -43,9 +44,13 @@ void RunDirectoryWriter::metrics(const Metrics& m) {
 void RunDirectoryWriter::snapshot(const Snapshot& s, bool frame, bool panel) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::string name = fmt::format("{:05d}", count_++);
-    writeSnapshot(dir_ / "snapshots" / (name + ".sphsnap"), s);
+    const std::string file = name + (h5part_ ? ".h5part" : ".sphsnap");
+    if (h5part_)
+        writeSnapshotH5Part(dir_ / "snapshots" / file, s);
+    else
+        writeSnapshot(dir_ / "snapshots" / file, s);
     index_.append(
-        fmt::format("{}.sphsnap,{:.9g},{},{},{}\n", name, s.time, s.step, int(frame), int(panel)));
+        fmt::format("{},{:.9g},{},{},{}\n", file, s.time, s.step, int(frame), int(panel)));
     if (vtk_)
         vtk_series_->add(s, name);
     io_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -110,7 +115,7 @@ std::vector<IndexEntry> readSnapshotIndex(const fs::path& run_dir) {
 }
 
 Snapshot readIndexedSnapshot(const fs::path& run_dir, const IndexEntry& e) {
-    return readSnapshot(RunFiles{run_dir}.snapshots() / e.file);
+    return readAnySnapshot(RunFiles{run_dir}.snapshots() / e.file); // .sphsnap or .h5part
 }
 
 void writeRunJson(const fs::path& dir, const nlohmann::json& j) {

@@ -3,8 +3,11 @@
 #include "sph/error.hpp"
 #include "sph/snapshot_io.hpp"
 
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
+#include <iterator>
 
 namespace {
 
@@ -60,3 +63,90 @@ TEST(SnapshotIo, TruncatedAndForeignFilesAreErrors) {
 }
 
 } // namespace
+
+namespace {
+
+/// Values whose bits a lossy or converting writer would change.
+sph::Snapshot awkwardSample() {
+    auto s = sample();
+    s.case_name = "dam_break";
+    s.title = "Bursting dam — ü";
+    s.dx = 0.01;
+    s.boundary_spacing = 0.005;
+    s.rho0 = 998.2;
+    s.h = 0.013;
+    s.bounds = {-0.1, -0.05, 1.6, 0.7};
+    s.u = {-0.0, 5e-324, 1.0 / 7.0};
+    s.v = {1e300, -2.5e-310, 3.0};
+    s.id = {0, 7, 123456789012LL};
+    return s;
+}
+
+template <class T> bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+} // namespace
+
+TEST(SnapshotIo, H5PartRoundTripIsBitwise) {
+    const auto dir = std::filesystem::temp_directory_path() / "sph_snap_test";
+    std::filesystem::create_directories(dir);
+    const auto s = awkwardSample();
+    sph::writeSnapshotH5Part(dir / "a.h5part", s);
+    EXPECT_FALSE(std::filesystem::exists(dir / "a.h5part.tmp"));
+    for (const auto& r :
+         {sph::readSnapshotH5Part(dir / "a.h5part"), sph::readAnySnapshot(dir / "a.h5part")}) {
+        EXPECT_TRUE(sameBits(r.x, s.x));
+        EXPECT_TRUE(sameBits(r.y, s.y));
+        EXPECT_TRUE(sameBits(r.u, s.u));
+        EXPECT_TRUE(sameBits(r.v, s.v));
+        EXPECT_TRUE(sameBits(r.p, s.p));
+        EXPECT_TRUE(sameBits(r.rho, s.rho));
+        EXPECT_EQ(r.kind, s.kind);
+        EXPECT_EQ(r.id, s.id); // kept, unlike .sphsnap
+        EXPECT_EQ(std::memcmp(&r.time, &s.time, sizeof s.time), 0);
+        EXPECT_EQ(r.step, s.step);
+        EXPECT_EQ(r.dx, s.dx);
+        EXPECT_EQ(r.boundary_spacing, s.boundary_spacing);
+        EXPECT_EQ(r.rho0, s.rho0);
+        EXPECT_EQ(r.h, s.h);
+        EXPECT_EQ(r.bounds.xmin, s.bounds.xmin);
+        EXPECT_EQ(r.bounds.ymin, s.bounds.ymin);
+        EXPECT_EQ(r.bounds.xmax, s.bounds.xmax);
+        EXPECT_EQ(r.bounds.ymax, s.bounds.ymax);
+        EXPECT_EQ(r.case_name, s.case_name);
+        EXPECT_EQ(r.title, s.title);
+    }
+    // written twice, the same bytes (no time stamps in the file)
+    sph::writeSnapshotH5Part(dir / "b.h5part", s);
+    std::ifstream fa(dir / "a.h5part", std::ios::binary), fb(dir / "b.h5part", std::ios::binary);
+    const std::string a((std::istreambuf_iterator<char>(fa)), {}),
+        b((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_EQ(a, b);
+    // a .sphsnap still goes to its own reader
+    sph::writeSnapshot(dir / "c.sphsnap", s);
+    EXPECT_TRUE(sameBits(sph::readAnySnapshot(dir / "c.sphsnap").v, s.v));
+}
+
+TEST(SnapshotIo, H5PartErrorsNameTheFile) {
+    const auto dir = std::filesystem::temp_directory_path() / "sph_snap_test";
+    std::filesystem::create_directories(dir);
+    sph::writeFileAtomic(dir / "bad.h5part", "not an HDF5 file");
+    EXPECT_THROW(sph::readSnapshotH5Part(dir / "bad.h5part"), sph::IoError);
+    EXPECT_THROW(sph::readSnapshotH5Part(dir / "missing.h5part"), sph::IoError);
+    EXPECT_THROW(sph::readSnapshotH5Part(dir), sph::IoError);
+    // an .sphsnap file under an .h5part name, and a truncated .h5part
+    sph::writeSnapshot(dir / "snap.h5part", sample());
+    EXPECT_THROW(sph::readAnySnapshot(dir / "snap.h5part"), sph::IoError);
+    sph::writeSnapshotH5Part(dir / "t.h5part", awkwardSample());
+    std::filesystem::resize_file(dir / "t.h5part", 600);
+    try {
+        sph::readSnapshotH5Part(dir / "t.h5part");
+        FAIL() << "expected an error";
+    } catch (const sph::IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("t.h5part"), std::string::npos) << e.what();
+    }
+    auto s = sample();
+    s.id.clear(); // as read back from a .sphsnap
+    EXPECT_THROW(sph::writeSnapshotH5Part(dir / "noid.h5part", s), sph::InputError);
+}

@@ -35,6 +35,8 @@ struct OutputPlan {
     bool frames = false; ///< write frames/NNNNN.png
     bool figure = true;  ///< write figure.png from `times`
     bool vtk = true;     ///< write .vtp + .pvd at snapshot times
+    /// snapshots/ file format: "sphsnap" (NNNNN.sphsnap) or "h5part" (NNNNN.h5part, HDF5)
+    std::string snapshot_format = "sphsnap";
     /// A checkpoint at the first output stop after every this much simulated time (s); 0 = only
     /// when interrupted. Checkpoints add no stops, so they never change the results.
     double checkpoint_interval = 0.05;

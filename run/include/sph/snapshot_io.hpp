@@ -15,6 +15,18 @@ namespace sph {
 void writeSnapshot(const std::filesystem::path& path, const Snapshot& s);
 Snapshot readSnapshot(const std::filesystem::path& path);
 
+/// The same snapshot as an H5Part (HDF5) file: file attributes `sphmovie_format`, `case_name`,
+/// `title`, `dimensionality` (2), `dx`, `boundary_spacing`, `rho0`, `bounds`; one group `Step#0`
+/// with attributes `time`, `TimeValue` (the same), `step`, `h` and one dataset per particle
+/// quantity: `x`, `y`, `vx`, `vy`, `rho`, `p` (f64), `kind` (i32), `id` (i64), `h`, `mass` (f64).
+/// Written atomically. Throws InputError when the snapshot has no ids, IoError when it cannot be
+/// written. Layout: docs/FORMATS.md, "H5Part snapshots".
+void writeSnapshotH5Part(const std::filesystem::path& path, const Snapshot& s);
+/// Reads what writeSnapshotH5Part wrote (ids and h included); IoError naming the file otherwise.
+Snapshot readSnapshotH5Part(const std::filesystem::path& path);
+/// readSnapshotH5Part for a `.h5part` file, readSnapshot for any other.
+Snapshot readAnySnapshot(const std::filesystem::path& path);
+
 /// One block of a snapshot, the particles of `block` kind, as VTK XML PolyData (.vtp): binary
 /// appended data (UInt64 headers, zlib-compressed), a FieldData `TimeValue`, points (z = 0), one
 /// vertex cell per particle and the point arrays that mean something for that kind: `id`, `kind`,

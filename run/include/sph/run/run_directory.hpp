@@ -54,6 +54,7 @@ private:
     std::filesystem::path dir_;
     MetricsSpec spec_;
     bool vtk_;
+    bool h5part_; ///< output.snapshot_format = "h5part": NNNNN.h5part, else NNNNN.sphsnap
     AppendFile metrics_, index_;
     std::unique_ptr<VtkSeries> vtk_series_;
     int count_ = 0;
