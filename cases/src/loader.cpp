@@ -95,8 +95,10 @@ std::string qualified(std::string_view table, std::string_view key) {
     return std::string(table) + "." + std::string(key);
 }
 
+/// A number the loader can read as a double: a float, or an integer a double holds exactly
+/// (toml++ converts no integer beyond 2^53, so reading one would fail later, as an internal error).
 bool isNumber(const toml::node& n) {
-    return n.is_floating_point() || n.is_integer();
+    return n.is_floating_point() || (n.is_integer() && n.value<double>().has_value());
 }
 
 void checkType(const toml::node& n, const KeySpec& spec, const std::string& name,
@@ -134,7 +136,11 @@ void checkType(const toml::node& n, const KeySpec& spec, const std::string& name
     }
     }
     if (!ok)
-        fail(o.at(n), fmt::format("key '{}' must be {}", name, schema::typeName(spec.type)));
+        fail(o.at(n), fmt::format("key '{}' must be {}{}", name, schema::typeName(spec.type),
+                                  n.is_integer() && !isNumber(n)
+                                      ? " (an integer beyond 2^53 is not exact as a number: "
+                                        "write it as a float, e.g. 1e17)"
+                                      : ""));
 }
 
 /// The range rule of a key as text ("> 0 and <= 1 (m)"), for messages.
