@@ -63,13 +63,18 @@ std::vector<std::size_t> removeDuplicates(std::vector<Vec2>& pts, double tol) {
     auto key = [](long long ix, long long iy) {
         return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy & 0xffffffff);
     };
+    // Cell indices held within +-2^62, so that the neighbour offsets below cannot overflow: a
+    // tolerance near 1e-300 (particles.boundary_spacing = 1e-300) puts p / tol past long long.
+    auto cell = [tol](double v) {
+        return std::llround(std::clamp(std::floor(v / tol), -0x1p62, 0x1p62));
+    };
     std::vector<Vec2> kept;
     std::vector<std::size_t> index;
     kept.reserve(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
         const Vec2 p = pts[i];
-        const long long ix = std::llround(std::floor(p.x / tol));
-        const long long iy = std::llround(std::floor(p.y / tol));
+        const long long ix = cell(p.x);
+        const long long iy = cell(p.y);
         bool dup = false;
         for (long long dx = -1; dx <= 1 && !dup; ++dx)
             for (long long dy = -1; dy <= 1 && !dup; ++dy) {
