@@ -185,10 +185,19 @@ else
     echo "note: cannot mount a tmpfs here: the read-only file-system row is left out"
 fi
 
+# Under AddressSanitizer (scripts/ci_sanitize.sh) the binary reserves terabytes of address space
+# for its shadow memory and reports a failed operator new instead of throwing std::bad_alloc, so
+# the rows that limit memory with ulimit -v cannot run there; the Release build runs them.
+ASAN=""
+grep -q __asan_init "$S" && ASAN=1
 rows=0 failed=0
 while IFS='|' read -r rc text cmd; do
     rc=$(echo "$rc" | xargs) text=$(echo "$text" | sed 's/^ *//; s/ *$//')
     [ -z "$rc" ] && continue
+    if [ -n "$ASAN" ] && [[ $cmd == *"ulimit -v"* ]]; then
+        echo "skip [$rc] $cmd (AddressSanitizer build: ulimit -v cannot apply)"
+        continue
+    fi
     rows=$((rows + 1))
     ( eval "$cmd" ) > row.out 2>&1
     got=$?
