@@ -4,10 +4,15 @@
 
 namespace sph::app {
 
-OutputWorker::OutputWorker(std::size_t capacity)
-    : capacity_(capacity == 0 ? 1 : capacity), thread_([this] { loop(); }) {}
+OutputWorker::OutputWorker(std::size_t capacity, bool threaded)
+    : capacity_(capacity == 0 ? 1 : capacity), threaded_(threaded) {
+    if (threaded_)
+        thread_ = std::thread([this] { loop(); });
+}
 
 OutputWorker::~OutputWorker() {
+    if (!threaded_)
+        return;
     {
         std::unique_lock lock(m_);
         changed_.wait(lock, [&] { return (jobs_.empty() && !busy_) || failure_; });
@@ -23,6 +28,17 @@ void OutputWorker::rethrowLocked() {
 }
 
 void OutputWorker::post(std::function<void()> job) {
+    if (!threaded_) {
+        if (failure_)
+            std::rethrow_exception(failure_);
+        try {
+            job();
+        } catch (...) {
+            failure_ = std::current_exception();
+            throw;
+        }
+        return;
+    }
     std::unique_lock lock(m_);
     rethrowLocked();
     if (jobs_.size() >= capacity_) {
@@ -36,6 +52,11 @@ void OutputWorker::post(std::function<void()> job) {
 }
 
 void OutputWorker::drain() {
+    if (!threaded_) {
+        if (failure_)
+            std::rethrow_exception(failure_);
+        return;
+    }
     std::unique_lock lock(m_);
     const auto t0 = std::chrono::steady_clock::now();
     changed_.wait(lock, [&] { return (jobs_.empty() && !busy_) || failure_; });

@@ -15,8 +15,11 @@ namespace sph::app {
 
 class OutputWorker {
 public:
-    /// `capacity`: jobs waiting at most (each holds a snapshot copy).
-    explicit OutputWorker(std::size_t capacity = 8);
+    /// `capacity`: jobs waiting at most (each holds a snapshot copy). `threaded = false` runs
+    /// every job at once on the posting thread (no output thread), for machines without a core
+    /// to spare: on 2 cores busy with the solver's OpenMP threads, an output thread preempts
+    /// them and they wait for each other at every loop's barrier.
+    explicit OutputWorker(std::size_t capacity = 8, bool threaded = true);
     ~OutputWorker(); ///< finishes the queued jobs (their errors are dropped: call drain() first)
     OutputWorker(const OutputWorker&) = delete;
     OutputWorker& operator=(const OutputWorker&) = delete;
@@ -28,6 +31,7 @@ public:
     void drain();
     /// Wall seconds the posting thread spent waiting for room or for a drain.
     double waitedSeconds() const { return waited_s_; }
+    bool threaded() const { return threaded_; }
 
 private:
     void loop();
@@ -40,6 +44,7 @@ private:
     bool busy_ = false, quit_ = false;
     std::exception_ptr failure_;
     double waited_s_ = 0;
+    bool threaded_;
     std::thread thread_;
 };
 

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 #include <openssl/evp.h>
+#include <thread>
 #include <unistd.h>
 
 #ifndef SPH_VERSION
@@ -184,7 +185,9 @@ private:
 struct Outputs {
     std::unique_ptr<OutputSink> media; // declared first: the worker stops before it goes
     OutputWorker worker;
-    Outputs(const std::filesystem::path& dir, const Scene& sc) {
+    /// An output thread only when the solver leaves a core free (see OutputWorker).
+    Outputs(const std::filesystem::path& dir, const Scene& sc)
+        : worker(8, omp_get_max_threads() < int(std::thread::hardware_concurrency())) {
         worker.post([this, dir, &sc] {
             media = std::make_unique<OutputSink>(dir, sc.output, sc.render, sc.title);
         });
@@ -347,6 +350,7 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
                           {"snapshot_io", files.ioSeconds()},
                           {"solver_waited", out.worker.waitedSeconds()}};
     j["media_fraction"] = (mt.draw + mt.png + mt.encode + mt.figure) / std::max(wall, 1e-9);
+    j["output_thread"] = out.worker.threaded();
     if (!media.videoCodec().empty())
         j["video_codec"] = media.videoCodec();
     if (status == "interrupted") {
