@@ -501,6 +501,11 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             fail(o.at(*t.get("max")), fmt::format("fluid.{}: max must exceed min by at least one "
                                                   "particles.dx = {} in x and y",
                                                   b, cfg.dx));
+        // Before the counts are cast to integers: a tiny dx (1e-302) overflows std::size_t.
+        if (wx * wy > kMaxParticles)
+            fail(where, fmt::format("fluid.{} would hold {:.3g} particles; more than {:g} is not "
+                                    "supported (increase particles.dx)",
+                                    b, wx * wy, kMaxParticles));
         // A block that is not a whole number of spacings holds the largest lattice that fits,
         // from its min corner (so a block against a wall stays against it, and one ending at a
         // wall or gate never runs into it); the note says what was built.
@@ -515,10 +520,6 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                 "filled with {} x {} particles, {:.6g} x {:.6g} m from its min corner",
                 b, asked_x, asked_y, cfg.dx, blk.nx, blk.ny, blk.x1 - blk.x0, blk.y1 - blk.y0));
         }
-        if (wx * wy > kMaxParticles)
-            fail(where, fmt::format("fluid.{} would hold {:.3g} particles; more than {:g} is not "
-                                    "supported (increase particles.dx)",
-                                    b, wx * wy, kMaxParticles));
         blocks.push_back(blk);
         sc.water_depth = std::max(sc.water_depth, blk.y1);
     }
@@ -812,6 +813,19 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     // A fluid particle sitting on a boundary particle cannot be right: say which block. The
     // boundary points go into a cell grid so the check stays linear in the particle count.
     const double min_gap = 0.5 * std::min(cfg.dx, cfg.boundary_spacing);
+    // A grid these checks cannot build (a domain too large for its cells) is bad input.
+    auto buildGrid = [&](NeighbourGrid& g, const std::vector<double>& gx,
+                         const std::vector<double>& gy, double cell, const Bounds& box,
+                         const char* what) {
+        try {
+            g.build(gx.data(), gy.data(), gx.size(), nullptr, cell, box);
+        } catch (const InputError&) {
+            throw;
+        } catch (const Error& err) {
+            fail(o.file(), fmt::format("{} span {:.4g} x {:.4g} m: {}", what, box.width(),
+                                       box.height(), err.what()));
+        }
+    };
     // Two fluid particles closer than half a spacing (overlapping [[fluid]] blocks) would sit
     // on each other for good: a pair at r = 0 has no direction, so no force separates them.
     {
@@ -824,7 +838,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                   std::max(fb.ymax, fy[p])};
         }
         NeighbourGrid fgrid;
-        fgrid.build(fx.data(), fy.data(), fx.size(), nullptr, cfg.dx, fb);
+        buildGrid(fgrid, fx, fy, cfg.dx, fb, "the [[fluid]] blocks");
         std::vector<std::size_t> block_of;
         for (std::size_t b = 0; b < blocks.size(); ++b)
             block_of.insert(block_of.end(), blocks[b].nx * blocks[b].ny, b);
@@ -848,11 +862,14 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
             bb = {std::min(bb.xmin, bx[k]), std::min(bb.ymin, by[k]), std::max(bb.xmax, bx[k]),
                   std::max(bb.ymax, by[k])};
         }
-        // Cells at least the search radius wide, and no more than ~2 per boundary point.
+        // Cells at least the search radius wide, and no more than ~2 per boundary point (points
+        // on a line, with no area, get cells along its length).
         const double area = std::max(bb.width() * bb.height(), 1e-300);
-        const double cell = std::max(2.0 * min_gap, std::sqrt(area / (2.0 * double(bnd.size()))));
+        const double per = 2.0 * double(bnd.size());
+        const double cell = std::max(
+            {2.0 * min_gap, std::sqrt(area / per), std::max(bb.width(), bb.height()) / per});
         NeighbourGrid grid;
-        grid.build(bx.data(), by.data(), bnd.size(), nullptr, cell, bb);
+        buildGrid(grid, bx, by, cell, bb, "the walls and obstacles");
         // A block edge that lands on a wall's particle line (a block laid out for one dx run at
         // another: the bore's pond starts one 0.01 m column after the gate) loses that row or
         // column, with a note; a particle deeper inside a block on a boundary particle means

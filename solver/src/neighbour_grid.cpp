@@ -2,6 +2,10 @@
 
 #include "sph/error.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
 namespace sph {
 
 void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
@@ -11,12 +15,17 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     x0_ = box.xmin;
     y0_ = box.ymin;
     inv_cell_ = 1.0 / cell;
-    nx_ = std::max(1, static_cast<int>(std::ceil(box.width() * inv_cell_)));
-    ny_ = std::max(1, static_cast<int>(std::ceil(box.height() * inv_cell_)));
+    // The cell counts are checked as doubles, before the casts to int that they could overflow
+    // (a domain of 1e6 m at 1e-4 m cells; a cell of 1e-150 m): a NaN or huge count is refused.
+    const double cx = std::max(1.0, std::ceil(box.width() * inv_cell_));
+    const double cy = std::max(1.0, std::ceil(box.height() * inv_cell_));
+    if (!(cx * cy <= 50'000'000))
+        throw Error(fmt::format("neighbour grid: domain too large for the kernel support ({:.4g} "
+                                "cells); check the geometry and dx",
+                                cx * cy));
+    nx_ = static_cast<int>(cx);
+    ny_ = static_cast<int>(cy);
     const std::size_t ncells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
-    if (ncells > 50'000'000)
-        throw Error("neighbour grid: domain too large for the kernel support (" +
-                    std::to_string(ncells) + " cells); check the geometry and dx");
 
     start_.assign(ncells + 1, 0);
     cell_of_.resize(n);
