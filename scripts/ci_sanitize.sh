@@ -6,7 +6,8 @@
 #   2. runs `ctest -L unit` there (gtest suites, CLI scripts, the Python suite against the
 #      sanitized binary, the fuzz targets' regression inputs) with the suppressions of
 #      tests/sanitizer/ (Mesa's own leak in OSMesaMakeCurrent);
-#   3. runs each fuzz target for $FUZZ_SECONDS (60) from a copy of its seed corpus, two at a
+#   3. runs each fuzz target for $FUZZ_RUNS inputs from seed $FUZZ_SEED (at most $FUZZ_SECONDS s)
+#      from a copy of its seed corpus, two at a
 #      time on this 2-core machine; a finding is kept under $ASAN_BUILD_DIR/fuzz-findings/.
 # Any failure fails the script. Usage: scripts/ci_sanitize.sh [deps|build|test|fuzz]... (default:
 # build test fuzz; the toolchain check, `deps`, comes first every time, and alone with `deps`).
@@ -15,6 +16,8 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 BUILD=${ASAN_BUILD_DIR:-build-asan}
 FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+FUZZ_RUNS=${FUZZ_RUNS:-60000}
+FUZZ_SEED=${FUZZ_SEED:-1}
 JOBS=${JOBS:-$(nproc)}
 FUZZ_TARGETS=(case_loader snapshot png run_index)
 STAGES=("$@")
@@ -116,7 +119,13 @@ if want fuzz; then
         mkdir -p "$work/$t" "$findings/$t"
         cp "$ROOT/tests/fuzz/corpus/$t/"* "$work/$t/"
         [ -f "$ROOT/tests/fuzz/$t.dict" ] && dict=(-dict="$ROOT/tests/fuzz/$t.dict")
-        "$BUILD/tests/fuzz/fuzz_$t" "$work/$t" "${dict[@]}" -max_total_time="$FUZZ_SECONDS" \
+        # A fixed seed and a fixed number of runs (one thread in the target): the same inputs
+        # in the same order on every machine, so a CI run finds exactly what this one found;
+        # -max_total_time only caps a slow machine, which then runs a prefix of the same inputs.
+        # FUZZ_RUNS=0 FUZZ_SEED=0 explore freely for FUZZ_SECONDS instead.
+        local budget=(-seed="$FUZZ_SEED" -max_total_time="$FUZZ_SECONDS")
+        [ "$FUZZ_RUNS" != 0 ] && budget+=(-runs="$FUZZ_RUNS")
+        OMP_NUM_THREADS=1 "$BUILD/tests/fuzz/fuzz_$t" "$work/$t" "${dict[@]}" "${budget[@]}" \
             -timeout=30 -rss_limit_mb=3072 -print_final_stats=1 \
             -artifact_prefix="$findings/$t/" > "$work/$t.log" 2>&1
     }

@@ -509,8 +509,8 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
         // A block that is not a whole number of spacings holds the largest lattice that fits,
         // from its min corner (so a block against a wall stays against it, and one ending at a
         // wall or gate never runs into it); the note says what was built.
-        blk.nx = static_cast<std::size_t>(std::floor(wx + 1e-6));
-        blk.ny = static_cast<std::size_t>(std::floor(wy + 1e-6));
+        blk.nx = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(wx + 1e-6)));
+        blk.ny = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(wy + 1e-6)));
         if (std::abs(wx - double(blk.nx)) > 1e-6 || std::abs(wy - double(blk.ny)) > 1e-6) {
             const double asked_x = blk.x1 - blk.x0, asked_y = blk.y1 - blk.y0;
             blk.x1 = blk.x0 + double(blk.nx) * cfg.dx;
@@ -901,6 +901,11 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                 }
             fluid_pts.resize(w);
             fluid_rho.resize(w);
+            if (fluid_pts.empty())
+                fail(o.file(), fmt::format("at particles.dx = {} m every fluid particle lies on a "
+                                           "wall's particles: the case has no fluid left; "
+                                           "choose a smaller particles.dx",
+                                           cfg.dx));
             sc.notes.push_back(fmt::format(
                 "{} fluid particle(s) on a block's edge fell within {} m of a wall's particles "
                 "at particles.dx = {} m and were left out",
