@@ -118,6 +118,9 @@ if want fuzz; then
         local t=$1 dict=()
         mkdir -p "$work/$t" "$findings/$t"
         cp "$ROOT/tests/fuzz/corpus/$t/"* "$work/$t/"
+        if [ -d "$ROOT/tests/fuzz/regressions/$t" ]; then # what once found a bug seeds too
+            cp "$ROOT/tests/fuzz/regressions/$t/"* "$work/$t/"
+        fi
         [ -f "$ROOT/tests/fuzz/$t.dict" ] && dict=(-dict="$ROOT/tests/fuzz/$t.dict")
         # A fixed seed and a fixed number of runs (one thread in the target): the same inputs
         # in the same order on every machine, so a CI run finds exactly what this one found;
