@@ -469,9 +469,14 @@ public:
         const hsize_t n = values.size();
         const H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
         check(space, std::string("describe dataset ") + name);
-        const H5Id d(H5Dcreate2(group, name, h5Type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                                H5P_DEFAULT),
-                     H5Dclose);
+        // No modification time in the dataset's header (HDF5 stores one by default), so that
+        // the same snapshot always gives the same bytes.
+        const H5Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+        check(dcpl, "create dataset properties");
+        check(H5Pset_obj_track_times(dcpl.get(), false), "turn off time stamps");
+        const H5Id d(
+            H5Dcreate2(group, name, h5Type<T>(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+            H5Dclose);
         check(d, std::string("create dataset ") + name);
         check(H5Dwrite(d.get(), h5NativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
               std::string("write dataset ") + name);
