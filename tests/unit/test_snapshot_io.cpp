@@ -3,11 +3,13 @@
 #include "sph/error.hpp"
 #include "sph/snapshot_io.hpp"
 
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <iterator>
+#include <thread>
 
 namespace {
 
@@ -117,7 +119,9 @@ TEST(SnapshotIo, H5PartRoundTripIsBitwise) {
         EXPECT_EQ(r.case_name, s.case_name);
         EXPECT_EQ(r.title, s.title);
     }
-    // written twice, the same bytes (no time stamps in the file)
+    // written twice, the same bytes (no time stamps in the file: HDF5 stores a dataset's
+    // modification time in seconds unless told not to, hence the second between the writes)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
     sph::writeSnapshotH5Part(dir / "b.h5part", s);
     std::ifstream fa(dir / "a.h5part", std::ios::binary), fb(dir / "b.h5part", std::ios::binary);
     const std::string a((std::istreambuf_iterator<char>(fa)), {}),
