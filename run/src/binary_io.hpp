@@ -1,6 +1,7 @@
 #pragma once
-// Little-endian binary records for the run directory's own formats (checkpoints; snapshots):
-// fixed-size values, length-prefixed strings and arrays, and a reader that checks every length
+// Little-endian binary records for the run directory's own formats (checkpoints, .sphsnap
+// snapshots): fixed-size values, length-prefixed strings (the length's type chosen by the
+// format), arrays with or without a count in front, and a reader that checks every length
 // against what is left of the file before it allocates.
 #include "sph/error.hpp"
 
@@ -19,15 +20,20 @@ public:
     template <class T> void put(const T& v) {
         b_.append(reinterpret_cast<const char*>(&v), sizeof(T));
     }
-    void putString(const std::string& s) {
-        put(static_cast<std::uint64_t>(s.size()));
+    template <class Len = std::uint64_t> void putString(const std::string& s) {
+        put(static_cast<Len>(s.size()));
         b_.append(s);
     }
     /// Length (u64 element count) then the elements.
     template <class T> void putArray(const std::vector<T>& a) {
         put(static_cast<std::uint64_t>(a.size()));
+        putElements(a);
+    }
+    /// The elements alone (their count is stored elsewhere in the format).
+    template <class T> void putElements(const std::vector<T>& a) {
         b_.append(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(T));
     }
+    void reserve(std::size_t n) { b_.reserve(n); }
     void raw(const void* p, std::size_t n) { b_.append(static_cast<const char*>(p), n); }
     const std::string& bytes() const { return b_; }
 
@@ -45,8 +51,8 @@ public:
         pos_ += sizeof(T);
         return v;
     }
-    std::string getString() {
-        const auto n = get<std::uint64_t>();
+    template <class Len = std::uint64_t> std::string getString() {
+        const auto n = get<Len>();
         need(n);
         std::string s = d_.substr(pos_, n);
         pos_ += n;
@@ -63,8 +69,17 @@ public:
         pos_ += n * sizeof(T);
         return a;
     }
+    /// `n` elements whose count the format stored elsewhere.
+    template <class T> void getElements(std::vector<T>& a, std::size_t n) {
+        need(n * sizeof(T));
+        a.resize(n);
+        if (n > 0)
+            std::memcpy(a.data(), d_.data() + pos_, n * sizeof(T));
+        pos_ += n * sizeof(T);
+    }
     bool atEnd() const { return pos_ == d_.size(); }
     std::size_t pos() const { return pos_; }
+    std::size_t remaining() const { return d_.size() - pos_; }
 
 private:
     void need(std::size_t n) const {

@@ -1,5 +1,7 @@
 #include "sph/snapshot_io.hpp"
 
+#include "binary_io.hpp"
+
 #include "sph/atomic_file.hpp"
 #include "sph/error.hpp"
 
@@ -18,83 +20,34 @@
 namespace sph {
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "snapshot files are little-endian");
 constexpr char kMagic[8] = {'S', 'P', 'H', 'S', 'N', 'A', 'P', '1'};
-
-template <class T> void put(std::string& b, const T& v) {
-    b.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-void putString(std::string& b, const std::string& s) {
-    put(b, static_cast<std::uint32_t>(s.size()));
-    b.append(s);
-}
-template <class T> void putArray(std::string& b, const std::vector<T>& a) {
-    b.append(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(T));
-}
-
-class Reader {
-public:
-    Reader(std::string data, std::string path) : d_(std::move(data)), path_(std::move(path)) {}
-    template <class T> T get() {
-        T v;
-        need(sizeof(T));
-        std::memcpy(&v, d_.data() + pos_, sizeof(T));
-        pos_ += sizeof(T);
-        return v;
-    }
-    std::string getString() {
-        const auto n = get<std::uint32_t>();
-        need(n);
-        std::string s = d_.substr(pos_, n);
-        pos_ += n;
-        return s;
-    }
-    template <class T> void getArray(std::vector<T>& a, std::size_t n) {
-        need(n * sizeof(T));
-        a.resize(n);
-        std::memcpy(a.data(), d_.data() + pos_, n * sizeof(T));
-        pos_ += n * sizeof(T);
-    }
-    bool atEnd() const { return pos_ == d_.size(); }
-    std::size_t remaining() const { return d_.size() - pos_; }
-
-private:
-    void need(std::size_t n) const {
-        if (d_.size() - pos_ < n)
-            throw IoError(path_ + ": truncated snapshot file (expected " + std::to_string(n) +
-                          " more bytes at offset " + std::to_string(pos_) + ")");
-    }
-    std::string d_;
-    std::string path_;
-    std::size_t pos_ = 0;
-};
 
 } // namespace
 
 void writeSnapshot(const std::filesystem::path& path, const Snapshot& s) {
-    std::string b;
-    b.reserve(64 + s.size() * 49);
-    b.append(kMagic, 8);
-    put(b, s.time);
-    put(b, s.step);
-    put(b, s.dx);
-    put(b, s.boundary_spacing);
-    put(b, s.rho0);
-    put(b, s.bounds.xmin);
-    put(b, s.bounds.ymin);
-    put(b, s.bounds.xmax);
-    put(b, s.bounds.ymax);
-    putString(b, s.case_name);
-    putString(b, s.title);
-    put(b, static_cast<std::uint64_t>(s.size()));
-    putArray(b, s.x);
-    putArray(b, s.y);
-    putArray(b, s.u);
-    putArray(b, s.v);
-    putArray(b, s.p);
-    putArray(b, s.rho);
-    putArray(b, s.kind);
-    writeFileAtomic(path, b);
+    run::binary::Writer w;
+    w.reserve(64 + s.size() * 49);
+    w.raw(kMagic, 8);
+    w.put(s.time);
+    w.put(s.step);
+    w.put(s.dx);
+    w.put(s.boundary_spacing);
+    w.put(s.rho0);
+    w.put(s.bounds.xmin);
+    w.put(s.bounds.ymin);
+    w.put(s.bounds.xmax);
+    w.put(s.bounds.ymax);
+    w.putString<std::uint32_t>(s.case_name);
+    w.putString<std::uint32_t>(s.title);
+    w.put(static_cast<std::uint64_t>(s.size()));
+    w.putElements(s.x);
+    w.putElements(s.y);
+    w.putElements(s.u);
+    w.putElements(s.v);
+    w.putElements(s.p);
+    w.putElements(s.rho);
+    w.putElements(s.kind);
+    writeFileAtomic(path, w.bytes());
 }
 
 Snapshot readSnapshot(const std::filesystem::path& path) {
@@ -108,7 +61,7 @@ Snapshot readSnapshot(const std::filesystem::path& path) {
     std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (data.size() < 8 || std::memcmp(data.data(), kMagic, 8) != 0)
         throw IoError(path.string() + " is not a sphmovie snapshot (bad magic; expected SPHSNAP1)");
-    Reader r(std::move(data), path.string());
+    run::binary::Reader r(std::move(data), path.string());
     (void)r.get<std::uint64_t>(); // magic
     Snapshot s;
     s.time = r.get<double>();
@@ -120,8 +73,8 @@ Snapshot readSnapshot(const std::filesystem::path& path) {
     s.bounds.ymin = r.get<double>();
     s.bounds.xmax = r.get<double>();
     s.bounds.ymax = r.get<double>();
-    s.case_name = r.getString();
-    s.title = r.getString();
+    s.case_name = r.getString<std::uint32_t>();
+    s.title = r.getString<std::uint32_t>();
     // Every value is checked before it is used: the count against the bytes the file holds
     // (before anything is allocated), the header and particle values for being finite and in
     // range. A damaged snapshot is an I/O fault naming the file.
@@ -153,13 +106,13 @@ Snapshot readSnapshot(const std::filesystem::path& path) {
         !std::isfinite(b.ymax) || !(b.xmin < b.xmax) || !(b.ymin < b.ymax))
         throw damaged(fmt::format("bounds x {}..{}, y {}..{} are not a finite rectangle", b.xmin,
                                   b.xmax, b.ymin, b.ymax));
-    r.getArray(s.x, n);
-    r.getArray(s.y, n);
-    r.getArray(s.u, n);
-    r.getArray(s.v, n);
-    r.getArray(s.p, n);
-    r.getArray(s.rho, n);
-    r.getArray(s.kind, n);
+    r.getElements(s.x, n);
+    r.getElements(s.y, n);
+    r.getElements(s.u, n);
+    r.getElements(s.v, n);
+    r.getElements(s.p, n);
+    r.getElements(s.rho, n);
+    r.getElements(s.kind, n);
     if (!r.atEnd())
         throw IoError(path.string() + ": trailing bytes after the snapshot data");
     const std::pair<const char*, const std::vector<double>*> arrays[] = {
