@@ -803,8 +803,13 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
         n_kept_fixed += !is_gate[k];
     }
     std::size_t n_kept_walls = 0;
+    Bounds walls_box{1e300, 1e300, -1e300, -1e300};
     for (std::size_t k = 0; k < kept.size(); ++k)
-        n_kept_walls += kept[k] < sc.n_wall_particles;
+        if (kept[k] < sc.n_wall_particles) {
+            ++n_kept_walls;
+            walls_box = {std::min(walls_box.xmin, bnd[k].x), std::min(walls_box.ymin, bnd[k].y),
+                         std::max(walls_box.xmax, bnd[k].x), std::max(walls_box.ymax, bnd[k].y)};
+        }
     sc.n_wall_particles = n_kept_walls;
     sc.n_obstacle_particles = n_kept_fixed - n_kept_walls;
     sc.n_gate_particles = bnd.size() - n_kept_fixed;
@@ -813,6 +818,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     // A fluid particle sitting on a boundary particle cannot be right: say which block. The
     // boundary points go into a cell grid so the check stays linear in the particle count.
     const double min_gap = 0.5 * std::min(cfg.dx, cfg.boundary_spacing);
+    const bool walls_contain = n_kept_walls > 0 && walls_box.width() >= 2.0 * cfg.dx;
     // A grid these checks cannot build (a domain too large for its cells) is bad input.
     auto buildGrid = [&](NeighbourGrid& g, const std::vector<double>& gx,
                          const std::vector<double>& gy, double cell, const Bounds& box,
@@ -842,6 +848,25 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
         std::vector<std::size_t> block_of;
         for (std::size_t b = 0; b < blocks.size(); ++b)
             block_of.insert(block_of.end(), blocks[b].nx * blocks[b].ny, b);
+        // Fluid beyond the walls' particle lines (left, right or below) would count as lost
+        // at the first step: the block is outside the tank. (A lone divider, with no width,
+        // has fluid on both sides and contains nothing.)
+        if (walls_contain)
+            for (std::size_t p = 0; p < fluid_pts.size(); ++p) {
+                const auto& f = fluid_pts[p];
+                const char* side = f.x < walls_box.xmin - min_gap   ? "left of"
+                                   : f.x > walls_box.xmax + min_gap ? "right of"
+                                   : f.y < walls_box.ymin - min_gap ? "below"
+                                                                    : nullptr;
+                if (side)
+                    fail(o.file(),
+                         fmt::format("fluid.{} lies outside the walls: its particle at ({:.4f}, "
+                                     "{:.4f}) m is {} the walls' particles, which span x = "
+                                     "{:.4f} .. {:.4f} m from y = {:.4f} m; move the block "
+                                     "between the walls (or extend the [[wall]] points)",
+                                     block_of[p], f.x, f.y, side, walls_box.xmin, walls_box.xmax,
+                                     walls_box.ymin));
+            }
         const double gap = 0.5 * cfg.dx;
         for (std::size_t p = 0; p < fluid_pts.size(); ++p)
             fgrid.forEachCandidate(fx[p], fy[p], [&](std::size_t q) {
@@ -943,6 +968,24 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     const double margin = 2.0 * std::max(cfg.dx, cfg.boundary_spacing);
     sc.domain = {box.xmin - margin, box.ymin - margin, box.xmax + margin,
                  box.ymax + std::max(margin, 0.5 * box.height())};
+    // Fluid is lost beyond the walls' particle lines (above, only beyond the domain's top).
+    // The solver's finest grid (cells of r0 for the boundary force, 2h for the pairs) must
+    // fit; refuse here, naming the keys, rather than fail once the run has started.
+    {
+        const double finest = std::min(std::max(ph.r0, 1e-12), 2.0 * cfg.h());
+        const double cells = NeighbourGrid::cellCount(sc.domain, finest);
+        if (!(cells <= NeighbourGrid::kMaxCells))
+            fail(o.file(),
+                 fmt::format("the case spans {:.4g} x {:.4g} m, which at a neighbour cell of "
+                             "{:.3g} m (the smaller of physics.r0 and 2 h) needs {:.3g} cells, "
+                             "more than the {:.3g} supported; shrink the [[wall]] and [[fluid]] "
+                             "extent or raise particles.dx",
+                             sc.domain.width(), sc.domain.height(), finest, cells,
+                             NeighbourGrid::kMaxCells));
+    }
+    sc.containment = walls_contain
+                         ? Bounds{walls_box.xmin, walls_box.ymin, walls_box.xmax, sc.domain.ymax}
+                         : sc.domain;
 
     const toml::table eff = s.effective();
     std::ostringstream t1, t2;

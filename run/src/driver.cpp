@@ -60,6 +60,7 @@ Driver::Driver(const Scene& scene)
     : scene_(scene), sim_(scene.solver, scene.particles, scene.domain, scene.name, scene.title),
       events_(schedule(scene.output, scene.solver.time.end)) {
     sim_.setViewBounds(scene.view);
+    sim_.setContainment(scene.containment);
 }
 
 void Driver::relax(RunSink& sink) {

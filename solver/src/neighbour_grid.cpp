@@ -8,6 +8,12 @@
 
 namespace sph {
 
+double NeighbourGrid::cellCount(const Bounds& box, double cell) {
+    const double cx = std::max(1.0, std::ceil(box.width() / cell));
+    const double cy = std::max(1.0, std::ceil(box.height() / cell));
+    return cx * cy;
+}
+
 void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                           double cell, const Bounds& box) {
     if (!(cell > 0.0))
@@ -19,7 +25,7 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     // (a domain of 1e6 m at 1e-4 m cells; a cell of 1e-150 m): a NaN or huge count is refused.
     const double cx = std::max(1.0, std::ceil(box.width() * inv_cell_));
     const double cy = std::max(1.0, std::ceil(box.height() * inv_cell_));
-    if (!(cx * cy <= 50'000'000))
+    if (!(cellCount(box, cell) <= kMaxCells))
         throw Error(fmt::format("neighbour grid: domain too large for the kernel support ({:.4g} "
                                 "cells); check the geometry and dx",
                                 cx * cy));

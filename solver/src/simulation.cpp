@@ -28,8 +28,8 @@ std::string_view stepLimitName(StepLimit l) {
 Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bounds& domain,
                        std::string case_name, std::string title)
     : cfg_(cfg), terms_(activeTerms(cfg_.physics)), state_(std::move(initial)), domain_(domain),
-      view_(domain), case_name_(std::move(case_name)), title_(std::move(title)),
-      evaluator_(cfg_, state_, domain_) {
+      view_(domain), containment_(domain), case_name_(std::move(case_name)),
+      title_(std::move(title)), evaluator_(cfg_, state_, domain_) {
     state_.lost.resize(state_.size(), 0);
     evaluator_.evaluate(state_, rates_, &times_);
 }
@@ -180,18 +180,18 @@ void Simulation::checkGuards() {
                 "time.cfl.",
                 steps_, time_, i, state_.x[i], state_.y[i], state_.rho[i], std::abs(dev),
                 ph.density_guard));
-        const bool outside =
-            state_.x[i] < domain_.xmin || state_.x[i] > domain_.xmax || state_.y[i] < domain_.ymin;
+        const Bounds& c = containment_;
+        const bool outside = state_.x[i] < c.xmin || state_.x[i] > c.xmax || state_.y[i] < c.ymin;
         if (outside) {
             state_.lost[i] = 1;
             ++lost_count_;
             const double speed = std::hypot(state_.u[i], state_.v[i]);
             state_.u[i] = state_.v[i] = 0;
-            // The domain is the walls' box plus a margin: a particle beyond it went through
-            // the wall on that side.
-            const char* side = state_.y[i] < domain_.ymin   ? "the floor (bottom)"
-                               : state_.x[i] < domain_.xmin ? "the left wall"
-                                                            : "the right wall";
+            // Beyond the walls' particle lines a particle has gone through the wall on that
+            // side.
+            const char* side = state_.y[i] < c.ymin   ? "the floor (bottom)"
+                               : state_.x[i] < c.xmin ? "the left wall"
+                                                      : "the right wall";
             if (static_cast<double>(lost_count_) > ph.max_lost_fraction * static_cast<double>(n))
                 throw InstabilityError(fmt::format(
                     "unstable at step {}, t = {:.6f} s: {} of {} fluid particles have left the "

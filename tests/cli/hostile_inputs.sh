@@ -115,6 +115,8 @@ TABLE=$(cat << EOF
 2 | did you mean 'physics.alpha'                  | $T check $CASE --set physics.alpah=0.1
 2 | must be an array of numbers                   | $T check $CASE --set 'output.times=[0.1,"x"]'
 2 | more than 2e+07 is not supported              | $T check $CASE --set particles.dx=0.0001
+2 | fluid.0 lies outside the walls                | $T check $CASE --set 'fluid.0.min=[1.6,0.0]' --set 'fluid.0.max=[2.0,0.4]'
+2 | more than the 5e+07 supported                 | $RUN --set 'wall.0.points=[[0,0.6],[0,0],[2e5,0],[2e5,0.6]]' --set particles.boundary_spacing=1 -o huge_domain
 2 | refused before decoding                       | $T diff huge.png huge.png
 2 | not a readable PNG                            | $T diff truncated.png rgb.png
 2 | not a readable PNG                            | $T diff rgb.png bad_crc.png

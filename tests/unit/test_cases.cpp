@@ -1,6 +1,7 @@
 // Case loading: particle counts of the shipped cases, and the error messages a user sees.
 #include "sph/error.hpp"
 #include "sph/scene.hpp"
+#include "sph/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -206,6 +207,36 @@ points = [[0.09, 0.0], [0.09, 0.2]]
     ASSERT_FALSE(sc.notes.empty());
     EXPECT_NE(sc.notes.back().find("10 fluid particle(s) on a block's edge"), std::string::npos)
         << sc.notes.back();
+}
+
+TEST(Cases, FluidOutsideTheWallsIsRefused) {
+    // Beside the tank or under its floor the fluid would fall away and count as lost at once;
+    // say so before the run instead of stopping it with advice about leaking walls.
+    const std::string right = errorOf(kMinimal, {sph::parseOverride("fluid.0.min=[0.3, 0.0]"),
+                                                 sph::parseOverride("fluid.0.max=[0.4, 0.1]")});
+    EXPECT_NE(right.find("fluid.0 lies outside the walls"), std::string::npos) << right;
+    EXPECT_NE(right.find("right of the walls' particles"), std::string::npos) << right;
+    const std::string below = errorOf(kMinimal, {sph::parseOverride("fluid.0.min=[0.0, -0.1]"),
+                                                 sph::parseOverride("fluid.0.max=[0.1, 0.1]")});
+    EXPECT_NE(below.find("below the walls' particles"), std::string::npos) << below;
+}
+
+TEST(Cases, FluidBeyondAWallsParticleLineIsLost) {
+    // The neighbour grid's domain reaches two spacings past the walls; a particle between the
+    // wall's particle line and that margin has still gone through the wall.
+    const auto sc = sph::loadScene(kCases + "hydrostatic_tank.toml");
+    const double dx = sc.solver.dx;
+    EXPECT_NEAR(sc.containment.xmax, 0.5 + 0.5 * dx, 1e-12);
+    EXPECT_NEAR(sc.containment.xmin, -0.5 * dx, 1e-12);
+    EXPECT_NEAR(sc.containment.ymin, -0.5 * dx, 1e-12);
+    EXPECT_LT(sc.containment.xmax, sc.domain.xmax);
+    sph::ParticleSet ps = sc.particles;
+    ps.x[0] = sc.containment.xmax + 0.7 * dx; // inside the domain, behind the right wall
+    ps.y[0] = 0.3;
+    sph::Simulation sim(sc.solver, ps, sc.domain);
+    sim.setContainment(sc.containment);
+    sim.step();
+    EXPECT_EQ(sim.lostCount(), 1u);
 }
 
 TEST(Cases, SyntaxErrorHasLineAndColumn) {

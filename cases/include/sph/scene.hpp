@@ -28,6 +28,7 @@ struct Scene {
     ParticleSet particles; ///< initial state, fluid first
     Bounds domain;         ///< walls and fluid, with a margin (lost-particle box)
     Bounds view;           ///< what a picture of the case shows
+    Bounds containment;    ///< fluid beyond it is lost: the walls' particle lines, else the domain
     OutputPlan output;
     RenderSettings render;
     MetricsSpec metrics;

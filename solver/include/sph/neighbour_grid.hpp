@@ -21,6 +21,12 @@ public:
     void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                double cell, const Bounds& box);
 
+    /// The most cells a grid may have (a larger box is refused by build).
+    static constexpr double kMaxCells = 50'000'000;
+    /// The cells a grid of side `cell` over `box` needs, as a double (NaN or huge for boxes the
+    /// int cell indices could not hold), so callers can refuse a geometry before building.
+    static double cellCount(const Bounds& box, double cell);
+
     /// Calls f(j) for every particle j in the 3x3 cells around (px, py), including the particle
     /// itself if it is in the grid. The caller does the distance test.
     template <class F> void forEachCandidate(double px, double py, F&& f) const {

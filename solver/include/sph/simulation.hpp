@@ -104,6 +104,10 @@ public:
 
     /// The region pictures show (Snapshot::bounds); the domain unless set.
     void setViewBounds(const Bounds& view) { view_ = view; }
+    /// The box of the walls' particles: a fluid particle left of it, right of it or below it
+    /// has gone through a wall and is counted as lost. The domain unless set.
+    void setContainment(const Bounds& walls) { containment_ = walls; }
+    const Bounds& containment() const { return containment_; }
 
     Snapshot snapshot() const;
 
@@ -123,6 +127,7 @@ private:
     ParticleSet state_;
     Bounds domain_;
     Bounds view_;
+    Bounds containment_;
     std::string case_name_, title_;
     RateEvaluator evaluator_;
     Rates rates_;
