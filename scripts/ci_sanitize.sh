@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzzing stages of .ci/run (issue 9), on their own:
-#   1. builds the unit and CLI tests, the sphmovie binary they run and the four fuzz targets with
+#   1. builds the unit and CLI tests, the sphmovie binary they run and the five fuzz targets with
 #      clang, AddressSanitizer and UndefinedBehaviorSanitizer (UB is fatal, float-to-int casts
 #      that overflow included) in $ASAN_BUILD_DIR (build-asan);
 #   2. runs `ctest -L unit` there (gtest suites, CLI scripts, the Python suite against the
@@ -19,7 +19,7 @@ FUZZ_SECONDS=${FUZZ_SECONDS:-60}
 FUZZ_RUNS=${FUZZ_RUNS:-60000}
 FUZZ_SEED=${FUZZ_SEED:-1}
 JOBS=${JOBS:-$(nproc)}
-FUZZ_TARGETS=(case_loader snapshot png run_index)
+FUZZ_TARGETS=(case_loader snapshot png run_index checkpoint)
 STAGES=("$@")
 [ ${#STAGES[@]} -gt 0 ] || STAGES=(build test fuzz)
 

@@ -1,6 +1,7 @@
 """A tiny real run of the built binary, read back (needs SPHMOVIE_BIN; ctest passes it)."""
 
 import os
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -98,3 +99,18 @@ def test_real_run_h5part_matches_sphsnap(real_run, tmp_path):
                         capture_output=True, text=True, timeout=240)
     assert rr.returncode == 0, rr.stdout + rr.stderr
     assert (tmp_path / "re" / "figure.png").stat().st_size > 10_000
+    # A damaged file whose datasets claim far more particles than it stores is refused before
+    # anything that size is allocated (exit 4 names the dataset), not read into memory.
+    damaged = tmp_path / "dam_h5_damaged"
+    shutil.copytree(out, damaged)
+    last = damaged / "snapshots" / Path(h5.index.file.iloc[-1]).name
+    with h5py.File(last, "r+") as f:
+        g = f["Step#0"]
+        for name in list(g):
+            dtype = g[name].dtype
+            del g[name]
+            g.create_dataset(name, shape=(100_000_000,), dtype=dtype)  # never written: no storage
+    rd = subprocess.run([BIN, "render", str(damaged), "-q"], capture_output=True, text=True,
+                        timeout=60)
+    assert rd.returncode == 4, rd.stdout + rd.stderr
+    assert "claims 100000000 values" in rd.stderr, rd.stderr

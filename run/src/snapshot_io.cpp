@@ -565,6 +565,14 @@ public:
             throw damaged(fmt::format("dataset Step#0/{} does not hold {} values (one per "
                                       "particle, as x)",
                                       name, n));
+        // A header may claim any count: before allocating, the bytes the file stores for the
+        // dataset must be able to hold it (1100:1 is beyond what deflate reaches, so a file
+        // written compressed by another tool still reads).
+        const double stored = static_cast<double>(H5Dget_storage_size(d.get()));
+        if (static_cast<double>(n) * sizeof(T) > 1100.0 * std::max(stored, 1.0))
+            throw damaged(fmt::format("dataset Step#0/{} claims {} values but the file stores "
+                                      "{:.0f} bytes for it",
+                                      name, n, stored));
         out.resize(n);
         if (H5Dread(d.get(), h5NativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
             throw damaged(std::string("cannot read dataset Step#0/") + name);

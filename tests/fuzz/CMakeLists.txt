@@ -5,10 +5,11 @@
 #    feeds each seed and regression input to the target once: ctest Fuzz.<name>.Replay (unit).
 #  - SPH_BUILD_FUZZ=ON (clang, SPH_SANITIZE with fuzzer-no-link): fuzz_<name>, the libFuzzer
 #    binary, as scripts/ci_sanitize.sh builds and runs it.
-set(_fuzz_targets case_loader snapshot run_index)
+set(_fuzz_targets case_loader snapshot run_index checkpoint)
 set(_fuzz_libs_case_loader sph_cases PkgConfig::TOMLPP)
 set(_fuzz_libs_snapshot sph_run)
 set(_fuzz_libs_run_index sph_run)
+set(_fuzz_libs_checkpoint sph_run)
 if(TARGET sph_media)
     list(APPEND _fuzz_targets png)
     set(_fuzz_libs_png sph_media)

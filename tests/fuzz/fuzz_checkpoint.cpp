@@ -1,0 +1,39 @@
+// libFuzzer target: sph::run::readCheckpoint on the bytes (written to a scratch file). A damaged
+// checkpoint must be refused with sph::IoError only; one it accepts must hold consistent arrays,
+// and writing it back must give the same bytes (the format stores every field and refuses
+// trailing bytes), so a resume never starts from a state the file did not say.
+#include "fuzz_support.hpp"
+#include "sph/error.hpp"
+#include "sph/run/checkpoint.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    using namespace sph;
+    if (size > (1u << 20)) // the seed is about 20 kB; larger inputs only cost time
+        return -1;
+    const auto file = fuzz::scratchDir() / "in.sphchk";
+    fuzz::writeBytes(file, data, size);
+    run::Checkpoint c;
+    if (!fuzz::expectOnly<IoError>("readCheckpoint", [&] { c = run::readCheckpoint(file); }))
+        return 0;
+    const ParticleSet& p = c.state.particles;
+    const std::size_t n = p.x.size();
+    if (p.y.size() != n || p.u.size() != n || p.v.size() != n || p.rho.size() != n ||
+        p.kind.size() != n || p.n_fluid > n)
+        fuzz::finding("readCheckpoint accepted particle arrays of different lengths");
+    if (!std::isfinite(c.state.time))
+        fuzz::finding("readCheckpoint accepted a time that is not finite");
+    const auto again = fuzz::scratchDir() / "again.sphchk";
+    run::writeCheckpoint(again, c);
+    std::ifstream in(again, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.size() != size || bytes.compare(0, size, reinterpret_cast<const char*>(data), size))
+        fuzz::finding("writeCheckpoint(readCheckpoint(bytes)) is not the same bytes");
+    return 0;
+}
