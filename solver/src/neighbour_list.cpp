@@ -1,5 +1,8 @@
 #include "sph/neighbour_list.hpp"
 
+#include <algorithm>
+#include <omp.h>
+
 namespace sph {
 
 bool NeighbourList::update(const double* x, const double* y, std::size_t n,
@@ -35,7 +38,6 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
     const double reach = radius + skin, reach2 = reach * reach;
     grid_.build(x, y, n, skip, reach, box);
     count_.assign(n, 0);
-    const auto ni = static_cast<std::ptrdiff_t>(n);
     auto visit = [&](std::size_t i, auto&& emit) {
         if (skip && skip[i])
             return;
@@ -46,22 +48,32 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
                 emit(j);
         });
     };
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < ni; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        std::uint32_t c = 0;
-        visit(i, [&](std::size_t) { ++c; });
-        count_[i] = c;
-    }
+    // One search per particle: each thread appends the lists of its own contiguous range of
+    // particles to its own buffer, then copies it into place once the offsets are known. A
+    // particle's list is in grid order whatever the thread count, so the sums over it are too.
     start_.assign(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i)
-        start_[i + 1] = start_[i] + count_[i];
-    list_.resize(start_[n]);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < ni; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        std::uint32_t k = start_[i];
-        visit(i, [&](std::size_t j) { list_[k++] = static_cast<std::uint32_t>(j); });
+#pragma omp parallel
+    {
+        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+        parts_.resize(nt);
+        std::vector<std::uint32_t>& part = parts_[t];
+        part.clear();
+        const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t before = part.size();
+            visit(i, [&](std::size_t j) { part.push_back(static_cast<std::uint32_t>(j)); });
+            count_[i] = static_cast<std::uint32_t>(part.size() - before);
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            for (std::size_t i = 0; i < n; ++i)
+                start_[i + 1] = start_[i] + count_[i];
+            list_.resize(start_[n]);
+        }
+        std::copy(part.begin(), part.end(), list_.begin() + start_[begin]);
     }
     x0_.assign(x, x + n);
     y0_.assign(y, y + n);

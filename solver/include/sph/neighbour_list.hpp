@@ -24,6 +24,12 @@ public:
             f(static_cast<std::size_t>(list_[k]));
     }
 
+    /// Particle i's neighbours are neighbourData()[begin(i) .. end(i)): the raw form of
+    /// forEach for loops the compiler vectorises.
+    std::uint32_t begin(std::size_t i) const { return start_[i]; }
+    std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
+    const std::uint32_t* neighbourData() const { return list_.data(); }
+
     /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
     /// radius up to radius + skin / 2 around current positions while the list is valid.
     const NeighbourGrid& grid() const { return grid_; }
@@ -46,6 +52,7 @@ private:
                std::size_t skipped, double radius, double skin, const Bounds& box);
     NeighbourGrid grid_;
     std::vector<std::uint32_t> start_, list_, count_;
+    std::vector<std::vector<std::uint32_t>> parts_; ///< per-thread lists while building
     std::vector<double> x0_, y0_;
     std::vector<std::uint8_t> skip0_;
     std::size_t n_ = 0, skipped_ = 0, builds_ = 0;
