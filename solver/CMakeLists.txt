@@ -11,3 +11,7 @@ add_library(sph_solver STATIC
 target_include_directories(sph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_solver PUBLIC sph_common Eigen3::Eigen OpenMP::OpenMP_CXX
                       PRIVATE fmt::fmt sph_warnings)
+# No contraction of a * b + c into FMA: the pair loops' AVX2 clones (rates.cpp) and the portable
+# code then round identically, so a run gives the same bits on every x86-64 (and a build with
+# -march=native keeps the references). sqrt without errno lets it stay one instruction.
+target_compile_options(sph_solver PRIVATE -ffp-contract=off -fno-math-errno)

@@ -2,30 +2,54 @@
 
 #include "sph/physics.hpp"
 
+#include <algorithm>
+#include <cstddef>
 #include <limits>
 
 namespace sph {
 namespace {
+
+// The pair loops' bodies are compiled twice on x86-64 with GCC: for any x86-64 and for AVX2
+// (chosen at run time by the CPU, through an ifunc). Floating-point contraction is off for the
+// whole library (solver/CMakeLists.txt), so AVX2 only changes the encoding (three-operand VEX
+// instructions, no FMA): both give the same bits, on every CPU. Measured on the dam break:
+// bench/README.md.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SPH_NO_ISA_CLONES)
+#define SPH_ISA_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SPH_ISA_CLONES
+#endif
+
+/// Particles per chunk of a parallel pair loop. Which thread runs a chunk changes no result:
+/// every particle's sums are its own, in the order of its neighbour list.
+constexpr std::size_t kChunk = 128;
+
+/// Runs f(begin, end) over [0, n) in chunks of kChunk, the chunks shared among the threads.
+template <class F> void forChunks(std::size_t n, F&& f) {
+    const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+        const auto begin = static_cast<std::size_t>(c) * kChunk;
+        f(begin, std::min(n, begin + kChunk));
+    }
+}
 
 /// Fluid-fluid pair sums for particle i, gathered over its neighbours: the pair terms of
 /// physics.hpp (continuity eq. 1, momentum eq. 2/8 with artificial viscosity, density
 /// diffusion, energy eq. 3, XSPH), then the factors every pair shares. Template flags compile
 /// switched-off terms away entirely.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
-void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
-                       const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
-                       Rates& out) {
+SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const ParticleSet& s,
+                               const SolverConfig& cfg, const Kernel& kernel,
+                               const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
+                               const std::vector<double>& inv_rho, Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double h = cfg.h();
     const double support2 = kernel.support() * kernel.support();
     const double diffusion_coef = ph.delta * h * ph.c0;
     const double hydro_grad = hydrostaticDensityGradient(ph);
-    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
-
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
+    for (std::size_t i = begin; i < end; ++i) {
         if (s.lost[i])
             continue;
         const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i];
@@ -45,7 +69,8 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
                                  .du = ui - s.u[j],
                                  .dv = vi - s.v[j],
                                  .rho_i = rhoi,
-                                 .rho_j = s.rho[j]};
+                                 .rho_j = s.rho[j],
+                                 .inv_rho_j = inv_rho[j]};
             div += continuityPair(pair);
             double coef = pressurePair(pi_over, p_over_rho2[j]);
             if constexpr (kViscosity) {
@@ -81,15 +106,23 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
     }
 }
 
+template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
+void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
+                       const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
+                       const std::vector<double>& inv_rho, Rates& out) {
+    forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
+        fluidRange<Kernel, kViscosity, kDiffusion, kEnergy, kXsph>(begin, end, s, cfg, kernel, nbrs,
+                                                                   p_over_rho2, inv_rho, out);
+    });
+}
+
 /// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0.
 template <BoundaryModel kModel>
-void boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const NeighbourGrid& grid,
-                    Rates& out, std::vector<double>& min_dist) {
+SPH_ISA_CLONES void boundaryRange(std::size_t begin, std::size_t end, const ParticleSet& s,
+                                  const PhysicsParams& ph, const NeighbourGrid& grid, Rates& out,
+                                  std::vector<double>& min_dist) {
     const double r0 = ph.r0, r02 = r0 * r0;
-    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
+    for (std::size_t i = begin; i < end; ++i) {
         double dmin2 = std::numeric_limits<double>::infinity();
         if (!s.lost[i]) {
             const double xi = s.x[i], yi = s.y[i];
@@ -110,6 +143,14 @@ void boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const Neighbo
         }
         min_dist[i] = dmin2;
     }
+}
+
+template <BoundaryModel kModel>
+void boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const NeighbourGrid& grid,
+                    Rates& out, std::vector<double>& min_dist) {
+    forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
+        boundaryRange<kModel>(begin, end, s, ph, grid, out, min_dist);
+    });
 }
 
 /// Wall particles' volumes (wallVolume), from the boundary particles around each one.
@@ -200,7 +241,8 @@ void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const Neigh
                                  .du = s.u[i],
                                  .dv = s.v[i],
                                  .rho_i = rhoi,
-                                 .rho_j = rho_w[b]};
+                                 .rho_j = rho_w[b],
+                                 .inv_rho_j = 1.0 / rho_w[b]};
             const Eigen::Vector2d a =
                 momentumPair(pair, pressurePair(p_over_rho2[i], p_over_rho2_w[b]));
             ax += mw * a.x();
@@ -226,12 +268,13 @@ template <bool... Fixed, class F, class... Rest> void withFlags(F&& f, bool firs
 
 template <class Kernel>
 void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
-                   const NeighbourList& nbrs, const std::vector<double>& p_over_rho2, Rates& out) {
+                   const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
+                   const std::vector<double>& inv_rho, Rates& out) {
     const Kernel k(cfg.h());
     // One instantiation per combination: each switched-off term is compiled out.
     withFlags(
         [&]<bool V, bool D, bool E, bool X>() {
-            fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, nbrs, p_over_rho2, out);
+            fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, nbrs, p_over_rho2, inv_rho, out);
         },
         terms.viscosity, terms.diffusion, terms.energy, terms.xsph);
 }
@@ -279,9 +322,11 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         PhaseTimer t(times, PhaseTimes::Pressure);
         pressure_.resize(nf);
         p_over_rho2_.resize(nf);
+        inv_rho_.resize(nf);
         for (std::size_t i = 0; i < nf; ++i) {
             pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
             p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
+            inv_rho_[i] = 1.0 / s.rho[i];
         }
         if (terms_.wall_pressure) {
             if (cfg_.physics.kernel == KernelType::CubicSpline)
@@ -296,9 +341,11 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         PhaseTimer t(times, PhaseTimes::FluidForces);
         out.resize(nf, terms_.xsph); // lost particles keep these zeros
         if (cfg_.physics.kernel == KernelType::CubicSpline)
-            dispatchFluid<CubicSplineKernel>(s, cfg_, terms_, fluid_list_, p_over_rho2_, out);
+            dispatchFluid<CubicSplineKernel>(s, cfg_, terms_, fluid_list_, p_over_rho2_, inv_rho_,
+                                             out);
         else
-            dispatchFluid<WendlandC2Kernel>(s, cfg_, terms_, fluid_list_, p_over_rho2_, out);
+            dispatchFluid<WendlandC2Kernel>(s, cfg_, terms_, fluid_list_, p_over_rho2_, inv_rho_,
+                                            out);
     }
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);

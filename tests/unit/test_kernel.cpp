@@ -2,6 +2,7 @@
 // kernel -- unit integral, odd gradient, compact support 2h; SPlisHSPlasH-style property test).
 #include "sph/kernel.hpp"
 
+#include <cmath>
 #include <gtest/gtest.h>
 
 namespace {
@@ -78,6 +79,25 @@ TYPED_TEST(KernelTest, DerivativeMatchesFiniteDifference) {
         const double fd = (k.W(r + e) - k.W(r - e)) / (2 * e);
         EXPECT_NEAR(k.dWdr(r), fd, 1e-6 * std::abs(k.sigma / h)) << "q = " << q;
     }
+}
+
+TYPED_TEST(KernelTest, BranchFreeGradientFactorIsDwdrOverR) {
+    // The pair loops use gradientFactor(r), a branch-free form of W'(r) / r; it must be the same
+    // function as the textbook pieces: to rounding (1e-12 relative to the largest |F|, F ~ 1e7
+    // here, far below the 1e-6 of the kernel's own integral) at 4001 points across the support
+    // and the knot q = 1, 0 at the support's edge (to rounding), exactly 0 beyond it and at r = 0
+    // (no direction).
+    const double h = 0.013;
+    const TypeParam k(h);
+    const double scale = std::abs(k.dWdr(0.5 * h) / (0.5 * h));
+    for (int i = 1; i <= 4000; ++i) {
+        const double r = k.support() * i / 4000.0;
+        EXPECT_NEAR(k.gradientFactor(r), k.dWdr(r) / r, 1e-12 * scale) << "r = " << r;
+    }
+    EXPECT_NEAR(k.gradientFactor(h), k.dWdr(h) / h, 1e-12 * scale);
+    EXPECT_EQ(k.gradientFactor(0.0), 0.0);
+    EXPECT_NEAR(k.gradientFactor(k.support()), 0.0, 1e-12 * scale); // q = 2h/h rounds
+    EXPECT_EQ(k.gradientFactor(2.5 * h), 0.0);
 }
 
 TEST(CubicSpline, MatchesPaperEquation4) {

@@ -22,7 +22,8 @@ sph::FluidPair makePair(double dx, double dy, double du, double dv, double rho_i
             .du = du,
             .dv = dv,
             .rho_i = rho_i,
-            .rho_j = rho_j};
+            .rho_j = rho_j,
+            .inv_rho_j = 1.0 / rho_j};
 }
 
 /// Particle i at (0.01, 0.005) m, j at the origin; i moves at -1 m/s in x, j at rest: an
@@ -40,7 +41,8 @@ sph::FluidPair swapped(const sph::FluidPair& p) {
             .du = -p.du,
             .dv = -p.dv,
             .rho_i = p.rho_j,
-            .rho_j = p.rho_i};
+            .rho_j = p.rho_i,
+            .inv_rho_j = 1.0 / p.rho_i};
 }
 
 TEST(KernelGradientFactor, IsTheDerivativeOfEquation4OverR) {

@@ -100,7 +100,8 @@ TEST(WallMomentum, ForceOnTheWallIsMinusTheForceOnTheFluid) {
                             .du = 0.1,
                             .dv = -0.2,
                             .rho_i = 1001,
-                            .rho_j = 1003};
+                            .rho_j = 1003,
+                            .inv_rho_j = 1.0 / 1003};
     const sph::FluidPair wi{.dx = -0.004,
                             .dy = -0.008,
                             .r2 = 8e-5,
@@ -108,7 +109,8 @@ TEST(WallMomentum, ForceOnTheWallIsMinusTheForceOnTheFluid) {
                             .du = -0.1,
                             .dv = 0.2,
                             .rho_i = 1003,
-                            .rho_j = 1001};
+                            .rho_j = 1001,
+                            .inv_rho_j = 1.0 / 1001};
     const double pi = sph::pressureOverDensity2(2000, 1001),
                  pw = sph::pressureOverDensity2(2500, 1003);
     const double mi = 0.1, mw = 1003 * 5e-5;

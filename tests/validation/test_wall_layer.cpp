@@ -56,7 +56,8 @@ Terms termsOf(const sph::Simulation& sim, std::size_t i) {
                                   .du = s.u[i] - s.u[j],
                                   .dv = s.v[i] - s.v[j],
                                   .rho_i = s.rho[i],
-                                  .rho_j = s.rho[j]};
+                                  .rho_j = s.rho[j],
+                                  .inv_rho_j = 1.0 / s.rho[j]};
         const Eigen::Vector2d ai = m * sph::momentumPair(pair, pi_over);
         const Eigen::Vector2d aj =
             m * sph::momentumPair(pair, sph::pressureOverDensity2(pr[j], s.rho[j]));

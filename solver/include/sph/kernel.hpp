@@ -1,6 +1,9 @@
 #pragma once
 // Smoothing kernels in 2D, both with compact support 2h. Each is a small value type holding the
-// precomputed normalisation so the inner loop does no divisions beyond 1/r.
+// precomputed normalisation so the inner loop does no divisions beyond 1/r. W and dWdr follow
+// the textbook pieces; gradientFactor, W'(r)/r, is the branch-free form the pair loops use
+// (test_kernel compares it with dWdr(r) / r).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -34,6 +37,16 @@ struct CubicSplineKernel {
         }
         return 0.0;
     }
+    /// Gradient factor F = W'(r) / r (1/m^4), grad_i W_ij = F r_ij, without branches for the
+    /// pair loop: with t = max(2 - q, 0) and a = max(1 - q, 0), W'(r) = sigma/h (3 a^2 -
+    /// 0.75 t^2) covers both pieces and vanishes beyond the support. F is 0 at r = 0 (no
+    /// direction; the limit would be -3 sigma / h^2).
+    double gradientFactor(double r) const {
+        const double q = r * inv_h;
+        const double t = std::max(2.0 - q, 0.0), a = std::max(1.0 - q, 0.0);
+        const double f = sigma * inv_h * (3.0 * a * a - 0.75 * t * t) / r;
+        return r > 0.0 ? f : 0.0;
+    }
 };
 
 /// Wendland C2 in 2D with support 2h: W = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1). Free of the pairing
@@ -56,6 +69,12 @@ struct WendlandC2Kernel {
             return 0.0;
         const double t = 1.0 - 0.5 * q;
         return -5.0 * sigma * inv_h * q * t * t * t;
+    }
+    /// F = W'(r) / r = -5 sigma / h^2 t^3 (1/m^4), t = max(1 - q/2, 0): no division, no
+    /// branch, 0 beyond the support; 0 at r = 0 as for the spline (no direction).
+    double gradientFactor(double r) const {
+        const double t = std::max(1.0 - 0.5 * r * inv_h, 0.0);
+        return r > 0.0 ? -5.0 * sigma * inv_h * inv_h * t * t * t : 0.0;
     }
 };
 

@@ -82,6 +82,7 @@ struct FluidPair {
     double F;            ///< kernel gradient factor (1/m^4): grad_i W_ij = F r_ij
     double du, dv;       ///< u_ij = u_i - u_j (m/s)
     double rho_i, rho_j; ///< kg/m^3
+    double inv_rho_j;    ///< 1 / rho_j (m^3/kg), computed once per particle by the loops
 
     /// u_ij . r_ij (m^2/s): negative while the pair approaches. The same for (j, i).
     double uDotR() const { return du * dx + dv * dy; }
@@ -93,7 +94,7 @@ struct FluidPair {
 /// kernel. W'(r) vanishes linearly at r = 0, so F stays finite as r -> 0; two coinciding
 /// particles (r == 0) have no direction and get F = 0, hence no pair force.
 template <class Kernel> inline double kernelGradientFactor(const Kernel& kernel, double r) {
-    return r > 0.0 ? kernel.dWdr(r) / r : 0.0;
+    return kernel.gradientFactor(r);
 }
 
 /// Continuity, eq. (1), evaluated as drho_i/dt = rho_i m sum_j u_ij . grad_i W_ij / rho_j (each
@@ -101,7 +102,7 @@ template <class Kernel> inline double kernelGradientFactor(const Kernel& kernel,
 /// rho_j (m/(kg s)); the loop multiplies the sum by m rho_i, giving kg/m^3/s. Positive (density
 /// rising) for an approaching pair, since F < 0.
 inline double continuityPair(const FluidPair& p) {
-    return p.uDotGradW() / p.rho_j;
+    return p.uDotGradW() * p.inv_rho_j;
 }
 
 /// One particle's half of the pressure coefficient: P / rho^2 (m^5/(kg s^2)). Computed once per
@@ -121,12 +122,12 @@ inline double pressurePair(double p_over_rho2_i, double p_over_rho2_j) {
 /// (m^5/(kg s^2)): (-alpha c mu + beta mu^2) / rho_bar with mu = h vr / (r2 + 0.01 h^2) (m/s).
 /// Nonzero only for approaching pairs (v_ij . r_ij < 0). `vr` = v_ij . r_ij (m^2/s),
 /// `r2` = |r_ij|^2 (m^2), `h` (m), `c` = mean sound speed (m/s), `rho_bar` = (rho_i + rho_j)/2.
+/// Branch-free (a select, not a jump) and with one division: mu / rho_bar is formed first.
 inline double artificialViscosity(double vr, double r2, double h, double c, double rho_bar,
                                   double alpha, double beta) {
-    if (vr >= 0.0)
-        return 0.0;
-    const double mu = h * vr / (r2 + 0.01 * h * h);
-    return (-alpha * c * mu + beta * mu * mu) / rho_bar;
+    const double approach = vr < 0.0 ? vr : 0.0;
+    const double mu_over_rho = h * approach / ((r2 + 0.01 * h * h) * rho_bar);
+    return mu_over_rho * (-alpha * c + beta * (mu_over_rho * rho_bar));
 }
 
 /// The same for a pair, with rho_bar = (rho_i + rho_j) / 2. Symmetric in i and j.
@@ -165,7 +166,7 @@ inline double hydrostaticDensityGradient(const PhysicsParams& p) {
 /// by delta h c0 m, giving kg/m^3/s. Zero for a pair in hydrostatic balance.
 inline double densityDiffusionPair(const FluidPair& p, double hydrostatic_gradient) {
     const double drho_dynamic = (p.rho_j - p.rho_i) - hydrostatic_gradient * p.dy;
-    return -2.0 * drho_dynamic * p.F / p.rho_j;
+    return -2.0 * drho_dynamic * p.F * p.inv_rho_j;
 }
 
 /// XSPH velocity correction of Monaghan (1989): the summand (u_j - u_i) W_ij / rho_bar_ij
