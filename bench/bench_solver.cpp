@@ -6,8 +6,12 @@
 #include "sph/run/driver.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <benchmark/benchmark.h>
 #include <memory>
+#include <omp.h>
+#include <string>
+#include <sys/resource.h>
 
 namespace {
 
@@ -41,6 +45,54 @@ void BM_Step(benchmark::State& state, const std::string& name) {
 }
 BENCHMARK_CAPTURE(BM_Step, dam_break, std::string("dam_break"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Step, bore, std::string("bore"))->Unit(benchmark::kMillisecond);
+
+/// Throughput on the dam break at a chosen dx (range(0), in micrometres) and thread count
+/// (range(1)): the shipped case with no relaxation (the gate goes at t = 0 and the column starts
+/// to fall at once, so every step is a moving-flow step), timed per step. Counters: all
+/// particles (fluid and boundary) times steps per second, each phase's share of the step, and
+/// the process's peak resident memory per particle. The 1 M-particle point is dx = 500 um
+/// (1000 x 1000 fluid particles in the 0.5 m column).
+void BM_DamBreak(benchmark::State& state) {
+    const double dx = double(state.range(0)) * 1e-6;
+    omp_set_num_threads(int(state.range(1)));
+    const sph::Scene scene =
+        sph::loadScene(kCases + "dam_break.toml",
+                       {sph::parseOverride("particles.dx=" + std::to_string(dx)),
+                        sph::parseOverride("time.relax=0"), sph::parseOverride("output.times=[]")});
+    sph::run::Driver driver(scene);
+    sph::Simulation& sim = driver.simulation();
+    sim.step(); // the first step builds the neighbour list from scratch
+    const sph::PhaseTimes before = sim.phaseTimes();
+    for (auto _ : state)
+        sim.step();
+    const double n = double(sim.particles().size());
+    state.counters["particles"] = n;
+    state.counters["particle_steps/s"] =
+        benchmark::Counter(n * double(state.iterations()), benchmark::Counter::kIsRate);
+    double total = 0;
+    for (int p = 0; p < sph::PhaseTimes::Count; ++p)
+        total += sim.phaseTimes().seconds[p] - before.seconds[p];
+    for (int p = 0; p < sph::PhaseTimes::Count; ++p)
+        if (p != sph::PhaseTimes::Shepard)
+            state.counters["share_" + std::string(sph::PhaseTimes::names[p])] =
+                (sim.phaseTimes().seconds[p] - before.seconds[p]) / std::max(total, 1e-300);
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    state.counters["peak_rss_B/particle"] = double(ru.ru_maxrss) * 1024.0 / n;
+    omp_set_num_threads(omp_get_num_procs());
+}
+BENCHMARK(BM_DamBreak)
+    ->ArgsProduct({{20000, 10000, 5000, 2500, 1250}, {1, 2}})
+    ->ArgNames({"dx_um", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK(BM_DamBreak)
+    ->Args({500, 2})
+    ->ArgNames({"dx_um", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(10);
 
 // Layout comparison on the continuity sum of the dam at t = 0.1 s: identical arithmetic, only
 // the memory layout of positions and velocities differs.

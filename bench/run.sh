@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Solver throughput on this machine, as one table: the dam break at dx = 0.02 ... 0.00125 m on 1
+# and 2 threads and at about 1 M particles on 2 threads (bench_solver's BM_DamBreak), with each
+# phase's share of a step and the peak memory per particle. Timings are noisy on a shared
+# machine: run it on a quiet one; --benchmark_repetitions=N (passed through) reports medians.
+# Usage: bench/run.sh [BUILD_DIR] [extra bench_solver arguments]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${1:-build}
+shift $(( $# > 0 ? 1 : 0 ))
+[ -x "$BUILD/bench/bench_solver" ] || cmake --build "$BUILD" --target bench_solver -j "$(nproc)"
+json=$(mktemp)
+trap 'rm -f "$json"' EXIT
+"$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak' --benchmark_format=json \
+    --benchmark_out="$json" --benchmark_out_format=json "$@" > /dev/null
+PY=python3
+[ -x /usr/bin/python3 ] && PY=/usr/bin/python3
+"$PY" - "$json" << 'PYEOF'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+ctx = doc["context"]
+print(f"# bench_solver BM_DamBreak, {ctx['date']}, {ctx['num_cpus']} CPUs at {ctx['mhz_per_cpu']} MHz,"
+      f" load average {' '.join(f'{x:.2f}' for x in ctx.get('load_avg', []))}")
+print()
+print("| dx (m) | threads | particles | ms/step | M particle-steps/s | fluid pairs | boundary | neighbours | integrate | peak RSS (B/particle) |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+rows = [b for b in doc["benchmarks"] if b.get("run_type") == "iteration" or b.get("aggregate_name") == "median"]
+for b in rows:
+    if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+        continue
+    parts = dict(p.split(":") for p in b["run_name"].split("/")[1:] if ":" in p)
+    dx = int(parts["dx_um"]) * 1e-6
+    print(f"| {dx:g} | {parts['threads']} | {b['particles']:.0f} | {b['real_time']:.3g} | "
+          f"{b['particle_steps/s'] / 1e6:.2f} | {b['share_fluid_forces']:.0%} | "
+          f"{b['share_boundary_force']:.0%} | {b['share_neighbours']:.0%} | {b['share_integrate']:.0%} | "
+          f"{b['peak_rss_B/particle']:.0f} |")
+PYEOF
