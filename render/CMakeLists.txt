@@ -5,6 +5,8 @@ add_library(sph_render STATIC
     src/gl_context.cpp
     src/text.cpp
     src/renderer.cpp
+    src/field.cpp
+    src/field_pass.cpp
     src/figure.cpp)
 target_include_directories(sph_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_render

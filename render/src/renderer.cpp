@@ -2,7 +2,8 @@
 // with row flip, CPU overlays.
 #include "sph/render/renderer.hpp"
 
-#include "gl.hpp"
+#include "field_pass.hpp"
+#include "gl_program.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "sph/error.hpp"
+#include "sph/render/field.hpp"
 
 namespace sph::render {
 
@@ -58,22 +60,7 @@ std::string formatTick(double v, double step) {
     return buf;
 }
 
-// ---------------------------------------------------------------- GL helpers
-
-GLuint compileShader(GLenum type, const char* src) {
-    GLuint sh = glCreateShader(type);
-    glShaderSource(sh, 1, &src, nullptr);
-    glCompileShader(sh);
-    GLint ok = 0;
-    glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[2048] = {0};
-        glGetShaderInfoLog(sh, sizeof log, nullptr, log);
-        glDeleteShader(sh);
-        throw Error(std::string("renderer: GLSL shader failed to compile: ") + log);
-    }
-    return sh;
-}
+// ---------------------------------------------------------------- particle discs
 
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_disc;  // centre x, y (pixels, y down), radius (pixels)
@@ -131,6 +118,28 @@ void checkSettings(const RenderSettings& s) {
         throw InputError("render.style = \"" + s.style +
                          "\" is unknown; allowed values: \"color\", \"paper\"");
     }
+    if (s.mode != "particles" && s.mode != "field") {
+        throw InputError("render.mode = \"" + s.mode +
+                         "\" is unknown; allowed values: \"particles\", \"field\"");
+    }
+    if (s.mode == "field") {
+        (void)fieldKernel(s.kernel);
+        if (!(s.field_threshold > 0) || !(s.field_threshold < 1)) {
+            throw InputError("render.field_threshold = " + std::to_string(s.field_threshold) +
+                             " must lie between 0 and 1 (exclusive)");
+        }
+    }
+}
+
+/// Frame pixels per texel of the field's sums. The sums are smooth on the scale of h, so they
+/// need not be evaluated on every pixel: every step-th one, interpolated bilinearly in between,
+/// with h spanning at least 2.5 steps. Measured on a lattice (cubic spline, h = 1.3 dx) at
+/// h = 2.5 steps, the bilinear error is at most 0.017 in the fluid fraction (the surface moves
+/// by 0.03 dx: its slope there is 0.56 per dx) and 0.036 rho0 g dx in a hydrostatic pressure,
+/// both far below one colour level; it falls as (step / h)^2. The fragments, the cost, fall as
+/// 1 / step^2.
+int fieldGridStep(double h_px) {
+    return std::clamp(static_cast<int>(std::floor(h_px / 2.5)), 1, 8);
 }
 
 } // namespace
@@ -315,26 +324,15 @@ struct Renderer::Gl {
     GLint u_size = -1;
     int fbo_w = 0, fbo_h = 0;
     std::vector<DiscInstance> instances;
+    std::vector<SplatInstance> splats;
+    FieldPass field;
     std::vector<std::uint8_t> readback;
     std::vector<Rgb> lut; ///< colour map sampled for the fluid colours
     std::string lut_name;
+    std::uint64_t lut_version = 0; ///< counts the rebuilds of `lut`
 
     void init() {
-        GLuint vs = compileShader(GL_VERTEX_SHADER, kVertexShader);
-        GLuint fs = compileShader(GL_FRAGMENT_SHADER, kFragmentShader);
-        program = glCreateProgram();
-        glAttachShader(program, vs);
-        glAttachShader(program, fs);
-        glLinkProgram(program);
-        glDeleteShader(vs);
-        glDeleteShader(fs);
-        GLint ok = 0;
-        glGetProgramiv(program, GL_LINK_STATUS, &ok);
-        if (!ok) {
-            char log[2048] = {0};
-            glGetProgramInfoLog(program, sizeof log, nullptr, log);
-            throw Error(std::string("renderer: GLSL program failed to link: ") + log);
-        }
+        program = gl::linkProgram(kVertexShader, kFragmentShader);
         u_size = glGetUniformLocation(program, "u_size");
         glGenVertexArrays(1, &vao);
         glGenBuffers(1, &vbo);
@@ -348,6 +346,7 @@ struct Renderer::Gl {
                               reinterpret_cast<const void*>(offsetof(DiscInstance, rgba)));
         glVertexAttribDivisor(1, 1);
         glBindVertexArray(0);
+        field.init();
     }
 
     void ensureTarget(int w, int h) {
@@ -380,6 +379,7 @@ struct Renderer::Gl {
     }
 
     void release() {
+        field.release();
         if (program) {
             glDeleteProgram(program);
             glDeleteVertexArrays(1, &vao);
@@ -458,6 +458,7 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
             lut[i] = cmap(static_cast<double>(i) / (kLut - 1));
         }
         gl_->lut_name = s.colormap;
+        ++gl_->lut_version;
     }
     enum class Q {
         Pressure,
@@ -483,7 +484,33 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
         t = t > 0 ? (t < 1 ? t : 1) : 0; // also maps NaN to 0
         return lut[static_cast<std::size_t>(t * (kLut - 1) + 0.5)];
     };
-    for (int pass = 0; pass < 2; ++pass) {
+    // Field mode: the fluid becomes kernel splats (field_pass.hpp), drawn before the boundary
+    // discs, which then lie on top as solid bodies.
+    const bool field = s.mode == "field";
+    auto& splats = gl_->splats;
+    splats.clear();
+    FieldKernel kernel = FieldKernel::CubicSpline;
+    int field_step = 1;
+    if (field) {
+        kernel = fieldKernel(s.kernel);
+        const double h = smoothingLength(snap, s);
+        const double h_px = h / cam.metres_per_pixel;
+        field_step = fieldGridStep(h_px);
+        // m sigma(h), m = rho0 dx^2: both kernels' polynomials are 1 at q = 0, so W(0) = sigma.
+        const double sigma_mass = kernelW(kernel, 0.0, h) * snap.rho0 * snap.dx * snap.dx;
+        splats.reserve(snap.size());
+        for (std::size_t i = 0; i < snap.size(); ++i) {
+            if (snap.kind[i] != ParticleKind::Fluid || !(snap.rho[i] > 0)) {
+                continue;
+            }
+            const double t =
+                q == Q::Type ? 0.0 : (particleQuantity(snap, i, cs.quantity) - cs.min) * inv_range;
+            splats.push_back({static_cast<float>(cam.px(snap.x[i])),
+                              static_cast<float>(cam.py(snap.y[i])), static_cast<float>(h_px),
+                              static_cast<float>(sigma_mass / snap.rho[i]), static_cast<float>(t)});
+        }
+    }
+    for (int pass = 0; pass < (field ? 1 : 2); ++pass) {
         const ParticleKind want = pass == 0 ? ParticleKind::Boundary : ParticleKind::Fluid;
         const auto radius = static_cast<float>(want == ParticleKind::Boundary ? r_wall : r_fluid);
         for (std::size_t i = 0; i < snap.size(); ++i) {
@@ -499,13 +526,42 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
     }
 
     context_->makeCurrent();
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    if (field) {
+        gl_->field.accumulate(splats, kernel, width, height, field_step);
+    }
     gl_->ensureTarget(width, height);
     glBindFramebuffer(GL_FRAMEBUFFER, gl_->fbo);
     glViewport(0, 0, width, height);
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_CULL_FACE);
     glClearColor(background[0] / 255.f, background[1] / 255.f, background[2] / 255.f, 1.f);
     glClear(GL_COLOR_BUFFER_BIT);
+    if (field && !splats.empty()) {
+        FieldPass::Resolve r;
+        r.threshold = s.field_threshold;
+        r.solid = paper || q == Q::Type;
+        r.solid_color = paper ? kBlack : type_fluid;
+        r.lut = &lut;
+        r.lut_version = gl_->lut_version;
+        // Where the fraction can be non-zero: the splats' supports (2h), grown by one texel of
+        // the sums and one pixel of the coverage ramp.
+        float x0 = splats[0].x, x1 = x0, y0 = splats[0].y, y1 = y0;
+        for (const SplatInstance& sp : splats) {
+            x0 = std::min(x0, sp.x);
+            x1 = std::max(x1, sp.x);
+            y0 = std::min(y0, sp.y);
+            y1 = std::max(y1, sp.y);
+        }
+        const double reach = 2.0 * splats[0].h + field_step + 1.0;
+        auto clampTo = [](double v, int hi) {
+            return static_cast<int>(std::clamp(v, 0.0, double(hi)));
+        };
+        r.x0 = clampTo(std::floor(x0 - reach), width);
+        r.y0 = clampTo(std::floor(y0 - reach), height);
+        r.x1 = clampTo(std::ceil(x1 + reach), width);
+        r.y1 = clampTo(std::ceil(y1 + reach), height);
+        gl_->field.resolve(r);
+    }
     if (!inst.empty()) {
         glEnable(GL_BLEND);
         glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);

@@ -7,6 +7,10 @@
 namespace sph {
 
 struct RenderSettings {
+    /// "particles" (a disc per particle) or "field" (the colour quantity interpolated with the
+    /// run's kernel onto the pixels, drawn where the interpolated fluid fraction says there is
+    /// fluid; render/include/sph/render/field.hpp)
+    std::string mode = "particles";
     std::string style = "color";       ///< "color" (colour map) or "paper" (black on white)
     std::string colormap = "viridis";  ///< "viridis", "coolwarm" (diverging), "grey"
     std::string color_by = "pressure"; ///< "pressure", "speed", "density", "type"
@@ -22,6 +26,12 @@ struct RenderSettings {
     std::string title; ///< optional title drawn on frames; empty = none
     int width = 1280;  ///< frame size in pixels
     int height = 720;
+    // Field mode: what the case says about the kernel (a snapshot does not carry it).
+    std::string kernel = "cubic_spline"; ///< physics.kernel: "cubic_spline" or "wendland_c2"
+    double h_factor = 1.3;               ///< h = h_factor dx when the snapshot carries no h
+    /// A pixel is fluid where sum_j m_j/rho_j W >= this. 0.5: on a lattice the sum falls to 1/2
+    /// half a spacing beyond the outermost particles, which is where the fluid's volume ends.
+    double field_threshold = 0.5;
 };
 
 struct OutputPlan {

@@ -1,6 +1,6 @@
 #pragma once
-// Snapshot -> Image: particles drawn with OpenGL (OSMesa/llvmpipe, headless), overlays (colour
-// bar, labels, axes) drawn on the CPU image after read-back.
+// Snapshot -> Image: particles (or the SPH-interpolated field) drawn with OpenGL (OSMesa/llvmpipe,
+// headless), overlays (colour bar, labels, axes) drawn on the CPU image after read-back.
 #include <memory>
 #include <string>
 
@@ -80,6 +80,11 @@ std::string timeLabel(double t);
 ///    colour bar. Boundary particles use boundary_color; the background is `background`.
 ///  - style "paper": black particles on white, no colour map or colour bar, fluid discs drawn at
 ///    75% of dx so the particle lattice stays readable in print, walls at full spacing.
+///  - mode "field" (render.mode): instead of discs, the fluid is the colour quantity interpolated
+///    with the run's kernel onto the pixels (Shepard-normalised, sph/render/field.hpp), drawn
+///    where the interpolated fluid fraction reaches field_threshold, with a one-pixel coverage
+///    ramp across that contour; boundary particles are drawn on top as discs. color_by "type"
+///    and style "paper" fill the fluid in one colour (type colour, black).
 ///  - overlays: colour bar (colorbar), "t = 0.30 s" (time_label), title, axes in metres (axes).
 /// The output is byte-identical for the same input whatever LP_NUM_THREADS is.
 class Renderer {
