@@ -644,6 +644,10 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
         fail(s.where("output", rs.width % 2 ? "width" : "height"),
              fmt::format("output.width and output.height must be even for H.264 video (got {}x{})",
                          rs.width, rs.height));
+    rs.mode = s.str("render", "mode");
+    rs.field_threshold = s.num("render", "field_threshold");
+    rs.kernel = kernel; // the field image interpolates with the run's own kernel and h
+    rs.h_factor = cfg.h_factor;
     rs.style = s.str("render", "style");
     rs.colormap = s.str("render", "colormap");
     rs.color_by = s.str("render", "color_by");

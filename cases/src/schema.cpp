@@ -73,6 +73,8 @@ std::vector<KeySpec> makeKeys() {
         {"output", "figure_width", T::Int, "1800", "", 200, 16384, false, false, {}, "px", "figure sheet width"},
         {"output", "crf", T::Int, "20", "", 0, 51, false, false, {}, "", "H.264 constant rate factor (lower = better)"},
 
+        {"render", "mode", T::String, "\"particles\"", "", -kInf, kInf, false, false, {"particles", "field"}, "", "a disc per particle, or the colour quantity interpolated with the run's kernel onto the pixels (SPH field image, fluid where the fluid fraction reaches render.field_threshold)"},
+        {"render", "field_threshold", T::Float, "0.5", "", 0, 1, true, true, {}, "", "field mode: a pixel is fluid where sum m/rho W reaches this (0.5 puts the surface where the fluid's volume ends)"},
         {"render", "style", T::String, "\"color\"", "", -kInf, kInf, false, false, {"color", "paper"}, "", "colour map, or black on white like the paper"},
         {"render", "colormap", T::String, "\"viridis\"", "", -kInf, kInf, false, false, {"viridis", "coolwarm", "grey"}, "", "fluid colour map"},
         {"render", "color_by", T::String, "\"pressure\"", "", -kInf, kInf, false, false, {"pressure", "speed", "density", "type"}, "", "quantity the fluid is coloured by"},

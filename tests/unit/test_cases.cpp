@@ -94,6 +94,29 @@ TEST(Cases, OverridesApplyWithTheSameChecks) {
     EXPECT_NE(type.find("must be a number"), std::string::npos) << type;
 }
 
+// Field images interpolate with the run's own kernel and smoothing length: the loader hands
+// physics.kernel and particles.h_factor to the render settings (a .sphsnap stores neither).
+TEST(Cases, FieldModeGetsTheRunsKernel) {
+    const auto plain = sph::loadSceneFromString(kMinimal, "mini.toml");
+    EXPECT_EQ(plain.render.mode, "particles");
+    EXPECT_EQ(plain.render.kernel, "cubic_spline");
+    EXPECT_DOUBLE_EQ(plain.render.h_factor, 1.3);
+    EXPECT_DOUBLE_EQ(plain.render.field_threshold, 0.5);
+    const auto sc = sph::loadSceneFromString(kMinimal, "mini.toml",
+                                             {sph::parseOverride("render.mode=field"),
+                                              sph::parseOverride("physics.kernel=wendland_c2"),
+                                              sph::parseOverride("particles.h_factor=1.5"),
+                                              sph::parseOverride("render.field_threshold=0.3")});
+    EXPECT_EQ(sc.render.mode, "field");
+    EXPECT_EQ(sc.render.kernel, "wendland_c2");
+    EXPECT_DOUBLE_EQ(sc.render.h_factor, 1.5);
+    EXPECT_DOUBLE_EQ(sc.render.field_threshold, 0.3);
+    const std::string mode = errorOf(kMinimal, {sph::parseOverride("render.mode=fields")});
+    EXPECT_NE(mode.find("particles, field"), std::string::npos) << mode;
+    const std::string thr = errorOf(kMinimal, {sph::parseOverride("render.field_threshold=1")});
+    EXPECT_NE(thr.find("out of range"), std::string::npos) << thr;
+}
+
 TEST(Cases, ArrayEntriesCanBeOverridden) {
     const auto sc = sph::loadSceneFromString(kMinimal, "mini.toml",
                                              {sph::parseOverride("fluid.0.max=[0.2, 0.1]")});
