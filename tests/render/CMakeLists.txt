@@ -7,3 +7,6 @@ sph_add_gtest(test_compare LABEL render SOURCES test_compare.cpp LIBS sph_media)
 sph_add_gtest(render_resize_tests LABEL render SOURCES test_resize.cpp LIBS sph_media)
 sph_add_gtest(test_png_encodings LABEL render SOURCES test_png_encodings.cpp
               LIBS sph_media PNG::PNG)
+# Field mode: kernels against the solver's (solver/include/sph/kernel.hpp, header only), the CPU
+# reference of the interpolation, and the GPU image against both.
+sph_add_gtest(test_field LABEL render SOURCES test_field.cpp LIBS sph_render sph_media sph_solver)

@@ -317,6 +317,9 @@ TEST(Renderer, Gallery) {
     st.range_max = 5886;
     st.title = "Dam break (synthetic)";
     media::writePng((outDir() / "pressure.png").string(), r.draw(s, st));
+    st.mode = "field";
+    media::writePng((outDir() / "pressure_field.png").string(), r.draw(s, st));
+    st.mode = "particles";
     st.color_by = "speed";
     st.range_max = 2.5;
     st.colormap = "coolwarm";
@@ -340,13 +343,19 @@ TEST(DeterminismChild, Render) {
     st.range_max = 5886;
     st.axes = true;
     st.title = "determinism";
-    const Image img = r.draw(synth::makeDamBreak(0.005), st);
+    const Snapshot snap = synth::makeDamBreak(0.005);
+    const Image img = r.draw(snap, st);
     std::ofstream f(out, std::ios::binary);
     f.write(reinterpret_cast<const char*>(img.pixels.data()),
             static_cast<std::streamsize>(img.pixels.size()));
+    // Field mode: float sums blended in the order of the splats, then normalised.
+    st.mode = "field";
+    const Image field = r.draw(snap, st);
+    f.write(reinterpret_cast<const char*>(field.pixels.data()),
+            static_cast<std::streamsize>(field.pixels.size()));
 }
 
-TEST(Determinism, SameBytesForAnyThreadCount) {
+TEST(Determinism, SameBytesForAnyThreadCount) { // both render modes
     // llvmpipe reads LP_NUM_THREADS once per process, so each thread count gets a fresh child.
     auto run = [](const std::string& threads) {
         const fs::path out =
@@ -381,7 +390,7 @@ TEST(Determinism, SameBytesForAnyThreadCount) {
     };
     const std::string one = run("1");
     const std::string four = run("4");
-    ASSERT_EQ(one.size(), 640u * 360u * 3u);
+    ASSERT_EQ(one.size(), 2u * 640u * 360u * 3u); // particle mode, then field mode
     EXPECT_TRUE(one == four) << "llvmpipe output differs between LP_NUM_THREADS=1 and 4";
     const std::string zero = run("0"); // 0 = rasterise on the calling thread
     EXPECT_TRUE(one == zero);
