@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "sph/media/png.hpp"
@@ -44,6 +45,43 @@ BENCHMARK(BM_Draw)
     ->Args({1280, 720, 100000})
     ->Args({1920, 1080, 6000})
     ->Args({1920, 1080, 100000})
+    ->Unit(benchmark::kMillisecond);
+
+/// CPU seconds of the whole process (every thread: llvmpipe rasterises on its own threads,
+/// which Google Benchmark's "CPU" column, the main thread's, does not see).
+double processCpuSeconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Particle mode against field mode (render.mode) on one scene. args: width, height, particles,
+// mode (0 = particles, 1 = field). The lattice fills the frame's domain, so every field splat
+// lands on pixels: the field's worst case for its particle count.
+void BM_DrawMode(benchmark::State& state) {
+    const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+    sph::render::Renderer r(w, h);
+    const sph::Snapshot snap = sph::synth::makeLattice(static_cast<std::size_t>(state.range(2)));
+    auto st = settings();
+    st.mode = state.range(3) ? "field" : "particles";
+    const double cpu0 = processCpuSeconds();
+    for (auto _ : state) {
+        sph::Image img = r.draw(snap, st);
+        benchmark::DoNotOptimize(img.pixels.data());
+    }
+    // ms of CPU per frame summed over all threads: less sensitive to other load on the machine
+    // than the wall time when the cores are shared.
+    state.counters["all_threads_cpu_ms"] =
+        1e3 * (processCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
+    state.counters["particles"] = static_cast<double>(snap.size());
+    state.SetLabel(st.mode);
+}
+BENCHMARK(BM_DrawMode)
+    ->Args({1280, 720, 10000, 0})
+    ->Args({1280, 720, 10000, 1})
+    ->Args({1920, 1080, 100000, 0})
+    ->Args({1920, 1080, 100000, 1})
     ->Unit(benchmark::kMillisecond);
 
 void BM_WritePng(benchmark::State& state) {
