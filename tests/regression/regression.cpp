@@ -142,6 +142,11 @@ Image renderFrame(const RunResult& run, const Snapshot& snap, const RenderSettin
     return rendererFor(run.scene.render.width, run.scene.render.height).draw(snap, settings);
 }
 
+RenderSettings fieldMode(RenderSettings settings) {
+    settings.mode = "field";
+    return settings;
+}
+
 Image renderFigure(const RunResult& run, const std::vector<Snapshot>& panels) {
     const Scene& sc = run.scene;
     return render::composeFigure(rendererFor(sc.render.width, sc.render.height), panels, sc.render,

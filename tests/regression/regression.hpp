@@ -59,6 +59,8 @@ const RunResult& cachedRun(const RunSpec& spec);
 /// A frame at the scene's output size (400x300) with the scene's render settings, or `settings`.
 Image renderFrame(const RunResult& run, const Snapshot& snap);
 Image renderFrame(const RunResult& run, const Snapshot& snap, const RenderSettings& settings);
+/// `settings` with render.mode = "field" (the field-mode references and controls).
+RenderSettings fieldMode(RenderSettings settings);
 /// The case's figure sheet of the given snapshots (1800 px wide, the renderer's minimum).
 Image renderFigure(const RunResult& run, const std::vector<Snapshot>& panels);
 

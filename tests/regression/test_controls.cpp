@@ -163,6 +163,45 @@ TEST(ImageControls, BoundaryColourChangedFails) {
     }
 }
 
+// Field mode (render.mode = "field"): the pressure range shifted by a fraction of its width,
+// on the hydrostatic column at t = 0 and on the surge at 0.3 s. As the references are drawn
+// (colour bar on), the bar's tick labels move with any shift: 1 % must fail. The field alone
+// (colour bar off) shows a shift once its colours move by more than the comparison's 16-level
+// channel tolerance: 5 % must fail; 1..3 % are logged (measured: 0..3 px, i.e. they pass).
+TEST(ImageControls, FieldPressureRangeShiftedFails) {
+    for (double t : {0.0, 0.3}) {
+        const Snapshot& snap = dam().at(t);
+        for (const bool bar : {true, false}) {
+            RenderSettings s = fieldMode(dam().scene.render);
+            s.colorbar = bar;
+            const Image ref = renderFrame(dam(), snap, s);
+            for (double f : {0.01, 0.02, 0.03, 0.05, 0.1}) {
+                RenderSettings shifted = s;
+                const double d = f * (s.range_max - s.range_min);
+                shifted.range_min += d;
+                shifted.range_max += d;
+                const bool must_fail = bar || f >= 0.05;
+                char what[112];
+                std::snprintf(what, sizeof what, "field t = %.1f s, p range +%.0f %%%s%s", t,
+                              100 * f, bar ? "" : ", no bar", must_fail ? "" : " (logged)");
+                const auto r = measure(what, ref, renderFrame(dam(), snap, shifted));
+                if (must_fail) {
+                    EXPECT_GT(r.metric, kImageThreshold) << what;
+                }
+            }
+        }
+    }
+}
+
+// Field mode against its own case: the same pressure field drawn in particle mode is another
+// picture.
+TEST(ImageControls, FieldModeAgainstParticleModeFails) {
+    const Snapshot& snap = dam().at(0.0);
+    const auto r = measure("field mode vs particle mode, t = 0", renderFrame(dam(), snap),
+                           renderFrame(dam(), snap, fieldMode(dam().scene.render)));
+    EXPECT_GT(r.metric, kImageThreshold);
+}
+
 // ------------------------------------------------------------------ positive controls: must pass
 
 // The same run on 1 and on 2 OpenMP threads: the solver is deterministic by design, so the
@@ -235,6 +274,29 @@ TEST(ImageControls, SubPixelShiftOfAllParticlesPasses) {
         std::snprintf(what, sizeof what, "all particles shifted by %.2f px%s", f,
                       f > 0.2 ? " (logged only)" : "");
         const auto r = measure(what, ref, renderFrame(dam(), shifted));
+        if (f <= 0.2) {
+            EXPECT_LE(r.metric, kImageThreshold) << what;
+        }
+    }
+}
+
+// The same for field mode: every particle shifted by 0.1 and 0.2 pixel moves the smooth field
+// and its surface by as much, which must pass (larger shifts logged).
+TEST(ImageControls, FieldSubPixelShiftOfAllParticlesPasses) {
+    const Snapshot& snap = dam().at(0.3);
+    const RenderSettings s = fieldMode(dam().scene.render);
+    const double mpp = render::computeLayout(s.width, s.height, snap, s).camera.metres_per_pixel;
+    const Image ref = renderFrame(dam(), snap, s);
+    for (double f : {0.1, 0.2, 0.25, 0.5}) {
+        Snapshot shifted = snap;
+        for (std::size_t i = 0; i < shifted.size(); ++i) {
+            shifted.x[i] += f * mpp;
+            shifted.y[i] += f * mpp;
+        }
+        char what[64];
+        std::snprintf(what, sizeof what, "field, all particles shifted by %.2f px%s", f,
+                      f > 0.2 ? " (logged only)" : "");
+        const auto r = measure(what, ref, renderFrame(dam(), shifted, s));
         if (f <= 0.2) {
             EXPECT_LE(r.metric, kImageThreshold) << what;
         }

@@ -52,6 +52,20 @@ TEST(ReferenceImages, BoreT020) {
     checkFrame(bore(), 0.2);
 }
 
+// Field mode (render.mode = "field") of the same runs: the pressure interpolated with the run's
+// cubic spline onto the pixels. At t = 0 the smooth hydrostatic gradient of the column and its
+// sharp free surface; at 0.3 s the surge at the obstacle.
+TEST(ReferenceImages, DamBreakFieldInitial) {
+    const RunResult& run = cachedRun(damBreak());
+    EXPECT_TRUE(matchesReferenceImage("dam_break_field_t0.00",
+                                      renderFrame(run, run.at(0.0), fieldMode(run.scene.render))));
+}
+TEST(ReferenceImages, DamBreakFieldT030) {
+    const RunResult& run = cachedRun(damBreak());
+    EXPECT_TRUE(matchesReferenceImage("dam_break_field_t0.30",
+                                      renderFrame(run, run.at(0.3), fieldMode(run.scene.render))));
+}
+
 // Figure sheet of the dam break at 0, 0.1 and 0.3 s: panel layout, shared colour bar, panel
 // labels and the title (1800 x 352 px, the sheet's minimum width). Same threshold, 3e-5 of its
 // 633600 pixels = 19 px: about one fluid particle's disc (~6 px across on these panels).
