@@ -84,6 +84,30 @@ BENCHMARK(BM_DrawMode)
     ->Args({1920, 1080, 100000, 1})
     ->Unit(benchmark::kMillisecond);
 
+// The same on a dam-break-like scene: a 0.6 m column of 100 x 100 = 10 000 fluid particles
+// (dx = 6 mm) in a 1.6 m tank with walls. args: width, height, mode (0 = particles, 1 = field).
+void BM_DrawModeDamBreak(benchmark::State& state) {
+    const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+    sph::render::Renderer r(w, h);
+    const sph::Snapshot snap = sph::synth::makeDamBreak(0.006);
+    auto st = settings();
+    st.range_max = 5886;
+    st.mode = state.range(2) ? "field" : "particles";
+    const double cpu0 = processCpuSeconds();
+    for (auto _ : state) {
+        sph::Image img = r.draw(snap, st);
+        benchmark::DoNotOptimize(img.pixels.data());
+    }
+    state.counters["all_threads_cpu_ms"] =
+        1e3 * (processCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
+    state.counters["particles"] = static_cast<double>(snap.size());
+    state.SetLabel(st.mode);
+}
+BENCHMARK(BM_DrawModeDamBreak)
+    ->Args({1280, 720, 0})
+    ->Args({1280, 720, 1})
+    ->Unit(benchmark::kMillisecond);
+
 void BM_WritePng(benchmark::State& state) {
     sph::render::Renderer r(1280, 720);
     const sph::Image img = r.draw(sph::synth::makeLattice(6000), settings());
