@@ -269,15 +269,4 @@ void FieldPass::resolve(const Resolve& r) {
     glBindTexture(GL_TEXTURE_2D, 0);
 }
 
-std::vector<float> FieldPass::readAccumulation() const {
-    std::vector<float> out(static_cast<std::size_t>(tex_w_) * tex_h_ * 2);
-    if (!fbo_) {
-        return out;
-    }
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-    glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, tex_w_, tex_h_, GL_RG, GL_FLOAT, out.data());
-    return out;
-}
-
 } // namespace sph::render

@@ -53,11 +53,6 @@ public:
     /// set up by this call), reading the target of the last accumulate().
     void resolve(const Resolve& r);
 
-    /// The accumulated sums (V A W, V W) of the last accumulate(), rows bottom-up, for tests.
-    std::vector<float> readAccumulation() const;
-    int targetWidth() const { return tex_w_; }
-    int targetHeight() const { return tex_h_; }
-
 private:
     void ensureTarget(int w, int h);
     void uploadLut(const std::vector<Rgb>& lut);
