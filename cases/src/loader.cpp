@@ -604,13 +604,13 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
 
     OutputPlan& op = sc.output;
     // Panels after time.end are dropped with a note, so that shortening a run is one --set.
-    std::vector<double> dropped;
+    std::vector<double> late_panels;
     for (double t : s.list("output", "times"))
-        (t > tp.end + 1e-12 ? dropped : op.times).push_back(t);
-    if (!dropped.empty())
+        (t > tp.end + 1e-12 ? late_panels : op.times).push_back(t);
+    if (!late_panels.empty())
         sc.notes.push_back(fmt::format("output.times: {} panel(s) after time.end = {} s dropped "
                                        "({} s); the figure shows the other {}",
-                                       dropped.size(), tp.end, fmt::join(dropped, ", "),
+                                       late_panels.size(), tp.end, fmt::join(late_panels, ", "),
                                        op.times.size()));
     std::sort(op.times.begin(), op.times.end());
     op.frame_interval = s.num("output", "frame_interval");

@@ -128,10 +128,6 @@ double frontDifference(const fs::path& a, const fs::path& b) {
     return NAN;
 }
 
-std::string fmtValue(const std::optional<double>& v, const char* f = "{:.4g}") {
-    return v ? fmt::format(fmt::runtime(f), *v) : std::string();
-}
-
 } // namespace
 
 Vary parseVary(const std::string& text) {
@@ -203,7 +199,7 @@ std::vector<PlannedRun> expandRuns(const std::vector<Vary>& vary, bool zip) {
         std::string id = fmt::format("{:03d}", k + 1);
         for (std::size_t d = 0; d < vary.size(); ++d) {
             r.values.emplace_back(vary[d].key, vary[d].values[idx[d]]);
-            id += "-" + slug(shortKey(vary[d].key)) + "=" + slug(vary[d].values[idx[d]]);
+            id += fmt::format("-{}={}", slug(shortKey(vary[d].key)), slug(vary[d].values[idx[d]]));
         }
         r.id = id;
         runs.push_back(std::move(r));
@@ -258,8 +254,9 @@ void writePlan(const fs::path& dir, const SweepPlan& plan, const fs::path& exe) 
             writeFileAtomic(rd / "case.toml", cases[k]);
         std::string line;
         for (const auto& a : jobArguments(dir, plan, plan.runs[k], exe))
-            line += (line.empty() ? "" : " ") + shellQuote(a);
-        jobs += line + " > " + shellQuote((fs::absolute(rd) / "log.txt").string()) + " 2>&1\n";
+            line += fmt::format("{}{}", line.empty() ? "" : " ", shellQuote(a));
+        jobs += fmt::format("{} > {} 2>&1\n", line,
+                            shellQuote((fs::absolute(rd) / "log.txt").string()));
     }
     writeFileAtomic(dir / "jobs.txt", jobs);
     writeFileAtomic(dir / "sweep.slurm",
@@ -488,8 +485,9 @@ void writeSweepTables(const fs::path& dir, const SweepPlan& plan, const SweepRes
         csv += r.run + "," + r.status;
         md += "| " + r.run + " | " + r.status + " |";
         for (const auto& [k, v] : r.values) {
-            csv += "," + csvCell(v);
-            md += " " + v + " |";
+            csv += ',';
+            csv += csvCell(v);
+            md += fmt::format(" {} |", v);
         }
         const bool ran = r.status == "completed" || r.status == "unstable";
         const std::string nums = ran ? fmt::format("{},{},{:.4g},{:.4g}", r.particles, r.steps,
@@ -502,8 +500,9 @@ void writeSweepTables(const fs::path& dir, const SweepPlan& plan, const SweepRes
         for (const auto& e : res.error_columns) {
             const auto it = r.errors.find(e);
             const std::optional<double> v = it == r.errors.end() ? std::nullopt : it->second;
-            csv += "," + fmtValue(v, "{:.6g}");
-            md += " " + fmtValue(v) + " |";
+            const std::string cell = v ? fmt::format("{:.6g}", *v) : std::string();
+            csv += fmt::format(",{}", cell);
+            md += fmt::format(" {} |", v ? fmt::format("{:.4g}", *v) : std::string());
         }
         csv += "," + csvCell(r.diagnosis) + "," + csvCell(r.dir) + "\n";
         md += "\n";
