@@ -256,7 +256,8 @@ std::vector<Metrics> readMetricsRows(const fs::path& run_dir) {
         {"bore_x", &Metrics::bore_x},
         {"bore_height", &Metrics::bore_height},
         {"p_bottom_ratio", &Metrics::p_bottom_ratio},
-        {"p_spread", &Metrics::p_spread}};
+        {"p_spread", &Metrics::p_spread},
+        {"wall_layer_excess", &Metrics::wall_layer_excess}};
     std::vector<Metrics> rows;
     for (const std::string& line : lines) {
         std::vector<std::string> cells;

@@ -23,6 +23,38 @@ int fluidNeighbours(const Simulation& sim, std::size_t i) {
     return count;
 }
 
+/// wall_layer_excess (Metrics) at the side walls of the containment box.
+double wallLayerExcess(const Simulation& sim, const MetricsSpec& spec) {
+    const Bounds& c = sim.containment();
+    const Bounds& d = sim.domain();
+    if (c.xmin == d.xmin && c.xmax == d.xmax)
+        return 0.0; // no walls contain the fluid
+    const ParticleSet& s = sim.particles();
+    const double dx = sim.config().dx, half = 0.5 * dx;
+    // Distances from the walls' particle lines: the first fluid column stands about one
+    // spacing off the line, so [0.5, 1.5) dx holds it and [3.5, 4.5) dx the column three
+    // spacings further in.
+    double top[2][2];
+    for (auto& side : top)
+        side[0] = side[1] = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < s.n_fluid; ++i) {
+        if (s.lost[i])
+            continue;
+        const double dist[2] = {(s.x[i] - c.xmin) / dx, (c.xmax - s.x[i]) / dx};
+        for (int w = 0; w < 2; ++w) {
+            const int band = dist[w] < 1.5 ? 0 : (dist[w] >= 3.5 && dist[w] < 4.5) ? 1 : -1;
+            if (band >= 0 && s.y[i] + half > top[w][band] &&
+                fluidNeighbours(sim, i) >= spec.min_neighbours)
+                top[w][band] = s.y[i] + half;
+        }
+    }
+    double excess = 0;
+    for (const auto& side : top) // fluid against the wall, and a surface to compare with
+        if (std::isfinite(side[0]) && std::isfinite(side[1]))
+            excess = std::max(excess, side[0] - side[1]);
+    return excess;
+}
+
 } // namespace
 
 Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
@@ -49,6 +81,7 @@ Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
         ++out.n_fluid_inside;
     }
     out.umax = std::sqrt(umax2);
+    out.wall_layer_excess = wallLayerExcess(sim, spec);
     if (spec.kind == MetricsSpec::Kind::DamBreak) {
         double front = -std::numeric_limits<double>::infinity(), column = 0;
         for (std::size_t i = 0; i < s.n_fluid; ++i) {
@@ -133,7 +166,8 @@ Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
 }
 
 std::string metricsCsvHeader(const MetricsSpec& spec) {
-    std::string h = "t,dt,steps,ekin,epot,eint,umax,rho_min,rho_max,n_fluid_inside";
+    std::string h = "t,dt,steps,ekin,epot,eint,umax,rho_min,rho_max,n_fluid_inside,"
+                    "wall_layer_excess";
     if (spec.kind == MetricsSpec::Kind::DamBreak)
         h += ",front_x,column_height";
     else if (spec.kind == MetricsSpec::Kind::Bore)
@@ -144,9 +178,10 @@ std::string metricsCsvHeader(const MetricsSpec& spec) {
 }
 
 std::string metricsCsvRow(const Metrics& m, const MetricsSpec& spec) {
-    std::string r = fmt::format("{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}",
-                                m.t, m.dt, m.steps, m.ekin, m.epot, m.eint, m.umax, m.rho_min,
-                                m.rho_max, m.n_fluid_inside);
+    std::string r =
+        fmt::format("{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g}", m.t,
+                    m.dt, m.steps, m.ekin, m.epot, m.eint, m.umax, m.rho_min, m.rho_max,
+                    m.n_fluid_inside, m.wall_layer_excess);
     if (spec.kind == MetricsSpec::Kind::DamBreak)
         r += fmt::format(",{:.9g},{:.9g}", m.front_x, m.column_height);
     else if (spec.kind == MetricsSpec::Kind::Bore)

@@ -254,3 +254,45 @@ TEST(WallLayer, HydrostaticTankBottomRows) {
 }
 
 } // namespace
+
+namespace {
+
+TEST(WallLayer, ExcessMetricSeesTheForceOnlyLayer) {
+    // wall_layer_excess (metrics.csv): how far the fluid column next to a side wall stands above
+    // the column three spacings further in. Target (accuracy near walls): at most one spacing
+    // at every output time, dx = 0.01. Window, from the physics and the run's own data: until
+    // the surge front reaches the far wall (front_x within 4 dx of x = 1.5 m); after that the
+    // water running up that wall is a thin jet, which the metric measures too, and is physical.
+    // Asserted: the control -- the force-only wall holds the known layer (about 5 particles
+    // high), so the metric must see more than 3 spacings there. Printed for the record, not
+    // asserted: the Adami wall's series, which meets the target at every row but one (measured:
+    // 0.1 dx, with one 3.5 dx row at t = 0.31 s), so the target is not met yet.
+    const double dx = 0.01, far_wall = 1.5;
+    for (const std::string model : {"force_only", "adami"}) {
+        const auto run = sph::testing::runCase(
+            "cases/dam_break.toml",
+            {sph::parseOverride("time.end=0.45"), sph::parseOverride("output.times=[]"),
+             sph::parseOverride(fmt::format("particles.dx={}", dx)),
+             sph::parseOverride("physics.wall_model=" + model),
+             sph::parseOverride("output.metrics_interval=0.01")});
+        double worst = 0, worst_t = 0;
+        std::string series;
+        for (const auto& m : run.rows) {
+            if (m.front_x >= far_wall - 4 * dx)
+                break;
+            series += fmt::format(" {:.2f}:{:.1f}", m.t, m.wall_layer_excess / dx);
+            if (m.wall_layer_excess > worst) {
+                worst = m.wall_layer_excess;
+                worst_t = m.t;
+            }
+        }
+        fmt::print("wall_layer_excess / dx, {} wall (t: excess):{}\n  worst {:.2f} dx at t = "
+                   "{:.2f} s\n",
+                   model, series, worst / dx, worst_t);
+        if (model == "force_only")
+            EXPECT_GT(worst, 3 * dx)
+                << "the metric no longer sees the force-only wall's layer:" << series;
+    }
+}
+
+} // namespace

@@ -26,6 +26,12 @@ struct Metrics {
     double ekin = 0, epot = 0, eint = 0; ///< J per metre of depth (2D)
     double umax = 0, rho_min = 0, rho_max = 0;
     std::size_t n_fluid_inside = 0;
+    /// Fluid standing on a side wall (m): the surface (highest particle top with
+    /// min_neighbours fluid neighbours) of the fluid column next to the wall, minus the surface
+    /// of the column three spacings further in, at zero when lower; the larger of the left and
+    /// right walls. 0 without side walls, or where either column holds no fluid (a jet that
+    /// reaches a wall before the flow behind it).
+    double wall_layer_excess = 0;
     double front_x = 0, column_height = 0; ///< dam break (m)
     double bore_x = 0, bore_height = 0;    ///< bore (m; height above the pond's still surface)
     /// Water at rest: mean pressure of the two lowest rows of the central 60 % of the fluid's
