@@ -14,7 +14,30 @@ find_package(Threads REQUIRED)
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Headless OpenGL for render/: EGL (libegl-dev) and/or OSMesa (libosmesa6-dev, gone from Mesa
+# 25.1); either one is enough, render/CMakeLists.txt builds a backend for each one found. Only
+# their libraries are linked: GL entry points are loaded through the backend (render/src/gl.hpp),
+# so the GL headers (libgl-dev) are all the renderer needs of OpenGL itself.
+option(SPH_WITH_EGL "Build the EGL render backend when libEGL is found" ON)
+option(SPH_WITH_OSMESA "Build the OSMesa render backend when libOSMesa is found" ON)
+if(SPH_BUILD_RENDER)
+    if(SPH_WITH_EGL)
+        pkg_check_modules(EGL IMPORTED_TARGET egl)
+    endif()
+    if(SPH_WITH_OSMESA)
+        pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+    endif()
+    find_path(SPH_GL_INCLUDE_DIR GL/glext.h)
+    if(NOT SPH_GL_INCLUDE_DIR)
+        message(FATAL_ERROR "OpenGL headers (GL/gl.h, GL/glext.h) not found: install libgl-dev")
+    endif()
+    if(NOT TARGET PkgConfig::EGL AND NOT TARGET PkgConfig::OSMESA)
+        message(FATAL_ERROR "no headless OpenGL library found for render/: install libegl-dev "
+                            "(EGL; with libegl-mesa0 and libgl1-mesa-dri for Mesa's drivers) "
+                            "and/or libosmesa6-dev (OSMesa), or configure with "
+                            "-DSPH_BUILD_RENDER=OFF")
+    endif()
+endif()
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)

@@ -1,102 +1,178 @@
-// OSMesa context creation: core 3.3 via OSMesaCreateContextAttribs, compat as a fallback.
+// What every headless context shares: the current context and GL table of each thread, the GL
+// entry points, the version check, and the choice of backend.
 #include "sph/render/gl_context.hpp"
 
 #include "gl.hpp"
-#include <GL/osmesa.h>
-
-#include <cstdio>
-#include <vector>
 
 #include "sph/error.hpp"
 
 namespace sph::render {
 
-struct OsmesaContext::Impl {
-    OSMesaContext ctx = nullptr;
-    std::vector<unsigned char> buffer; // 16x16 RGBA dummy: drawing goes to FBOs
-    static constexpr int kSize = 16;
-};
-
 namespace {
 
-OSMesaContext createWithProfile(int profile, int major, int minor) {
-    const int attribs[] = {OSMESA_FORMAT,
-                           OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS,
-                           0,
-                           OSMESA_STENCIL_BITS,
-                           0,
-                           OSMESA_ACCUM_BITS,
-                           0,
-                           OSMESA_PROFILE,
-                           profile,
-                           OSMESA_CONTEXT_MAJOR_VERSION,
-                           major,
-                           OSMESA_CONTEXT_MINOR_VERSION,
-                           minor,
-                           0};
-    return OSMesaCreateContextAttribs(attribs, nullptr);
-}
+// The GlContext current on this thread and its GL table. Only GlContext binds contexts, so
+// these say what the backends have current.
+thread_local GlContext* t_current = nullptr;
+thread_local const GlApi* t_api = nullptr;
 
 std::string glString(GLenum e) {
     const auto* s = reinterpret_cast<const char*>(glGetString(e));
     return s ? s : "?";
 }
 
+std::string backendLabel(const std::string& name) {
+    return name == "egl" ? "EGL" : "OSMesa";
+}
+
 } // namespace
 
-OsmesaContext::OsmesaContext() : impl_(std::make_unique<Impl>()) {
-    impl_->ctx = createWithProfile(OSMESA_CORE_PROFILE, 3, 3);
-    core_ = impl_->ctx != nullptr;
-    if (!impl_->ctx) {
-        impl_->ctx = createWithProfile(OSMESA_COMPAT_PROFILE, 3, 0);
+const GlApi& gl::api() {
+    if (!t_api) {
+        throw Error("renderer: OpenGL called with no current context on this thread");
     }
-    if (!impl_->ctx) {
-        impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
-    }
-    if (!impl_->ctx) {
-        throw Error("OSMesa refused to create an OpenGL context (core 3.3 and compatibility "
-                    "both failed); check that libosmesa6 (Mesa with the llvmpipe driver) is "
-                    "installed and that GALLIUM_DRIVER, if set, names llvmpipe or softpipe");
-    }
-    impl_->buffer.assign(Impl::kSize * Impl::kSize * 4, 0);
-    makeCurrent();
-    GLint major = 0, minor = 0;
-    glGetIntegerv(GL_MAJOR_VERSION, &major);
-    glGetIntegerv(GL_MINOR_VERSION, &minor);
-    if (major * 10 + minor < 33) {
-        const std::string version = glString(GL_VERSION);
-        OSMesaDestroyContext(impl_->ctx);
-        impl_->ctx = nullptr;
-        throw Error("OSMesa gave an OpenGL " + version +
-                    " context but the renderer needs OpenGL 3.3 (GLSL 330); use Mesa's "
-                    "llvmpipe driver (unset GALLIUM_DRIVER / LIBGL_ALWAYS_SOFTWARE overrides)");
-    }
-    description_ = std::string("OSMesa ") + (core_ ? "core " : "compat ") + glString(GL_VERSION) +
-                   " on " + glString(GL_RENDERER);
+    return *t_api;
 }
 
-OsmesaContext::~OsmesaContext() {
-    if (impl_ && impl_->ctx) {
-        if (OSMesaGetCurrentContext() == impl_->ctx) {
-            OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
-        }
-        OSMesaDestroyContext(impl_->ctx);
+GlContext::GlContext(std::string backend)
+    : backend_(std::move(backend)), api_(std::make_unique<GlApi>()) {}
+
+GlContext::~GlContext() = default;
+
+void GlContext::releaseCurrent() noexcept {
+    if (t_current) {
+        t_current->unbind();
+        t_current = nullptr;
+        t_api = nullptr;
     }
 }
 
-void OsmesaContext::makeCurrent() {
-    if (OSMesaGetCurrentContext() == impl_->ctx) {
+void GlContext::makeCurrent() {
+    if (t_current == this) {
         return;
     }
-    if (!OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, Impl::kSize,
-                           Impl::kSize)) {
-        throw Error("OSMesaMakeCurrent failed: cannot bind the off-screen OpenGL context");
+    // Release the other context first: each backend only knows its own current context, and
+    // Mesa's EGL and OSMesa share one dispatch table per thread.
+    releaseCurrent();
+    bind();
+    t_current = this;
+    t_api = api_.get();
+}
+
+void GlContext::releaseIfCurrent() noexcept {
+    if (t_current == this) {
+        unbind();
+        t_current = nullptr;
+        t_api = nullptr;
     }
 }
 
-std::unique_ptr<GlContext> createHeadlessContext() {
-    return std::make_unique<OsmesaContext>();
+void GlContext::initialise(ProcLoader loader, const std::string& prefix, bool core) {
+    const std::string label = backendLabel(backend_);
+    try {
+        makeCurrent();
+        const std::string missing = gl::load(*api_, loader);
+        if (!missing.empty()) {
+            throw Error(label + " has no entry point for " + missing +
+                        " (the renderer needs OpenGL 3.3); update the OpenGL driver (Mesa)");
+        }
+        GLint major = 0, minor = 0;
+        glGetIntegerv(GL_MAJOR_VERSION, &major);
+        glGetIntegerv(GL_MINOR_VERSION, &minor);
+        if (major * 10 + minor < 33) {
+            throw Error(label + " gave an OpenGL " + glString(GL_VERSION) +
+                        " context but the renderer needs OpenGL 3.3 (GLSL 330); use Mesa's "
+                        "llvmpipe driver (unset GALLIUM_DRIVER / LIBGL_ALWAYS_SOFTWARE "
+                        "overrides) or a GPU driver with OpenGL 3.3");
+        }
+        core_ = core;
+        description_ = prefix + (core ? " core " : " compat ") + glString(GL_VERSION) + " on " +
+                       glString(GL_RENDERER);
+    } catch (...) {
+        releaseIfCurrent();
+        throw;
+    }
+}
+
+std::vector<std::string> builtBackends() {
+    std::vector<std::string> b;
+#ifdef SPH_HAVE_EGL
+    b.emplace_back("egl");
+#endif
+#ifdef SPH_HAVE_OSMESA
+    b.emplace_back("osmesa");
+#endif
+    return b;
+}
+
+namespace {
+
+std::unique_ptr<GlContext> create(const std::string& backend) {
+#ifdef SPH_HAVE_EGL
+    if (backend == "egl") {
+        return std::make_unique<EglContext>();
+    }
+#endif
+#ifdef SPH_HAVE_OSMESA
+    if (backend == "osmesa") {
+        return std::make_unique<OsmesaContext>();
+    }
+#endif
+    throw InputError("render.backend = \"" + backend + "\" is not built into this sphmovie");
+}
+
+std::string builtList() {
+    std::string s;
+    for (const auto& b : builtBackends()) {
+        s += (s.empty() ? "\"" : ", \"") + b + "\"";
+    }
+    return s;
+}
+
+} // namespace
+
+std::unique_ptr<GlContext> createHeadlessContext(const std::string& backend) {
+    const std::vector<std::string> built = builtBackends();
+    if (backend != "auto" && backend != "egl" && backend != "osmesa") {
+        throw InputError("render.backend = \"" + backend +
+                         "\" is unknown; allowed values: \"auto\", \"egl\", \"osmesa\"");
+    }
+    if (backend == "auto") {
+        std::string failures;
+        for (const auto& b : built) {
+            try {
+                return create(b);
+            } catch (const Error& e) {
+                failures += "\n  " + backendLabel(b) + ": " + e.what();
+            }
+        }
+        throw Error("no headless OpenGL context could be made (render.backend = \"auto\" tried " +
+                    builtList() + "):" + failures);
+    }
+    bool is_built = false;
+    std::string others;
+    for (const auto& b : built) {
+        is_built = is_built || b == backend;
+        if (b != backend) {
+            others += (others.empty() ? "\"" : " or \"") + b + "\"";
+        }
+    }
+    const std::string other_hint =
+        others.empty() ? std::string() : "; render.backend = " + others + " or \"auto\" may work";
+    if (!is_built) {
+        const bool egl = backend == "egl";
+        throw InputError("render.backend = \"" + backend + "\": this sphmovie was built without " +
+                         backendLabel(backend) + " (configure found no " +
+                         (egl ? "libegl-dev" : "libosmesa6-dev") + ", or " +
+                         (egl ? "SPH_WITH_EGL" : "SPH_WITH_OSMESA") +
+                         " was OFF; install it and build again)" + other_hint);
+    }
+    try {
+        return create(backend);
+    } catch (const InputError&) {
+        throw;
+    } catch (const Error& e) {
+        throw Error("render.backend = \"" + backend + "\": " + e.what() + other_hint);
+    }
 }
 
 } // namespace sph::render

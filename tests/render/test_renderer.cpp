@@ -89,7 +89,8 @@ fs::path outDir() {
 
 TEST(Renderer, ContextIsCoreProfile) {
     EXPECT_TRUE(renderer().context().isCoreProfile()) << renderer().context().description();
-    EXPECT_NE(renderer().context().description().find("OSMesa"), std::string::npos);
+    const std::string& d = renderer().context().description();
+    EXPECT_TRUE(d.rfind("EGL ", 0) == 0 || d.rfind("OSMesa ", 0) == 0) << d;
 }
 
 TEST(Renderer, ParticleLandsOnKnownPixel) {

@@ -1,5 +1,5 @@
 #pragma once
-// Snapshot -> Image: particles drawn with OpenGL (OSMesa/llvmpipe, headless), overlays (colour
+// Snapshot -> Image: particles drawn with OpenGL (headless: EGL or OSMesa), overlays (colour
 // bar, labels, axes) drawn on the CPU image after read-back.
 #include <memory>
 #include <string>
@@ -85,7 +85,9 @@ std::string timeLabel(double t);
 class Renderer {
 public:
     /// Frame size for draw(snapshot, settings); settings.width/height are not consulted (the
-    /// caller constructs the Renderer from them).
+    /// caller constructs the Renderer from them), nor settings.backend: the first constructor
+    /// draws with createHeadlessContext("auto"), the second with the context given (e.g.
+    /// createHeadlessContext(settings.backend)).
     explicit Renderer(int width, int height);
     Renderer(int width, int height, std::unique_ptr<GlContext> context);
     ~Renderer();
