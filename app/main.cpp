@@ -48,7 +48,7 @@ const std::string kExitCodes = fmt::format(
     "  5   some runs of a sweep failed or are missing (sweep only)\n"
     "  {}   out of resources: memory, or threads that could not be started\n"
     "  {}  internal error or incomplete installation: a bug in sphmovie (please report it), or\n"
-    "      a missing OSMesa context or font (the message says which)\n"
+    "      no headless OpenGL context (EGL, OSMesa) or font (the message says which)\n"
     "  130, 143  interrupted by SIGINT (Ctrl-C) or SIGTERM\n"
     "Limits: -j/--threads and --jobs 1..{}; case files 1 MiB, regular files only; PNG images\n"
     "{} million pixels (checked from the header, before decoding); snapshots are checked\n"
@@ -166,7 +166,7 @@ template <class F> int guarded(F&& command) {
         return fail(kExitIo, fmt::format("{}; check the paths and the disk", c.message()));
     } catch (const sph::Error& e) {
         g_running = false;
-        return fail(kExitInternal, e.what()); // OSMesa, fonts, or a broken invariant
+        return fail(kExitInternal, e.what()); // GL context, fonts, or a broken invariant
     } catch (const std::exception& e) {
         g_running = false;
         return fail(kExitInternal, "internal error: " + plain(e));

@@ -22,7 +22,8 @@ OutputSink::OutputSink(std::filesystem::path dir, const OutputPlan& plan,
     : dir_(std::move(dir)), plan_(plan), settings_(settings), title_(std::move(title)) {
     const bool any_frames = plan_.frame_interval > 0 && (plan_.movie || plan_.gif || plan_.frames);
     if (any_frames || (plan_.figure && !plan_.times.empty()))
-        renderer_ = std::make_unique<render::Renderer>(settings_.width, settings_.height);
+        renderer_ = std::make_unique<render::Renderer>(
+            settings_.width, settings_.height, render::createHeadlessContext(settings_.backend));
     if (plan_.frame_interval > 0 && plan_.movie) {
         video_ = std::make_unique<media::VideoWriter>(
             (dir_ / "movie.mp4").string(), settings_.width, settings_.height, plan_.fps, plan_.crf);

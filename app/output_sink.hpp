@@ -37,6 +37,11 @@ public:
 
     const SinkTimes& times() const { return times_; }
     std::string videoCodec() const { return codec_; }
+    /// The GL context that draws ("egl"/"osmesa" and its description); null when the plan
+    /// draws nothing (no frames, no figure).
+    const render::GlContext* glContext() const {
+        return renderer_ ? &renderer_->context() : nullptr;
+    }
 
 private:
     std::filesystem::path dir_;

@@ -353,6 +353,10 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
     j["output_thread"] = out.worker.threaded();
     if (!media.videoCodec().empty())
         j["video_codec"] = media.videoCodec();
+    if (const render::GlContext* gl = media.glContext()) {
+        j["render_backend"] = gl->backend();
+        j["render_context"] = gl->description();
+    }
     if (status == "interrupted") {
         j["interrupted_by"] = signals.signal() == SIGTERM ? "SIGTERM" : "SIGINT";
         j["resumable"] = can_resume;
@@ -523,6 +527,8 @@ int renderCommand(const RenderOptions& opt) {
     const auto written = sink.finish();
     say(opt.quiet,
         fmt::format("rendered {} snapshots from {}", entries.size(), opt.run_dir.string()));
+    if (const render::GlContext* gl = sink.glContext())
+        say(opt.quiet, "  drawn with " + gl->description());
     for (const auto& w : written)
         say(opt.quiet, "  wrote " + w.string());
     return 0;

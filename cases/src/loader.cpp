@@ -684,6 +684,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     rs.time_label = s.boolean("render", "time_label");
     rs.axes = s.boolean("render", "axes");
     rs.title = s.str("render", "title");
+    rs.backend = s.str("render", "backend");
 
     MetricsSpec& ms = sc.metrics;
     const std::string mk = s.str("metrics", "kind");

@@ -85,6 +85,7 @@ std::vector<KeySpec> makeKeys() {
         {"render", "time_label", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "draw the time label"},
         {"render", "axes", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "draw axes in metres"},
         {"render", "title", T::String, "\"\"", "", -kInf, kInf, false, false, {}, "", "title drawn on every frame"},
+        {"render", "backend", T::String, "\"auto\"", "", -kInf, kInf, false, false, {"auto", "egl", "osmesa"}, "", "headless OpenGL: auto tries EGL (a GPU or Mesa's llvmpipe), then OSMesa; run.json records the one that drew"},
 
         {"metrics", "kind", T::String, "\"none\"", "", -kInf, kInf, false, false, {"none", "dam_break", "bore", "hydrostatic"}, "", "case-specific columns of metrics.csv"},
         {"metrics", "min_neighbours", T::Int, "2", "", 0, 100, false, false, {}, "", "fluid neighbours a particle needs to count for a front"},

@@ -54,6 +54,13 @@ def test_real_run_reads_back(real_run):
     assert run.case.is_file()
 
 
+def test_real_run_records_its_render_backend(real_run):
+    info = real_run.info
+    prefix = {"egl": "EGL ", "osmesa": "OSMesa "}[info["render_backend"]]
+    assert info["render_context"].startswith(prefix), info["render_context"]
+    assert info["settings"]["render"]["backend"] == "auto"
+
+
 def test_real_run_figure(real_run, tmp_path):
     out = tmp_path / "dam.png"
     assert main(["run", str(real_run.dir), "--data", str(DATA_DIR), "--out", str(out),

@@ -78,6 +78,24 @@ TEST(Cases, BadChoiceListsAllowedValues) {
     EXPECT_NE(msg.find("did you mean \"wendland_c2\""), std::string::npos) << msg;
 }
 
+TEST(Cases, RenderBackendIsAChoiceCarriedIntoTheSettings) {
+    EXPECT_EQ(sph::loadSceneFromString(kMinimal, "mini.toml").render.backend, "auto");
+    for (const char* b : {"auto", "egl", "osmesa"}) {
+        const auto sc =
+            sph::loadSceneFromString(kMinimal + "[render]\nbackend = \"" + b + "\"\n", "mini.toml");
+        EXPECT_EQ(sc.render.backend, b);
+    }
+    const auto sc = sph::loadSceneFromString(kMinimal, "mini.toml",
+                                             {sph::parseOverride("render.backend=osmesa")});
+    EXPECT_EQ(sc.render.backend, "osmesa");
+    const std::string msg = errorOf(kMinimal + "[render]\nbackend = \"vulkan\"\n");
+    EXPECT_NE(msg.find("render.backend"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("auto, egl, osmesa"), std::string::npos) << msg;
+    const std::string typo = errorOf(kMinimal, {sph::parseOverride("render.backend=osmsa")});
+    EXPECT_NE(typo.find("--set render.backend=osmsa"), std::string::npos) << typo;
+    EXPECT_NE(typo.find("did you mean \"osmesa\""), std::string::npos) << typo;
+}
+
 TEST(Cases, OverridesApplyWithTheSameChecks) {
     const auto sc = sph::loadSceneFromString(
         kMinimal, "mini.toml",

@@ -22,6 +22,9 @@ struct RenderSettings {
     std::string title; ///< optional title drawn on frames; empty = none
     int width = 1280;  ///< frame size in pixels
     int height = 720;
+    /// Headless OpenGL backend: "auto" (EGL, then OSMesa), "egl" or "osmesa". Where the
+    /// pictures are drawn, not what they show: both give the same image on Mesa's llvmpipe.
+    std::string backend = "auto";
 };
 
 struct OutputPlan {
