@@ -1,0 +1,294 @@
+// Headless GL backends: each built backend makes a core 3.3 context, both draw the same picture,
+// render.backend is checked, and a backend that cannot work says what to do instead.
+#include <gtest/gtest.h>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sph/error.hpp"
+#include "sph/media/compare.hpp"
+#include "sph/media/png.hpp"
+#include "sph/render/gl_context.hpp"
+#include "sph/render/renderer.hpp"
+#include "synthetic_snapshot.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using namespace sph;
+using namespace sph::render;
+
+namespace {
+
+bool built(const std::string& b) {
+    const auto all = builtBackends();
+    return std::find(all.begin(), all.end(), b) != all.end();
+}
+
+std::string errorOf(const std::string& backend) {
+    try {
+        createHeadlessContext(backend);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+RenderSettings frameSettings() {
+    RenderSettings st;
+    st.range_max = 5886;
+    st.axes = true;
+    st.title = "backend parity";
+    return st;
+}
+
+fs::path galleryDir() {
+    const fs::path d = fs::current_path() / "render_gallery";
+    fs::create_directories(d);
+    return d;
+}
+
+/// Runs this test binary again with `--gtest_filter=filter` and `extra_env` added; returns what
+/// the child wrote to the file named by SPH_GL_CHILD_OUT.
+std::string runChild(const std::string& filter, const std::vector<std::string>& extra_env) {
+    const fs::path out = fs::temp_directory_path() /
+                         ("sph_gl_child_" + std::to_string(getpid()) + "_" + filter.substr(0, 20));
+    std::vector<std::string> env_strings;
+    for (char** e = environ; *e; ++e) {
+        const std::string kv = *e;
+        if (kv.rfind("SPH_GL_CHILD_OUT=", 0) != 0 && kv.rfind("GTEST_", 0) != 0) {
+            env_strings.push_back(kv);
+        }
+    }
+    env_strings.insert(env_strings.end(), extra_env.begin(), extra_env.end());
+    env_strings.push_back("SPH_GL_CHILD_OUT=" + out.string());
+    std::vector<char*> envp;
+    for (auto& kv : env_strings) {
+        envp.push_back(kv.data());
+    }
+    envp.push_back(nullptr);
+    std::string exe = fs::read_symlink("/proc/self/exe").string();
+    std::string arg = "--gtest_filter=" + filter;
+    char* argv[] = {exe.data(), arg.data(), nullptr};
+    pid_t pid = 0;
+    EXPECT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv, envp.data()), 0);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << filter;
+    std::ifstream in(out);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    fs::remove(out);
+    return text;
+}
+
+} // namespace
+
+TEST(GlContext, BuildHasABackend) {
+    const auto all = builtBackends();
+    ASSERT_FALSE(all.empty());
+#ifdef SPH_HAVE_EGL
+    EXPECT_EQ(all.front(), "egl"); // "auto" tries EGL first
+#endif
+#ifdef SPH_HAVE_OSMESA
+    EXPECT_EQ(all.back(), "osmesa");
+#endif
+}
+
+TEST(GlContext, EachBuiltBackendMakesACoreContext) {
+    for (const std::string& b : builtBackends()) {
+        SCOPED_TRACE(b);
+        const auto ctx = createHeadlessContext(b);
+        ASSERT_TRUE(ctx);
+        EXPECT_EQ(ctx->backend(), b);
+        EXPECT_TRUE(ctx->isCoreProfile()) << ctx->description();
+        const std::string prefix = b == "egl" ? "EGL " : "OSMesa ";
+        EXPECT_EQ(ctx->description().rfind(prefix, 0), 0u) << ctx->description();
+        EXPECT_NE(ctx->description().find(" core "), std::string::npos) << ctx->description();
+        std::printf("%s: %s\n", b.c_str(), ctx->description().c_str());
+    }
+}
+
+TEST(GlContext, AutoTakesTheFirstBackendThatWorks) {
+    const auto ctx = createHeadlessContext("auto");
+    ASSERT_TRUE(ctx);
+    EXPECT_TRUE(built(ctx->backend()));
+    // EGL works wherever Mesa's EGL is installed (it is on the build machines).
+    if (built("egl")) {
+        EXPECT_EQ(ctx->backend(), "egl") << ctx->description();
+    }
+}
+
+TEST(GlContext, UnknownBackendIsAnInputError) {
+    EXPECT_THROW(createHeadlessContext("vulkan"), InputError);
+    const std::string msg = errorOf("vulkan");
+    EXPECT_NE(msg.find("render.backend = \"vulkan\""), std::string::npos) << msg;
+    EXPECT_NE(msg.find("\"auto\", \"egl\", \"osmesa\""), std::string::npos) << msg;
+}
+
+TEST(GlContext, BackendMissingFromTheBuildIsAnInputError) {
+    for (const std::string b : {"egl", "osmesa"}) {
+        if (built(b)) {
+            continue;
+        }
+        EXPECT_THROW(createHeadlessContext(b), InputError);
+        const std::string msg = errorOf(b);
+        EXPECT_NE(msg.find("built without"), std::string::npos) << msg;
+        EXPECT_NE(msg.find(b == "egl" ? "libegl-dev" : "libosmesa6-dev"), std::string::npos) << msg;
+        EXPECT_NE(msg.find(b == "egl" ? "\"osmesa\"" : "\"egl\""), std::string::npos) << msg;
+    }
+}
+
+// The same frames drawn by every built backend, with both renderers alive in one thread and
+// drawing in turn (each draw makes its context current, releasing the other backend's).
+TEST(GlContext, BackendsDrawTheSameFrames) {
+    const auto backends = builtBackends();
+    if (backends.size() < 2) {
+        GTEST_SKIP() << "one backend built";
+    }
+    std::vector<std::unique_ptr<Renderer>> renderers;
+    for (const auto& b : backends) {
+        renderers.push_back(std::make_unique<Renderer>(1280, 720, createHeadlessContext(b)));
+    }
+    const RenderSettings st = frameSettings();
+    RenderSettings paper = st;
+    paper.style = "paper";
+    struct Frame {
+        const char* name;
+        Snapshot snap;
+        RenderSettings settings;
+        int w, h;
+    };
+    const std::vector<Frame> frames = {
+        {"pressure", synth::makeDamBreak(0.01), st, 1280, 720},
+        {"paper", synth::makeDamBreak(0.02), paper, 640, 360},
+        {"lattice", synth::makeLattice(20000), st, 1920, 1080},
+    };
+    for (int round = 0; round < 2; ++round) {
+        for (const Frame& f : frames) {
+            std::vector<Image> images;
+            for (std::size_t i = 0; i < renderers.size(); ++i) {
+                images.push_back(renderers[i]->draw(f.snap, f.settings, f.w, f.h));
+                if (round == 0) {
+                    media::writePng(
+                        (galleryDir() / ("backend_" + backends[i] + "_" + f.name + ".png"))
+                            .string(),
+                        images.back());
+                }
+            }
+            for (std::size_t i = 1; i < images.size(); ++i) {
+                const auto res = media::compareImages(images[0], images[i]);
+                const bool same_bytes = images[0].pixels == images[i].pixels;
+                std::printf("%s %dx%d, %s vs %s: %s, metric %g, %d differing pixels, max channel "
+                            "diff %d\n",
+                            f.name, f.w, f.h, backends[0].c_str(), backends[i].c_str(),
+                            same_bytes ? "same bytes" : "bytes differ", res.metric,
+                            res.differing_pixels, res.max_channel_diff);
+                EXPECT_LE(res.metric, media::kInvisible) << f.name;
+                // Both end on Mesa's llvmpipe here, which rasterises deterministically.
+                if (renderers[0]->context().description().find("llvmpipe") != std::string::npos &&
+                    renderers[i]->context().description().find("llvmpipe") != std::string::npos) {
+                    EXPECT_TRUE(same_bytes) << f.name;
+                }
+            }
+        }
+    }
+    // One renderer going away leaves the other drawing.
+    const Image before = renderers[1]->draw(frames[0].snap, st);
+    renderers[0].reset();
+    EXPECT_TRUE(renderers[1]->draw(frames[0].snap, st).pixels == before.pixels);
+}
+
+#ifdef SPH_HAVE_EGL
+// Mesa's software device and its surfaceless platform both reach llvmpipe: the same bytes.
+TEST(GlContext, EglPlatformsDrawTheSameFrame) {
+    const Snapshot s = synth::makeDamBreak(0.01);
+    std::vector<Image> images;
+    std::vector<std::string> names;
+    for (EglPlatform p : {EglPlatform::Device, EglPlatform::Surfaceless}) {
+        std::unique_ptr<GlContext> ctx;
+        try {
+            ctx = std::make_unique<EglContext>(p);
+        } catch (const Error& e) {
+            std::printf("not here: %s\n", e.what());
+            continue;
+        }
+        EXPECT_TRUE(ctx->isCoreProfile()) << ctx->description();
+        names.push_back(ctx->description());
+        Renderer r(640, 360, std::move(ctx));
+        images.push_back(r.draw(s, frameSettings()));
+    }
+    ASSERT_FALSE(images.empty()) << "no EGL platform works";
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        std::printf("%s\n", names[i].c_str());
+    }
+    if (images.size() == 2) {
+        const auto res = media::compareImages(images[0], images[1]);
+        EXPECT_LE(res.metric, media::kInvisible);
+        if (names[0].find("llvmpipe") != std::string::npos &&
+            names[1].find("llvmpipe") != std::string::npos) {
+            EXPECT_TRUE(images[0].pixels == images[1].pixels);
+        }
+    }
+}
+#endif
+
+// Two EGL contexts share one EGL display: the first going away must not end the second.
+TEST(GlContext, TwoContextsOfOneBackendOutliveEachOther) {
+    for (const std::string& b : builtBackends()) {
+        SCOPED_TRACE(b);
+        auto a = std::make_unique<Renderer>(320, 240, createHeadlessContext(b));
+        Renderer other(320, 240, createHeadlessContext(b));
+        const Snapshot s = synth::makeDamBreak(0.02);
+        const Image first = other.draw(s, frameSettings());
+        EXPECT_TRUE(a->draw(s, frameSettings()).pixels == first.pixels);
+        a.reset();
+        EXPECT_TRUE(other.draw(s, frameSettings()).pixels == first.pixels);
+    }
+}
+
+// Child half: runs only when the parent test sets SPH_GL_CHILD_OUT.
+TEST(GlContextChild, Report) {
+    const char* out = std::getenv("SPH_GL_CHILD_OUT");
+    if (!out) {
+        GTEST_SKIP() << "helper for GlContext.EglThatCannotWork*";
+    }
+    std::ofstream f(out);
+    f << "egl: " << errorOf("egl") << "\n";
+    try {
+        f << "auto: " << createHeadlessContext("auto")->backend() << "\n";
+    } catch (const Error& e) {
+        f << "auto failed: " << e.what() << "\n";
+    }
+}
+
+// glvnd's libEGL with no vendor library (as on a machine without libegl-mesa0): an explicit
+// "egl" is an error naming what to install and the other backend; "auto" falls back to it.
+TEST(GlContext, EglThatCannotWorkSaysWhatToDo) {
+    if (!built("egl")) {
+        GTEST_SKIP() << "EGL not built";
+    }
+    const std::string text = runChild("GlContextChild.Report",
+                                      {"__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/none.json"});
+    std::printf("%s", text.c_str());
+    EXPECT_NE(text.find("egl: render.backend = \"egl\": EGL could not make"), std::string::npos)
+        << text;
+    EXPECT_NE(text.find("libegl-mesa0"), std::string::npos) << text;
+    if (built("osmesa")) {
+        EXPECT_NE(text.find("render.backend = \"osmesa\" or \"auto\" may work"), std::string::npos)
+            << text;
+        EXPECT_NE(text.find("auto: osmesa"), std::string::npos) << text;
+    } else {
+        EXPECT_NE(text.find("auto failed: no headless OpenGL context"), std::string::npos) << text;
+    }
+}
