@@ -1,4 +1,5 @@
-// Rendering and media throughput. Reported times are per frame (Google Benchmark's "Time").
+// Rendering and media throughput. Reported times are per frame (Google Benchmark's "Time"),
+// drawing once per built GL backend.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -27,10 +28,11 @@ std::string scratch(const std::string& name) {
         .string();
 }
 
-// args: width, height, particles
-void BM_Draw(benchmark::State& state) {
+// One frame drawn and read back on a backend ("auto", "egl", "osmesa"). args: width, height,
+// particles. The label is the context's description.
+void BM_Draw(benchmark::State& state, const std::string& backend) {
     const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
-    sph::render::Renderer r(w, h);
+    sph::render::Renderer r(w, h, sph::render::createHeadlessContext(backend));
     const sph::Snapshot snap = sph::synth::makeLattice(static_cast<std::size_t>(state.range(2)));
     const auto st = settings();
     for (auto _ : state) {
@@ -38,13 +40,20 @@ void BM_Draw(benchmark::State& state) {
         benchmark::DoNotOptimize(img.pixels.data());
     }
     state.counters["particles"] = static_cast<double>(snap.size());
+    state.SetLabel(r.context().description());
 }
-BENCHMARK(BM_Draw)
-    ->Args({1280, 720, 6000})
-    ->Args({1280, 720, 100000})
-    ->Args({1920, 1080, 6000})
-    ->Args({1920, 1080, 100000})
-    ->Unit(benchmark::kMillisecond);
+#define SPH_DRAW_SIZES(b)                                                                          \
+    b->Args({1280, 720, 6000})                                                                     \
+        ->Args({1280, 720, 100000})                                                                \
+        ->Args({1920, 1080, 6000})                                                                 \
+        ->Args({1920, 1080, 100000})                                                               \
+        ->Unit(benchmark::kMillisecond)
+#ifdef SPH_HAVE_EGL
+SPH_DRAW_SIZES(BENCHMARK_CAPTURE(BM_Draw, egl, std::string("egl")));
+#endif
+#ifdef SPH_HAVE_OSMESA
+SPH_DRAW_SIZES(BENCHMARK_CAPTURE(BM_Draw, osmesa, std::string("osmesa")));
+#endif
 
 void BM_WritePng(benchmark::State& state) {
     sph::render::Renderer r(1280, 720);
