@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(
     build-essential cmake pkg-config
-    libeigen3-dev libosmesa6-dev libpng-dev
+    libeigen3-dev libpng-dev
+    libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
     libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
     libgtest-dev libgmock-dev libbenchmark-dev
     libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev
@@ -16,18 +17,36 @@ PACKAGES=(
     parallel
 )
 
+# Installed where the distribution has them: OSMesa left Mesa in 25.1, and without it sphmovie
+# draws with EGL alone (the build needs one of the two render backends).
+OPTIONAL=(libosmesa6-dev)
+
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 missing=()
 for p in "${PACKAGES[@]}"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+    installed "$p" || missing+=("$p")
 done
-if [ ${#missing[@]} -gt 0 ]; then
-    echo "setup: installing missing Debian packages: ${missing[*]}"
+optional=()
+for p in "${OPTIONAL[@]}"; do
+    installed "$p" || optional+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ] || [ ${#optional[@]} -gt 0 ]; then
     SUDO=""
     if [ "$(id -u)" -ne 0 ]; then
-        command -v sudo >/dev/null || { echo "setup: need root or sudo to install ${missing[*]}" >&2; exit 1; }
+        command -v sudo >/dev/null || { echo "setup: need root or sudo to install ${missing[*]} ${optional[*]}" >&2; exit 1; }
         SUDO="sudo"
     fi
     $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    for p in "${optional[@]}"; do
+        if apt-cache policy "$p" 2>/dev/null | grep -q 'Candidate: [^(]'; then
+            missing+=("$p")
+        else
+            echo "setup: $p is not in this distribution; building without it"
+        fi
+    done
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "setup: installing missing Debian packages: ${missing[*]}"
     $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
