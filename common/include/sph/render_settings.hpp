@@ -32,6 +32,9 @@ struct RenderSettings {
     /// A pixel is fluid where sum_j m_j/rho_j W >= this. 0.5: on a lattice the sum falls to 1/2
     /// half a spacing beyond the outermost particles, which is where the fluid's volume ends.
     double field_threshold = 0.5;
+    /// Headless OpenGL backend: "auto" (EGL, then OSMesa), "egl" or "osmesa". Where the
+    /// pictures are drawn, not what they show: both give the same image on Mesa's llvmpipe.
+    std::string backend = "auto";
 };
 
 struct OutputPlan {

@@ -1,6 +1,6 @@
 #pragma once
-// Snapshot -> Image: particles (or the SPH-interpolated field) drawn with OpenGL (OSMesa/llvmpipe,
-// headless), overlays (colour bar, labels, axes) drawn on the CPU image after read-back.
+// Snapshot -> Image: particles (or the SPH-interpolated field) drawn with OpenGL (headless: EGL
+// or OSMesa), overlays (colour bar, labels, axes) drawn on the CPU image after read-back.
 #include <memory>
 #include <string>
 
@@ -90,7 +90,9 @@ std::string timeLabel(double t);
 class Renderer {
 public:
     /// Frame size for draw(snapshot, settings); settings.width/height are not consulted (the
-    /// caller constructs the Renderer from them).
+    /// caller constructs the Renderer from them), nor settings.backend: the first constructor
+    /// draws with createHeadlessContext("auto"), the second with the context given (e.g.
+    /// createHeadlessContext(settings.backend)).
     explicit Renderer(int width, int height);
     Renderer(int width, int height, std::unique_ptr<GlContext> context);
     ~Renderer();
