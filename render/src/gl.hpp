@@ -22,11 +22,15 @@
 #include <string>
 
 #define SPH_GL_FUNCTIONS(X)                                                                        \
+    X(glActiveTexture)                                                                             \
     X(glAttachShader)                                                                              \
     X(glBindBuffer)                                                                                \
     X(glBindFramebuffer)                                                                           \
     X(glBindRenderbuffer)                                                                          \
+    X(glBindTexture)                                                                               \
     X(glBindVertexArray)                                                                           \
+    X(glBlendEquation)                                                                             \
+    X(glBlendFunc)                                                                                 \
     X(glBlendFuncSeparate)                                                                         \
     X(glBufferData)                                                                                \
     X(glCheckFramebufferStatus)                                                                    \
@@ -40,15 +44,19 @@
     X(glDeleteProgram)                                                                             \
     X(glDeleteRenderbuffers)                                                                       \
     X(glDeleteShader)                                                                              \
+    X(glDeleteTextures)                                                                            \
     X(glDeleteVertexArrays)                                                                        \
     X(glDisable)                                                                                   \
+    X(glDrawArrays)                                                                                \
     X(glDrawArraysInstanced)                                                                       \
     X(glEnable)                                                                                    \
     X(glEnableVertexAttribArray)                                                                   \
     X(glFramebufferRenderbuffer)                                                                   \
+    X(glFramebufferTexture2D)                                                                      \
     X(glGenBuffers)                                                                                \
     X(glGenFramebuffers)                                                                           \
     X(glGenRenderbuffers)                                                                          \
+    X(glGenTextures)                                                                               \
     X(glGenVertexArrays)                                                                           \
     X(glGetError)                                                                                  \
     X(glGetIntegerv)                                                                               \
@@ -62,8 +70,14 @@
     X(glPixelStorei)                                                                               \
     X(glReadPixels)                                                                                \
     X(glRenderbufferStorage)                                                                       \
+    X(glScissor)                                                                                   \
     X(glShaderSource)                                                                              \
+    X(glTexImage2D)                                                                                \
+    X(glTexParameteri)                                                                             \
+    X(glUniform1f)                                                                                 \
+    X(glUniform1i)                                                                                 \
     X(glUniform2f)                                                                                 \
+    X(glUniform3f)                                                                                 \
     X(glUseProgram)                                                                                \
     X(glVertexAttribDivisor)                                                                       \
     X(glVertexAttribPointer)                                                                       \
@@ -103,11 +117,15 @@ const GlApi& api();
 } // namespace sph::render
 
 // Every GL call of render/src goes through the current table.
+#define glActiveTexture (::sph::render::gl::api().glActiveTexture)
 #define glAttachShader (::sph::render::gl::api().glAttachShader)
 #define glBindBuffer (::sph::render::gl::api().glBindBuffer)
 #define glBindFramebuffer (::sph::render::gl::api().glBindFramebuffer)
 #define glBindRenderbuffer (::sph::render::gl::api().glBindRenderbuffer)
+#define glBindTexture (::sph::render::gl::api().glBindTexture)
 #define glBindVertexArray (::sph::render::gl::api().glBindVertexArray)
+#define glBlendEquation (::sph::render::gl::api().glBlendEquation)
+#define glBlendFunc (::sph::render::gl::api().glBlendFunc)
 #define glBlendFuncSeparate (::sph::render::gl::api().glBlendFuncSeparate)
 #define glBufferData (::sph::render::gl::api().glBufferData)
 #define glCheckFramebufferStatus (::sph::render::gl::api().glCheckFramebufferStatus)
@@ -121,15 +139,19 @@ const GlApi& api();
 #define glDeleteProgram (::sph::render::gl::api().glDeleteProgram)
 #define glDeleteRenderbuffers (::sph::render::gl::api().glDeleteRenderbuffers)
 #define glDeleteShader (::sph::render::gl::api().glDeleteShader)
+#define glDeleteTextures (::sph::render::gl::api().glDeleteTextures)
 #define glDeleteVertexArrays (::sph::render::gl::api().glDeleteVertexArrays)
 #define glDisable (::sph::render::gl::api().glDisable)
+#define glDrawArrays (::sph::render::gl::api().glDrawArrays)
 #define glDrawArraysInstanced (::sph::render::gl::api().glDrawArraysInstanced)
 #define glEnable (::sph::render::gl::api().glEnable)
 #define glEnableVertexAttribArray (::sph::render::gl::api().glEnableVertexAttribArray)
 #define glFramebufferRenderbuffer (::sph::render::gl::api().glFramebufferRenderbuffer)
+#define glFramebufferTexture2D (::sph::render::gl::api().glFramebufferTexture2D)
 #define glGenBuffers (::sph::render::gl::api().glGenBuffers)
 #define glGenFramebuffers (::sph::render::gl::api().glGenFramebuffers)
 #define glGenRenderbuffers (::sph::render::gl::api().glGenRenderbuffers)
+#define glGenTextures (::sph::render::gl::api().glGenTextures)
 #define glGenVertexArrays (::sph::render::gl::api().glGenVertexArrays)
 #define glGetError (::sph::render::gl::api().glGetError)
 #define glGetIntegerv (::sph::render::gl::api().glGetIntegerv)
@@ -143,8 +165,14 @@ const GlApi& api();
 #define glPixelStorei (::sph::render::gl::api().glPixelStorei)
 #define glReadPixels (::sph::render::gl::api().glReadPixels)
 #define glRenderbufferStorage (::sph::render::gl::api().glRenderbufferStorage)
+#define glScissor (::sph::render::gl::api().glScissor)
 #define glShaderSource (::sph::render::gl::api().glShaderSource)
+#define glTexImage2D (::sph::render::gl::api().glTexImage2D)
+#define glTexParameteri (::sph::render::gl::api().glTexParameteri)
+#define glUniform1f (::sph::render::gl::api().glUniform1f)
+#define glUniform1i (::sph::render::gl::api().glUniform1i)
 #define glUniform2f (::sph::render::gl::api().glUniform2f)
+#define glUniform3f (::sph::render::gl::api().glUniform3f)
 #define glUseProgram (::sph::render::gl::api().glUseProgram)
 #define glVertexAttribDivisor (::sph::render::gl::api().glVertexAttribDivisor)
 #define glVertexAttribPointer (::sph::render::gl::api().glVertexAttribPointer)

@@ -11,3 +11,13 @@ sph_add_gtest(test_png_encodings LABEL render SOURCES test_png_encodings.cpp
 # Field mode: kernels against the solver's (solver/include/sph/kernel.hpp, header only), the CPU
 # reference of the interpolation, and the GPU image against both.
 sph_add_gtest(test_field LABEL render SOURCES test_field.cpp LIBS sph_render sph_media sph_solver)
+
+# Every GL call of sph_render goes through the table its backend loads (render/src/gl.hpp): a
+# direct call would bind to whichever of libOSMesa or glvnd's libOpenGL the linker met first and
+# silently draw nothing under the other backend. The library must reference no gl* symbol.
+find_program(SPH_NM nm)
+if(SPH_NM)
+    add_test(NAME Render.NoDirectGlCalls
+             COMMAND sh -c "if ${SPH_NM} -u \"$1\" | grep -E ' gl[A-Z]'; then echo 'render/src calls these GL functions directly: add them to SPH_GL_FUNCTIONS in render/src/gl.hpp'; exit 1; fi" sh $<TARGET_FILE:sph_render>)
+    set_tests_properties(Render.NoDirectGlCalls PROPERTIES LABELS render)
+endif()
