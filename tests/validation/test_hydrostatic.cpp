@@ -1,6 +1,6 @@
 // Hydrostatic tank at rest for 2 s (reference: hydrostatics, p = rho0 g (H - y); a fluid at rest
 // stays at rest): cases/hydrostatic_tank.toml, 0.5 m x 0.5 m of water in a closed box built like
-// the cases' walls (boundary spacing dx/2, eq. 7 force), relaxed for 0.1 s like the cases.
+// the cases' walls (boundary spacing dx/2, eq. 7 force), relaxed for 0.3 s like the cases.
 #include "run_case.hpp"
 
 #include <fmt/format.h>
