@@ -296,3 +296,53 @@ TEST(WallLayer, ExcessMetricSeesTheForceOnlyLayer) {
 }
 
 } // namespace
+
+namespace {
+
+TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
+    // The first figure panel (t = 0, after the relaxation) colours the column at rest by
+    // pressure. Reference: hydrostatics, p = rho0 g (surface - y), surface = the top row's top
+    // edge. Target (accuracy near walls): no fluid particle more than 10 % of rho0 g H off it,
+    // at dx = 0.01. Asserted for the Adami wall (measured 3.0 %, RMS 0.5 %); the force-only wall
+    // (the default) is printed, not asserted: its bottom rows are speckled (measured 29 %, RMS 3.6
+    // %), so the target is not met with the default yet.
+    for (const std::string model : {"force_only", "adami"}) {
+        double worst = 0, rms = 0, worst_y = 0;
+        bool seen = false;
+        sph::testing::runCase(
+            "cases/dam_break.toml",
+            {sph::parseOverride("time.end=0.01"), sph::parseOverride("output.times=[]"),
+             sph::parseOverride("physics.wall_model=" + model)},
+            [&](const sph::Simulation& sim) {
+                if (seen || sim.time() != 0.0)
+                    return;
+                seen = true;
+                const auto& s = sim.particles();
+                const auto& p = sim.pressure();
+                const double rho_g = sim.config().physics.rho0 * sim.config().physics.gravity;
+                double surface = 0;
+                for (std::size_t i = 0; i < s.n_fluid; ++i)
+                    surface = std::max(surface, s.y[i] + 0.5 * sim.config().dx);
+                double sum2 = 0;
+                for (std::size_t i = 0; i < s.n_fluid; ++i) {
+                    const double dev =
+                        std::abs(p[i] - rho_g * (surface - s.y[i])) / (rho_g * surface);
+                    sum2 += dev * dev;
+                    if (dev > worst) {
+                        worst = dev;
+                        worst_y = s.y[i];
+                    }
+                }
+                rms = std::sqrt(sum2 / double(s.n_fluid));
+            });
+        ASSERT_TRUE(seen) << "no metrics row at t = 0";
+        fmt::print(
+            "{} wall, t = 0: worst |p - rho0 g (H - y)| = {:.3f} rho0 g H (at y = {:.3f} m), "
+            "RMS {:.4f}\n",
+            model, worst, worst_y, rms);
+        if (model == "adami")
+            EXPECT_LE(worst, 0.10);
+    }
+}
+
+} // namespace
