@@ -1,7 +1,10 @@
 #include "sph/integrator.hpp"
 
+#include <cstddef>
 #include <vector>
 
+// The loops are element-wise (each particle's update reads only its own values), so sharing
+// them among threads changes no result.
 namespace sph {
 namespace {
 
@@ -25,7 +28,9 @@ void predictorHalfStep(ParticleSet& s, const Rates& r, double dt, const ActiveTe
     const bool energy = terms.energy, xsph = terms.xsph;
     save(o, s, energy);
     const double hdt = 0.5 * dt;
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
         if (s.lost[i])
             continue;
         s.x[i] = o.x[i] + hdt * (o.u[i] + (xsph ? r.xu[i] : 0.0));
@@ -43,7 +48,9 @@ void correctorFullStep(ParticleSet& s, const Rates& r, double dt, const ActiveTe
     const std::size_t n = s.n_fluid;
     const bool energy = terms.energy, xsph = terms.xsph;
     const double hdt = 0.5 * dt;
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
         if (s.lost[i])
             continue;
         s.u[i] = o.u[i] + dt * r.ax[i];
@@ -62,7 +69,9 @@ void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTe
     const bool energy = terms.energy, xsph = terms.xsph;
     save(half, s, energy); // sized here; holds the half-step velocity, density and energy below
     const double hdt = 0.5 * dt;
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
         if (s.lost[i])
             continue;
         half.u[i] = s.u[i] + hdt * r.ax[i];
@@ -86,7 +95,9 @@ void leapfrogKick(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& 
     const std::size_t n = s.n_fluid;
     const bool energy = terms.energy;
     const double hdt = 0.5 * dt;
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
         if (s.lost[i])
             continue;
         s.u[i] = half.u[i] + hdt * r.ax[i];

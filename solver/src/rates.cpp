@@ -24,10 +24,11 @@ namespace {
 /// every particle's sums are its own, in the order of its neighbour list.
 constexpr std::size_t kChunk = 128;
 
-/// Runs f(begin, end) over [0, n) in chunks of kChunk, the chunks shared among the threads.
+/// Runs f(begin, end) over [0, n) in chunks of kChunk, each chunk given to the next free thread
+/// (particles near the free surface have fewer neighbours, so equal shares would not balance).
 template <class F> void forChunks(std::size_t n, F&& f) {
     const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic)
     for (std::ptrdiff_t c = 0; c < chunks; ++c) {
         const auto begin = static_cast<std::size_t>(c) * kChunk;
         f(begin, std::min(n, begin + kChunk));
@@ -323,7 +324,9 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         pressure_.resize(nf);
         p_over_rho2_.resize(nf);
         inv_rho_.resize(nf);
-        for (std::size_t i = 0; i < nf; ++i) {
+#pragma omp parallel for schedule(static)
+        for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(nf); ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
             pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
             p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
             inv_rho_[i] = 1.0 / s.rho[i];

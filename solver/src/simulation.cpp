@@ -41,8 +41,11 @@ double Simulation::allowedDt(StepLimit* limit) const {
         return cfg_.time.dt;
     }
     const double h = cfg_.h();
-    double umax2 = 0, amax2 = 0;
-    for (std::size_t i = 0; i < state_.n_fluid; ++i) {
+    double umax2 = 0, amax2 = 0; // maxima: the same whatever the threads' shares
+    const auto n = static_cast<std::ptrdiff_t>(state_.n_fluid);
+#pragma omp parallel for schedule(static) reduction(max : umax2, amax2)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
         if (state_.lost[i])
             continue;
         umax2 = std::max(umax2, state_.u[i] * state_.u[i] + state_.v[i] * state_.v[i]);
