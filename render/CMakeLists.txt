@@ -1,9 +1,13 @@
-# sph_render: headless particle rendering (EGL and/or OSMesa, OpenGL 3.3 core), colour maps, text
-# overlays (FreeType + fontconfig) and figure sheets.
+# sph_render: headless particle rendering (EGL and/or OSMesa, OpenGL 3.3 core), colour maps,
+# overlays and figure sheets drawn with cairo (raster, PDF, SVG; DejaVu Sans through fontconfig
+# and FreeType).
+# cairo: Debian libcairo2-dev (scripts/setup.sh).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
 add_library(sph_render STATIC
     src/colormap.cpp
     src/gl_context.cpp
-    src/text.cpp
+    src/canvas.cpp
     src/renderer.cpp
     src/field.cpp
     src/field_pass.cpp
@@ -12,7 +16,7 @@ target_include_directories(sph_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${SPH_GL_INCLUDE_DIR})
 target_link_libraries(sph_render
     PUBLIC sph_common
-    PRIVATE PkgConfig::FREETYPE PkgConfig::FONTCONFIG sph_warnings)
+    PRIVATE PkgConfig::CAIRO PkgConfig::FREETYPE PkgConfig::FONTCONFIG sph_warnings)
 
 # One source per backend; SPH_HAVE_* is public so tests and benchmarks see which exist.
 set(_backends "")

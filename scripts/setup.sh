@@ -11,7 +11,8 @@ PACKAGES=(
     libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
     libgtest-dev libgmock-dev libbenchmark-dev
     libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev
-    libfreetype-dev libfontconfig-dev fonts-dejavu-core
+    libfreetype-dev libfontconfig-dev fonts-dejavu-core libcairo2-dev
+    poppler-utils librsvg2-bin
     python3 python3-numpy python3-pandas python3-matplotlib python3-pytest python3-setuptools python3-venv
     libhdf5-dev python3-h5py
     parallel

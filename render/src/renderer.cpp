@@ -21,6 +21,7 @@ namespace {
 constexpr Rgb kBlack{0, 0, 0};
 constexpr Rgb kText{25, 25, 25};
 constexpr Rgb kFrame{40, 40, 40};
+constexpr Rgb kMuted{90, 90, 90}; // secondary labels (playback speed)
 
 // ---------------------------------------------------------------- ticks and labels
 
@@ -180,6 +181,18 @@ std::string timeLabel(double t) {
     return buf;
 }
 
+std::string playbackLabel(double speed) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.3gx", speed);
+    return buf;
+}
+
+WorldBox domainBox(const Snapshot& snap) {
+    const double grow = 0.5 * std::max(snap.dx, snap.boundary_spacing);
+    return {snap.bounds.xmin - grow, snap.bounds.ymin - grow, snap.bounds.xmax + grow,
+            snap.bounds.ymax + grow};
+}
+
 FrameLayout computeLayout(int width, int height, const Snapshot& snap, const RenderSettings& s) {
     FrameLayout L;
     L.width = width;
@@ -199,9 +212,8 @@ FrameLayout computeLayout(int width, int height, const Snapshot& snap, const Ren
     const int right = bar ? pad + bar_w + static_cast<int>(std::lround(4.4 * f)) + pad : pad;
     L.plot = {left, top, std::max(left + 1, width - right), std::max(top + 1, height - bottom)};
 
-    const double grow = 0.5 * std::max(snap.dx, snap.boundary_spacing);
-    const double xmin = snap.bounds.xmin - grow, xmax = snap.bounds.xmax + grow;
-    const double ymin = snap.bounds.ymin - grow, ymax = snap.bounds.ymax + grow;
+    const WorldBox box = domainBox(snap);
+    const double xmin = box.xmin, xmax = box.xmax, ymin = box.ymin, ymax = box.ymax;
     const double mpp =
         std::max((xmax - xmin) / L.plot.width(), (ymax - ymin) / L.plot.height()) * 1.02;
     const double pcx = 0.5 * (L.plot.x0 + L.plot.x1), pcy = 0.5 * (L.plot.y0 + L.plot.y1);
@@ -222,8 +234,10 @@ FrameLayout computeLayout(int width, int height, const Snapshot& snap, const Ren
             y0 = c - min_h / 2;
             y1 = y0 + min_h;
         }
-        y0 = std::max(y0, cap + f / 2);
-        y1 = std::min(y1, height - f);
+        // Room for the extend triangles at both ends, whether drawn or not.
+        const int tri = extendLength(bar_w);
+        y0 = std::max(y0 + tri, cap + f / 2 + tri);
+        y1 = std::min(y1 - tri, height - f - tri);
         const int x0 = L.plot.x1 + pad;
         L.colorbar = {x0, y0, x0 + bar_w, std::max(y0 + 1, y1)};
     }
@@ -232,90 +246,187 @@ FrameLayout computeLayout(int width, int height, const Snapshot& snap, const Ren
 
 // ---------------------------------------------------------------- overlays
 
-void drawColorbar(Image& img, TextRenderer& text, const PixelRect& bar, const RenderSettings& s,
-                  int f) {
+ColorExtend colorExtend(const Snapshot& snap, const RenderSettings& s) {
+    ColorExtend e;
+    const ColorScale cs = colorScale(s);
+    if (cs.quantity == "type" || s.style == "paper") {
+        return e;
+    }
+    for (std::size_t i = 0; i < snap.size() && !(e.below && e.above); ++i) {
+        if (snap.kind[i] != ParticleKind::Fluid) {
+            continue;
+        }
+        const double v = particleQuantity(snap, i, cs.quantity);
+        e.below |= v < cs.min;
+        e.above |= v > cs.max;
+    }
+    return e;
+}
+
+int extendLength(int bar_width) {
+    return std::max(4, static_cast<int>(std::lround(0.9 * bar_width)));
+}
+
+namespace {
+
+std::vector<double> colorbarTicks(const ColorScale& cs, int h, double tick_px) {
+    const double lo = cs.min * cs.display_factor, hi = cs.max * cs.display_factor;
+    return niceTicks(lo, hi, std::clamp(static_cast<int>(h / (3 * tick_px)), 3, 6));
+}
+
+} // namespace
+
+double colorbarLabelWidth(Canvas& cv, int bar_height, const RenderSettings& s,
+                          const ColorbarStyle& st) {
+    const ColorScale cs = colorScale(s);
+    if (cs.quantity == "type") {
+        return cv.textWidth("boundary", st.font_px);
+    }
+    const auto ticks = colorbarTicks(cs, bar_height, st.tick_px);
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1;
+    double w = 0;
+    for (double v : ticks) {
+        w = std::max(w, cv.textWidth(formatTick(v, step), st.tick_px));
+    }
+    return w;
+}
+
+void drawColorbar(Canvas& cv, const PixelRect& bar, const RenderSettings& s,
+                  const ColorbarStyle& st) {
     if (bar.empty()) {
         return;
     }
     const ColorScale cs = colorScale(s);
-    const int tick_len = std::max(3, f / 3);
+    const double f = st.font_px, ft = st.tick_px, lw = st.line;
+    const double tick_len = std::max(3.0, std::round(ft / 3));
     if (cs.quantity == "type") {
         // Legend: two swatches.
         const Rgb fluid = Colormap(s.colormap)(0.35);
         const Rgb wall = parseHexColor(s.boundary_color);
         const int sw = bar.width();
         const int y = bar.y0 + (bar.height() - 3 * sw) / 2;
-        fillRect(img, bar.x0, y, bar.x1, y + sw, fluid);
-        strokeRect(img, bar.x0, y, bar.x1, y + sw, kFrame);
-        text.draw(img, "fluid", bar.x1 + f / 2, y + sw / 2, f, kText, HAlign::Left, VAlign::Middle);
-        fillRect(img, bar.x0, y + 2 * sw, bar.x1, y + 3 * sw, wall);
-        strokeRect(img, bar.x0, y + 2 * sw, bar.x1, y + 3 * sw, kFrame);
-        text.draw(img, "boundary", bar.x1 + f / 2, y + 2 * sw + sw / 2, f, kText, HAlign::Left,
-                  VAlign::Middle);
+        cv.fillRect(bar.x0, y, bar.x1, y + sw, fluid);
+        cv.strokeRect(bar.x0, y, bar.x1, y + sw, kFrame, lw);
+        cv.text("fluid", bar.x1 + f / 2, y + sw / 2.0, f, kText, HAlign::Left, VAlign::Middle);
+        cv.fillRect(bar.x0, y + 2 * sw, bar.x1, y + 3 * sw, wall);
+        cv.strokeRect(bar.x0, y + 2 * sw, bar.x1, y + 3 * sw, kFrame, lw);
+        cv.text("boundary", bar.x1 + f / 2, y + 2.5 * sw, f, kText, HAlign::Left, VAlign::Middle);
         return;
     }
     const Colormap cmap(s.colormap);
     const int h = bar.height();
+    Image grad(1, h, 3);
     for (int row = 0; row < h; ++row) {
-        const double t = (h - 1 - row + 0.5) / h; // bottom = min, top = max
-        fillRect(img, bar.x0, bar.y0 + row, bar.x1, bar.y0 + row + 1, cmap(t));
+        const Rgb c = cmap((h - 1 - row + 0.5) / h); // bottom = min, top = max
+        std::memcpy(grad.at(0, row), c.data(), 3);
     }
-    strokeRect(img, bar.x0, bar.y0, bar.x1, bar.y1, kFrame);
+    cv.image(grad, bar.x0, bar.y0, bar.x1, bar.y1);
+    // Extend triangles in the end colours (the colours clipped values are drawn in), then one
+    // outline around bar and triangles, centred half a line outside the bar's pixels.
+    const double tri = extendLength(bar.width());
+    const double xm = 0.5 * (bar.x0 + bar.x1);
+    if (st.extend.above) {
+        cv.polygon({{bar.x0, bar.y0}, {xm, bar.y0 - tri}, {bar.x1, bar.y0}}, cmap(1.0));
+    }
+    if (st.extend.below) {
+        cv.polygon({{bar.x0, bar.y1}, {bar.x1, bar.y1}, {xm, bar.y1 + tri}}, cmap(0.0));
+    }
+    const double o = lw / 2;
+    std::vector<std::pair<double, double>> outline{{bar.x0 - o, bar.y0 - o}};
+    if (st.extend.above) {
+        outline.push_back({xm, bar.y0 - tri - o * 2.2});
+    }
+    outline.push_back({bar.x1 + o, bar.y0 - o});
+    outline.push_back({bar.x1 + o, bar.y1 + o});
+    if (st.extend.below) {
+        outline.push_back({xm, bar.y1 + tri + o * 2.2});
+    }
+    outline.push_back({bar.x0 - o, bar.y1 + o});
+    cv.outline(outline, kFrame, lw);
     const double lo = cs.min * cs.display_factor, hi = cs.max * cs.display_factor;
-    const auto ticks = niceTicks(lo, hi, std::clamp(h / (3 * f), 2, 8));
+    const auto ticks = colorbarTicks(cs, h, ft);
     const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : (hi - lo);
     for (double v : ticks) {
         const double t = (v - lo) / (hi - lo);
         const int y = bar.y1 - static_cast<int>(std::lround(t * h));
-        const int yc = std::clamp(y, bar.y0, bar.y1 - 1);
-        fillRect(img, bar.x1, yc, bar.x1 + tick_len, yc + 1, kFrame);
-        fillRect(img, bar.x1 - tick_len / 2, yc, bar.x1, yc + 1, kFrame);
-        text.draw(img, formatTick(v, step), bar.x1 + tick_len + f / 3, yc, f, kText, HAlign::Left,
-                  VAlign::Middle);
+        const double yc = std::clamp(y, bar.y0, bar.y1 - 1);
+        const double y0 = yc + 0.5 - lw / 2;
+        cv.fillRect(bar.x1, y0, bar.x1 + tick_len, y0 + lw, kFrame);
+        cv.fillRect(bar.x1 - tick_len / 2, y0, bar.x1, y0 + lw, kFrame);
+        cv.text(formatTick(v, step), bar.x1 + tick_len + ft / 3, yc + 0.5, ft, kText, HAlign::Left,
+                VAlign::Middle);
     }
-    // Caption above the bar, left-aligned with it, pulled left if it would leave the image.
-    const int cap_x = std::min(bar.x0, img.width - 2 - text.width(cs.label, f));
-    text.draw(img, cs.label, cap_x, bar.y0 - f / 2, f, kText, HAlign::Left, VAlign::Bottom);
+    // Caption above the bar (and its triangle room), left-aligned with it, pulled left if it
+    // would leave the canvas.
+    const double cap_x = std::min<double>(bar.x0, cv.width() - 2 - cv.textWidth(cs.label, f));
+    cv.text(cs.label, cap_x, bar.y0 - tri - f / 2, f, kText, HAlign::Left, VAlign::Bottom);
 }
 
 namespace {
 
-void drawAxes(Image& img, TextRenderer& text, const FrameLayout& L) {
-    const int f = L.font_px;
-    const PixelRect& d = L.domain;
-    strokeRect(img, d.x0, d.y0, d.x1, d.y1, kFrame);
-    const int tick_len = std::max(3, f / 3);
-    const Camera& cam = L.camera;
+struct AxisTicks {
+    std::vector<double> x, y;
+    double xs = 1, ys = 1;
+};
+
+AxisTicks axisTicks(const PixelRect& d, const Camera& cam, const AxesStyle& st) {
+    AxisTicks t;
     const double x_lo = cam.origin_x + d.x0 * cam.metres_per_pixel;
     const double x_hi = cam.origin_x + d.x1 * cam.metres_per_pixel;
     const double y_hi = cam.origin_y - d.y0 * cam.metres_per_pixel;
     const double y_lo = cam.origin_y - d.y1 * cam.metres_per_pixel;
-    const auto xt = niceTicks(x_lo, x_hi, std::clamp(d.width() / (5 * f), 2, 10));
-    const auto yt = niceTicks(y_lo, y_hi, std::clamp(d.height() / (3 * f), 2, 10));
-    const double xs = xt.size() > 1 ? xt[1] - xt[0] : 1;
-    const double ys = yt.size() > 1 ? yt[1] - yt[0] : 1;
-    for (double x : xt) {
-        const int px = static_cast<int>(std::floor(cam.px(x)));
-        fillRect(img, px, d.y1, px + 1, d.y1 + tick_len, kFrame);
-        text.draw(img, formatTick(x, xs), px, d.y1 + tick_len + 2, f, kText, HAlign::Center,
-                  VAlign::Top);
-    }
-    int label_w = 0;
-    for (double y : yt) {
-        const int py = static_cast<int>(std::floor(cam.py(y)));
-        fillRect(img, d.x0 - tick_len, py, d.x0, py + 1, kFrame);
-        const std::string s = formatTick(y, ys);
-        label_w = std::max(label_w, text.width(s, f));
-        text.draw(img, s, d.x0 - tick_len - 3, py, f, kText, HAlign::Right, VAlign::Middle);
-    }
-    text.draw(img, "x (m)", (d.x0 + d.x1) / 2,
-              d.y1 + tick_len + 2 + text.ascent(f) + text.descent(f), f, kText, HAlign::Center,
-              VAlign::Top);
-    text.draw(img, "y (m)", d.x0 - tick_len - 6 - label_w, (d.y0 + d.y1) / 2, f, kText,
-              HAlign::Center, VAlign::Bottom, true);
+    t.x = niceTicks(x_lo, x_hi, st.x_ticks);
+    t.y = niceTicks(y_lo, y_hi, st.y_ticks);
+    t.xs = t.x.size() > 1 ? t.x[1] - t.x[0] : 1;
+    t.ys = t.y.size() > 1 ? t.y[1] - t.y[0] : 1;
+    return t;
 }
 
 } // namespace
+
+double tickLabelWidth(Canvas& cv, const PixelRect& box, const Camera& cam, const AxesStyle& st,
+                      bool y_axis) {
+    const AxisTicks t = axisTicks(box, cam, st);
+    double w = 0;
+    for (double v : y_axis ? t.y : t.x) {
+        w = std::max(w, cv.textWidth(formatTick(v, y_axis ? t.ys : t.xs), st.tick_px));
+    }
+    return w;
+}
+
+void drawAxes(Canvas& cv, const PixelRect& d, const Camera& cam, const AxesStyle& st) {
+    const double lw = st.line, tl = st.tick_len, ft = st.tick_px, f = st.font_px;
+    cv.strokeRect(d.x0, d.y0, d.x1, d.y1, kFrame, lw);
+    const AxisTicks t = axisTicks(d, cam, st);
+    for (double x : t.x) {
+        // A tick is the pixel column the world x falls in, widened symmetrically to lw.
+        const double px = std::floor(cam.px(x)) + 0.5;
+        cv.fillRect(px - lw / 2, d.y1, px + lw / 2, d.y1 + lw + tl, kFrame);
+        if (st.x_labels) {
+            cv.text(formatTick(x, t.xs), px, d.y1 + lw + tl + ft * 0.15, ft, kText, HAlign::Center,
+                    VAlign::Top);
+        }
+    }
+    double label_w = 0;
+    for (double y : t.y) {
+        const double py = std::floor(cam.py(y)) + 0.5;
+        cv.fillRect(d.x0 - lw - tl, py - lw / 2, d.x0, py + lw / 2, kFrame);
+        if (st.y_labels) {
+            const std::string s = formatTick(y, t.ys);
+            label_w = std::max(label_w, cv.textWidth(s, ft));
+            cv.text(s, d.x0 - lw - tl - ft * 0.2, py, ft, kText, HAlign::Right, VAlign::Middle);
+        }
+    }
+    if (st.x_title) {
+        const double y =
+            d.y1 + lw + tl + ft * 0.15 + (st.x_labels ? cv.ascent(ft) + cv.descent(ft) : 0);
+        cv.text("x (m)", (d.x0 + d.x1) / 2.0, y, f, kText, HAlign::Center, VAlign::Top);
+    }
+    if (st.y_title) {
+        const double x = d.x0 - lw - tl - ft * 0.2 - label_w - f * 0.25;
+        cv.text("y (m)", x, (d.y0 + d.y1) / 2.0, f, kText, HAlign::Center, VAlign::Bottom, true);
+    }
+}
 
 // ---------------------------------------------------------------- GL state
 
@@ -404,7 +515,7 @@ Renderer::Renderer(int width, int height, std::unique_ptr<GlContext> context)
     if (!context_) {
         throw Error("renderer: no GL context given");
     }
-    text_ = std::make_unique<TextRenderer>();
+    (void)labelFontPath(); // a missing font fails here, not at the first label
     context_->makeCurrent();
     gl_ = std::make_unique<Gl>();
     gl_->init();
@@ -425,41 +536,31 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s) {
     return draw(snap, s, width_, height_);
 }
 
-Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, int height) {
-    checkSnapshot(snap);
-    checkSettings(s);
-    if (width < 16 || height < 16) {
-        throw InputError("renderer: frame size " + std::to_string(width) + "x" +
-                         std::to_string(height) + " is too small; use at least 16x16 pixels");
+namespace {
+
+// Colour look-up table: 4096 steps across the range, well below one 8-bit level apart.
+constexpr int kLut = 4096;
+
+void fillLut(std::vector<Rgb>& lut, const Colormap& cmap) {
+    lut.resize(kLut);
+    for (int i = 0; i < kLut; ++i) {
+        lut[i] = cmap(static_cast<double>(i) / (kLut - 1));
     }
+}
+
+/// Calls emit(x, y, r, colour) for every disc of the picture in drawing order: boundary first so
+/// fluid at the wall is drawn on top; fluid only when `with_fluid` (particle mode).
+template <class Emit>
+void forEachDisc(const Snapshot& snap, const RenderSettings& s, const Camera& cam,
+                 const std::vector<Rgb>& lut, bool with_fluid, Emit&& emit) {
     const bool paper = s.style == "paper";
     const ColorScale cs = colorScale(s);
-    const Colormap cmap(s.colormap);
-    const Rgb background = paper ? Rgb{255, 255, 255} : parseHexColor(s.background);
     const Rgb wall = paper ? kBlack : parseHexColor(s.boundary_color);
-    const Rgb type_fluid = cmap(0.35);
-    const FrameLayout L = computeLayout(width, height, snap, s);
-    const Camera& cam = L.camera;
-
-    // Per-particle instances: boundary first so fluid at the wall is drawn on top.
-    auto& inst = gl_->instances;
-    inst.clear();
-    inst.reserve(snap.size());
+    const Rgb type_fluid = Colormap(s.colormap)(0.35);
     const double inv_range = 1.0 / (cs.max - cs.min);
     const double r_fluid =
         std::max(0.5, 0.5 * snap.dx * (paper ? 0.75 : 1.0) / cam.metres_per_pixel);
     const double r_wall = std::max(0.5, 0.5 * snap.boundary_spacing / cam.metres_per_pixel);
-    // Colour look-up table: 4096 steps across the range, well below one 8-bit level apart.
-    constexpr int kLut = 4096;
-    auto& lut = gl_->lut;
-    if (gl_->lut_name != s.colormap) {
-        lut.resize(kLut);
-        for (int i = 0; i < kLut; ++i) {
-            lut[i] = cmap(static_cast<double>(i) / (kLut - 1));
-        }
-        gl_->lut_name = s.colormap;
-        ++gl_->lut_version;
-    }
     enum class Q {
         Pressure,
         Speed,
@@ -484,6 +585,102 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
         t = t > 0 ? (t < 1 ? t : 1) : 0; // also maps NaN to 0
         return lut[static_cast<std::size_t>(t * (kLut - 1) + 0.5)];
     };
+    for (int pass = 0; pass < (with_fluid ? 2 : 1); ++pass) {
+        const ParticleKind want = pass == 0 ? ParticleKind::Boundary : ParticleKind::Fluid;
+        const double radius = want == ParticleKind::Boundary ? r_wall : r_fluid;
+        for (std::size_t i = 0; i < snap.size(); ++i) {
+            if (snap.kind[i] != want) {
+                continue;
+            }
+            emit(cam.px(snap.x[i]), cam.py(snap.y[i]), radius,
+                 want == ParticleKind::Boundary ? wall : fluidColor(i));
+        }
+    }
+}
+
+} // namespace
+
+std::vector<Disc> particleDiscs(const Snapshot& snap, const RenderSettings& s, const Camera& cam) {
+    checkSnapshot(snap);
+    checkSettings(s);
+    std::vector<Rgb> lut;
+    fillLut(lut, Colormap(s.colormap));
+    std::vector<Disc> out;
+    out.reserve(snap.size());
+    forEachDisc(snap, s, cam, lut, true, [&](double x, double y, double r, const Rgb& c) {
+        out.push_back({x, y, r, c});
+    });
+    return out;
+}
+
+Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, int height) {
+    const FrameLayout L = computeLayout(width, height, snap, s);
+    Image img = drawScene(snap, s, width, height, L.camera);
+
+    // Overlays, drawn with cairo over the read-back pixels.
+    const bool bar = !L.colorbar.empty();
+    if (!(s.axes || bar || s.time_label || !s.title.empty())) {
+        return img;
+    }
+    Canvas cv(img);
+    const int f = L.font_px;
+    if (s.axes) {
+        AxesStyle ax;
+        ax.font_px = ax.tick_px = f;
+        ax.tick_len = std::max(3, f / 3);
+        ax.x_ticks = std::clamp(L.domain.width() / (5 * f), 2, 10);
+        ax.y_ticks = std::clamp(L.domain.height() / (3 * f), 2, 10);
+        drawAxes(cv, L.domain, L.camera, ax);
+    }
+    if (bar) {
+        ColorbarStyle cb;
+        cb.font_px = cb.tick_px = f;
+        cb.extend = colorExtend(snap, s);
+        drawColorbar(cv, L.colorbar, s, cb);
+    }
+    // Time label and title sit on a line just above the domain (the top band guarantees room).
+    const int band_mid = std::max(f, L.domain.y0 - (s.axes ? f : (f * 4) / 5));
+    if (s.time_label) {
+        const std::string label = timeLabel(snap.time);
+        cv.text(label, L.domain.x0, band_mid, f, kText, HAlign::Left, VAlign::Middle);
+        if (s.playback > 0) {
+            cv.text(playbackLabel(s.playback), L.domain.x0 + cv.textWidth(label, f) + f, band_mid,
+                    f, kMuted, HAlign::Left, VAlign::Middle);
+        }
+    }
+    if (!s.title.empty()) {
+        cv.text(s.title, (L.domain.x0 + L.domain.x1) / 2.0, band_mid, std::lround(f * 1.1), kText,
+                HAlign::Center, VAlign::Middle);
+    }
+    cv.finish();
+    return img;
+}
+
+Image Renderer::drawScene(const Snapshot& snap, const RenderSettings& s, int width, int height,
+                          const Camera& cam) {
+    checkSnapshot(snap);
+    checkSettings(s);
+    if (width < 16 || height < 16) {
+        throw InputError("renderer: frame size " + std::to_string(width) + "x" +
+                         std::to_string(height) + " is too small; use at least 16x16 pixels");
+    }
+    const bool paper = s.style == "paper";
+    const ColorScale cs = colorScale(s);
+    const Colormap cmap(s.colormap);
+    const Rgb background = paper ? Rgb{255, 255, 255} : parseHexColor(s.background);
+    const Rgb type_fluid = cmap(0.35);
+    const bool type_colour = cs.quantity == "type";
+    const double inv_range = 1.0 / (cs.max - cs.min);
+
+    auto& inst = gl_->instances;
+    inst.clear();
+    inst.reserve(snap.size());
+    auto& lut = gl_->lut;
+    if (gl_->lut_name != s.colormap) {
+        fillLut(lut, cmap);
+        gl_->lut_name = s.colormap;
+        ++gl_->lut_version;
+    }
     // Field mode: the fluid becomes kernel splats (field_pass.hpp), drawn before the boundary
     // discs, which then lie on top as solid bodies.
     const bool field = s.mode == "field";
@@ -504,26 +701,18 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
                 continue;
             }
             const double t =
-                q == Q::Type ? 0.0 : (particleQuantity(snap, i, cs.quantity) - cs.min) * inv_range;
+                type_colour ? 0.0 : (particleQuantity(snap, i, cs.quantity) - cs.min) * inv_range;
             splats.push_back({static_cast<float>(cam.px(snap.x[i])),
                               static_cast<float>(cam.py(snap.y[i])), static_cast<float>(h_px),
                               static_cast<float>(sigma_mass / snap.rho[i]), static_cast<float>(t)});
         }
     }
-    for (int pass = 0; pass < (field ? 1 : 2); ++pass) {
-        const ParticleKind want = pass == 0 ? ParticleKind::Boundary : ParticleKind::Fluid;
-        const auto radius = static_cast<float>(want == ParticleKind::Boundary ? r_wall : r_fluid);
-        for (std::size_t i = 0; i < snap.size(); ++i) {
-            if (snap.kind[i] != want) {
-                continue;
-            }
-            const Rgb c = want == ParticleKind::Boundary ? wall : fluidColor(i);
-            inst.push_back({static_cast<float>(cam.px(snap.x[i])),
-                            static_cast<float>(cam.py(snap.y[i])),
-                            radius,
-                            {c[0], c[1], c[2], 255}});
-        }
-    }
+    forEachDisc(snap, s, cam, lut, !field, [&](double x, double y, double r, const Rgb& c) {
+        inst.push_back({static_cast<float>(x),
+                        static_cast<float>(y),
+                        static_cast<float>(r),
+                        {c[0], c[1], c[2], 255}});
+    });
 
     context_->makeCurrent();
     glDisable(GL_DEPTH_TEST);
@@ -539,7 +728,7 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
     if (field && !splats.empty()) {
         FieldPass::Resolve r;
         r.threshold = s.field_threshold;
-        r.solid = paper || q == Q::Type;
+        r.solid = paper || type_colour;
         r.solid_color = paper ? kBlack : type_fluid;
         r.lut = &lut;
         r.lut_version = gl_->lut_version;
@@ -596,24 +785,6 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
         }
     }
 
-    // CPU overlays.
-    const int f = L.font_px;
-    if (s.axes) {
-        drawAxes(img, *text_, L);
-    }
-    if (!L.colorbar.empty()) {
-        drawColorbar(img, *text_, L.colorbar, s, f);
-    }
-    // Time label and title sit on a line just above the domain (the top band guarantees room).
-    const int band_mid = std::max(f, L.domain.y0 - (s.axes ? f : (f * 4) / 5));
-    if (s.time_label) {
-        text_->draw(img, timeLabel(snap.time), L.domain.x0, band_mid, f, kText, HAlign::Left,
-                    VAlign::Middle);
-    }
-    if (!s.title.empty()) {
-        text_->draw(img, s.title, (L.domain.x0 + L.domain.x1) / 2, band_mid,
-                    static_cast<int>(std::lround(f * 1.1)), kText, HAlign::Center, VAlign::Middle);
-    }
     return img;
 }
 

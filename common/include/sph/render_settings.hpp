@@ -22,7 +22,12 @@ struct RenderSettings {
     std::string background = "#ffffff";
     bool colorbar = true;
     bool time_label = true;
-    bool axes = false;
+    bool axes = false;          ///< axes in metres on movie frames and single frames
+    bool figure_axes = true;    ///< axes in metres on figure sheets
+    bool panel_letters = false; ///< "(a)", "(b)", ... before the figure panels' time labels
+    /// Playback speed against real time shown after a movie frame's time label (fps times the
+    /// simulated time between frames, e.g. 0.25 for 25 fps of 0.01 s); 0 = not shown.
+    double playback = 0;
     std::string title; ///< optional title drawn on frames; empty = none
     int width = 1280;  ///< frame size in pixels
     int height = 720;
@@ -54,8 +59,14 @@ struct OutputPlan {
     /// when interrupted. Checkpoints add no stops, so they never change the results.
     double checkpoint_interval = 0.05;
     int figure_columns = 3;
-    int figure_width = 1800; ///< figure sheet width in pixels
-    int crf = 20;            ///< H.264 constant rate factor
+    /// Figure sheet width in pixels: figure_width_cm / 2.54 * figure_dpi unless set itself.
+    int figure_width = 2008;
+    double figure_width_cm = 17; ///< printed width of the sheet
+    double figure_dpi = 300;     ///< print resolution: PNG pHYs, PDF/SVG page size, text sizes
+    /// Figure files written: "png" (figure.png), "pdf", "svg" (figure.pdf, figure.svg: vector,
+    /// the same layout).
+    std::vector<std::string> figure_formats{"png"};
+    int crf = 20; ///< H.264 constant rate factor
 };
 
 } // namespace sph

@@ -3,11 +3,12 @@
 // or OSMesa), overlays (colour bar, labels, axes) drawn on the CPU image after read-back.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sph/image.hpp"
+#include "sph/render/canvas.hpp"
 #include "sph/render/colormap.hpp"
 #include "sph/render/gl_context.hpp"
-#include "sph/render/text.hpp"
 #include "sph/render_settings.hpp"
 #include "sph/snapshot.hpp"
 
@@ -54,21 +55,84 @@ struct ColorScale {
 /// Resolves color_by and the range; throws sph::InputError for an unknown color_by.
 ColorScale colorScale(const RenderSettings& s);
 
-/// Frame layout for a `width` x `height` image of a domain `bounds` (metres). The domain box is
-/// `bounds` grown by half the larger particle spacing (so wall particles' discs fit), fitted into
-/// `plot` with a 2% margin, centred, aspect ratio kept.
+/// Whether fluid values lie beyond the colour range: below its minimum, above its maximum. The
+/// colour bar then ends in a triangle ("extend" arrow) on that side, in the end colour the
+/// clipped values are drawn in.
+struct ColorExtend {
+    bool below = false, above = false;
+    ColorExtend& operator|=(const ColorExtend& o) {
+        below |= o.below;
+        above |= o.above;
+        return *this;
+    }
+};
+/// Scans the fluid particles' colour quantity against the range (none for color_by "type" or
+/// style "paper"; NaN values count as neither).
+ColorExtend colorExtend(const Snapshot& snap, const RenderSettings& s);
+
+/// The domain box in metres: the snapshot's bounds grown by half the larger particle spacing
+/// (so wall particles' discs fit).
+struct WorldBox {
+    double xmin = 0, ymin = 0, xmax = 1, ymax = 1;
+};
+WorldBox domainBox(const Snapshot& snap);
+
+/// Frame layout for a `width` x `height` image of a domain `bounds` (metres). The domain box
+/// (domainBox) is fitted into `plot` with a 2% margin, centred, aspect ratio kept.
 FrameLayout computeLayout(int width, int height, const Snapshot& snap, const RenderSettings& s);
 
-/// Draws the vertical colour bar (gradient bottom = min to top = max, outline, ticks, labels,
-/// caption above) into `bar` of `img`; for color_by = "type" draws a fluid/boundary legend.
-void drawColorbar(Image& img, TextRenderer& text, const PixelRect& bar, const RenderSettings& s,
-                  int font_px);
+/// Length of a colour bar's extend triangles for a bar `bar_width` wide; layouts keep this much
+/// room at both ends of the bar whether or not the triangles are drawn, so the bar does not
+/// move from frame to frame.
+int extendLength(int bar_width);
+
+struct ColorbarStyle {
+    double font_px = 12; ///< caption
+    double tick_px = 12; ///< tick labels
+    double line = 1;     ///< outline and tick width (pixels)
+    ColorExtend extend;  ///< triangles to draw
+};
+/// Draws the vertical colour bar (gradient bottom = min to top = max, outline, ticks at nice
+/// values of the range, labels, caption above, extend triangles beyond the ends as asked)
+/// into `bar`; for color_by = "type" draws a fluid/boundary legend.
+void drawColorbar(Canvas& canvas, const PixelRect& bar, const RenderSettings& s,
+                  const ColorbarStyle& style);
+
+struct AxesStyle {
+    double font_px = 12;                   ///< axis titles "x (m)", "y (m)"
+    double tick_px = 12;                   ///< tick labels
+    double line = 1;                       ///< frame and tick width (pixels)
+    double tick_len = 4;                   ///< ticks point outwards this far
+    bool x_labels = true, y_labels = true; ///< tick labels
+    bool x_title = true, y_title = true;   ///< axis titles
+    int x_ticks = 5, y_ticks = 4; ///< wanted number of ticks (nice values are chosen near it)
+};
+/// A frame around `box` with ticks and labels in metres; `cam` maps metres to the canvas.
+void drawAxes(Canvas& canvas, const PixelRect& box, const Camera& cam, const AxesStyle& style);
+/// Widest tick label drawAxes would draw on the y axis (`y_axis`) or the x axis (pixels), for
+/// a layout to keep room for it.
+double tickLabelWidth(Canvas& canvas, const PixelRect& box, const Camera& cam,
+                      const AxesStyle& style, bool y_axis);
+/// Widest tick label drawColorbar would draw beside a bar `bar_height` pixels tall.
+double colorbarLabelWidth(Canvas& canvas, int bar_height, const RenderSettings& s,
+                          const ColorbarStyle& style);
+
+/// A particle as drawn: centre and radius in pixels of the camera, colour.
+struct Disc {
+    double x = 0, y = 0, r = 0;
+    Rgb color{0, 0, 0};
+};
+/// The discs Renderer::draw draws in particle mode, in drawing order (boundary, then fluid),
+/// for vector output of the same picture.
+std::vector<Disc> particleDiscs(const Snapshot& snap, const RenderSettings& s, const Camera& cam);
 
 /// "t = 0.30 s"
 std::string timeLabel(double t);
+/// Playback speed of a movie against real time, e.g. "0.25x" (fps * frame_interval).
+std::string playbackLabel(double speed);
 
 /// Renders snapshots. Owns a headless GL context (made current on each draw, so several
-/// Renderers may live in one thread) and a text renderer.
+/// Renderers may live in one thread).
 ///
 /// Drawing rules:
 ///  - fluid particles are discs of diameter snapshot.dx, boundary particles of diameter
@@ -85,7 +149,9 @@ std::string timeLabel(double t);
 ///    where the interpolated fluid fraction reaches field_threshold, with a one-pixel coverage
 ///    ramp across that contour; boundary particles are drawn on top as discs. color_by "type"
 ///    and style "paper" fill the fluid in one colour (type colour, black).
-///  - overlays: colour bar (colorbar), "t = 0.30 s" (time_label), title, axes in metres (axes).
+///  - overlays (drawn with cairo, sph/render/canvas.hpp): colour bar (colorbar) with extend
+///    triangles when fluid values leave the range, "t = 0.30 s" (time_label) followed by the
+///    playback speed when settings.playback > 0, title, axes in metres (axes).
 /// The output is byte-identical for the same input whatever LP_NUM_THREADS is.
 class Renderer {
 public:
@@ -104,6 +170,10 @@ public:
     Image draw(const Snapshot& snap, const RenderSettings& s);
     /// The same at any size (figure panels).
     Image draw(const Snapshot& snap, const RenderSettings& s, int width, int height);
+    /// The particles (or field) alone, no overlays, placed by `camera` instead of the layout
+    /// (figure panels: the sheet places the domain box itself).
+    Image drawScene(const Snapshot& snap, const RenderSettings& s, int width, int height,
+                    const Camera& camera);
 
     FrameLayout layout(const Snapshot& snap, const RenderSettings& s) const {
         return computeLayout(width_, height_, snap, s);
@@ -111,13 +181,11 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
     const GlContext& context() const { return *context_; }
-    TextRenderer& text() { return *text_; }
 
 private:
     struct Gl;
     int width_, height_;
     std::unique_ptr<GlContext> context_;
-    std::unique_ptr<TextRenderer> text_;
     std::unique_ptr<Gl> gl_;
 };
 
