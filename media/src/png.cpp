@@ -1,4 +1,5 @@
-// PNG writing through libpng's simplified API (png_image_*); reading through the full API with
+// PNG writing through libpng's simplified API (png_image_*, with a pHYs chunk spliced in for the
+// print resolution); reading through the full API with
 // explicit transforms, so that every colour type and bit depth comes back as its stored values in
 // 8-bit RGB(A) (the simplified API treats 16-bit files as linear light and re-encodes them).
 #include "sph/media/png.hpp"
@@ -6,6 +7,7 @@
 #include <png.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -19,7 +21,45 @@
 
 namespace sph::media {
 
+namespace {
+
+std::uint32_t crc32(const unsigned char* data, std::size_t n, std::uint32_t crc = 0xFFFFFFFFu) {
+    for (std::size_t i = 0; i < n; ++i) {
+        crc ^= data[i];
+        for (int k = 0; k < 8; ++k) {
+            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+        }
+    }
+    return crc;
+}
+
+void putBe32(std::vector<unsigned char>& out, std::uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) {
+        out.push_back(static_cast<unsigned char>(v >> shift));
+    }
+}
+
+/// A pHYs chunk (length, type, 9 data bytes, CRC over type and data).
+std::vector<unsigned char> physChunk(std::uint32_t ppm) {
+    std::vector<unsigned char> c;
+    putBe32(c, 9);
+    for (char ch : {'p', 'H', 'Y', 's'}) {
+        c.push_back(static_cast<unsigned char>(ch));
+    }
+    putBe32(c, ppm);
+    putBe32(c, ppm);
+    c.push_back(1); // unit: metre
+    putBe32(c, crc32(c.data() + 4, c.size() - 4) ^ 0xFFFFFFFFu);
+    return c;
+}
+
+} // namespace
+
 void writePng(const std::string& path, const Image& img) {
+    writePng(path, img, 0);
+}
+
+void writePng(const std::string& path, const Image& img, double dpi) {
     if (img.channels != 3 && img.channels != 4) {
         throw InputError("writePng(" + path + "): image has " + std::to_string(img.channels) +
                          " channels; only 3 (RGB) and 4 (RGBA) are supported");
@@ -39,23 +79,43 @@ void writePng(const std::string& path, const Image& img) {
     png.format = img.channels == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
     // Frames are written by the hundred: favour speed (filter heuristics off, faster deflate).
     png.flags |= PNG_IMAGE_FLAG_FAST;
+    const png_int_32 stride = static_cast<png_int_32>(img.width) * img.channels;
+
+    // Into memory first (the simplified API writes no pHYs; the chunk is spliced in after
+    // IHDR, which the PNG format puts first: 8 signature bytes + 25 bytes of IHDR).
+    png_alloc_size_t size = 0;
+    int ok = png_image_write_to_memory(&png, nullptr, &size, 0, img.pixels.data(), stride, nullptr);
+    std::vector<unsigned char> data;
+    if (ok) {
+        data.resize(size);
+        ok = png_image_write_to_memory(&png, data.data(), &size, 0, img.pixels.data(), stride,
+                                       nullptr);
+        data.resize(size);
+    }
+    const std::string reason = ok ? std::string() : std::string(png.message);
+    png_image_free(&png);
+    if (!ok) {
+        throw IoError("cannot write PNG " + path + ": libpng: " + reason);
+    }
+    constexpr std::size_t kAfterIhdr = 8 + 25;
+    if (dpi > 0 && data.size() > kAfterIhdr) {
+        const auto ppm = static_cast<std::uint32_t>(std::lround(dpi / 0.0254));
+        const auto chunk = physChunk(ppm);
+        data.insert(data.begin() + kAfterIhdr, chunk.begin(), chunk.end());
+    }
 
     FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) {
         throw IoError("cannot write PNG " + path + ": cannot open " + tmp + " (" +
                       std::strerror(errno) + "); check that the directory exists and is writable");
     }
-    const int ok = png_image_write_to_stdio(
-        &png, f, 0, img.pixels.data(), static_cast<png_int_32>(img.width) * img.channels, nullptr);
-    const std::string reason = ok ? std::string() : std::string(png.message);
-    png_image_free(&png);
-    const bool write_failed = std::fflush(f) != 0 || std::ferror(f) != 0;
+    const bool write_failed = std::fwrite(data.data(), 1, data.size(), f) != data.size() ||
+                              std::fflush(f) != 0 || std::ferror(f) != 0;
     const bool close_failed = std::fclose(f) != 0;
-    if (!ok || write_failed || close_failed) {
+    if (write_failed || close_failed) {
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
-        throw IoError("cannot write PNG " + path + ": " +
-                      (!ok ? "libpng: " + reason : std::string("write error (disk full?)")));
+        throw IoError("cannot write PNG " + path + ": write error (disk full?)");
     }
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
@@ -162,6 +222,46 @@ Image readPng(const std::string& path) {
     if (!readPngRows(r, rows.data()))
         throw IoError("cannot read PNG " + path + ": " + r.message);
     return img;
+}
+
+PngResolution readPngResolution(const std::string& path) {
+    // Walks the chunks up to the image data (pHYs must come before IDAT).
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f)
+        throw IoError("cannot read PNG " + path + ": " + std::strerror(errno));
+    struct Close {
+        std::FILE* f;
+        ~Close() { std::fclose(f); }
+    } close{f};
+    unsigned char sig[8] = {};
+    if (std::fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8))
+        throw IoError("cannot read PNG " + path + ": not a PNG file (no PNG signature)");
+    auto be32 = [](const unsigned char* p) {
+        return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) |
+               (std::uint32_t(p[2]) << 8) | p[3];
+    };
+    PngResolution r;
+    for (;;) {
+        unsigned char head[8];
+        if (std::fread(head, 1, 8, f) != 8)
+            throw IoError("cannot read PNG " + path + ": truncated before the image data");
+        const std::uint32_t len = be32(head);
+        const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+        if (type == "IDAT" || type == "IEND")
+            return r;
+        if (type == "pHYs" && len == 9) {
+            unsigned char d[9];
+            if (std::fread(d, 1, 9, f) != 9)
+                throw IoError("cannot read PNG " + path + ": truncated pHYs chunk");
+            r.present = true;
+            r.x_per_unit = be32(d);
+            r.y_per_unit = be32(d + 4);
+            r.metre = d[8] == 1;
+            return r;
+        }
+        if (std::fseek(f, static_cast<long>(len) + 4, SEEK_CUR) != 0)
+            throw IoError("cannot read PNG " + path + ": truncated chunk " + type);
+    }
 }
 
 } // namespace sph::media

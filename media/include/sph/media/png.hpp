@@ -11,6 +11,21 @@ namespace sph::media {
 /// renamed onto `path` only once complete, so a failure never leaves a truncated file behind.
 /// Throws sph::IoError (path and reason) on failure, sph::InputError for an unsupported image.
 void writePng(const std::string& path, const Image& img);
+/// The same with the physical resolution: a pHYs chunk of round(dpi / 0.0254) pixels per metre
+/// in x and y (11811 at 300 dpi), so viewers and page layout programs print it at `dpi`.
+/// `dpi` <= 0 writes no pHYs chunk.
+void writePng(const std::string& path, const Image& img, double dpi);
+
+/// The pHYs chunk of a PNG: pixels per metre in x and y and whether the unit is the metre
+/// (unit = 1) rather than an aspect ratio only (unit = 0). `present` is false when the file has
+/// none. Throws sph::IoError when the file is not a readable PNG.
+struct PngResolution {
+    bool present = false;
+    std::uint32_t x_per_unit = 0, y_per_unit = 0;
+    bool metre = false;
+    double dpiX() const { return metre ? x_per_unit * 0.0254 : 0; }
+};
+PngResolution readPngResolution(const std::string& path);
 
 /// The largest image readPng decodes: 100 million pixels (10000 x 10000). The count is checked
 /// from the header before anything is allocated or decoded, so a small file claiming a huge image
