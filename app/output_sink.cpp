@@ -46,7 +46,9 @@ void OutputSink::frame(const Snapshot& s) {
     if (!renderer_ || !(video_ || gif_ || plan_.frames))
         return;
     auto t0 = Clock::now();
-    const Image img = renderer_->draw(s, settings_);
+    RenderSettings fs = settings_;
+    fs.playback = plan_.fps * plan_.frame_interval; // movie seconds per real second
+    const Image img = renderer_->draw(s, fs);
     times_.draw += since(t0);
     if (plan_.frames) {
         t0 = Clock::now();
@@ -83,10 +85,23 @@ std::vector<std::filesystem::path> OutputSink::finish() {
         written_.push_back(dir_ / "frames");
     if (plan_.figure && !panels_.empty() && renderer_) {
         t0 = Clock::now();
-        const Image fig = render::composeFigure(*renderer_, panels_, settings_, title_,
-                                                plan_.figure_columns, plan_.figure_width);
-        media::writePng((dir_ / "figure.png").string(), fig);
-        written_.push_back(dir_ / "figure.png");
+        render::FigureOptions fo;
+        fo.columns = plan_.figure_columns;
+        fo.width_px = plan_.figure_width;
+        fo.dpi = plan_.figure_dpi;
+        for (const std::string& format : plan_.figure_formats) {
+            const auto path = dir_ / ("figure." + format);
+            if (format == "png") {
+                const Image fig = render::composeFigure(*renderer_, panels_, settings_, title_, fo);
+                media::writePng(path.string(), fig, fo.dpi);
+            } else {
+                render::writeFigure(path.string(),
+                                    format == "pdf" ? render::VectorFormat::Pdf
+                                                    : render::VectorFormat::Svg,
+                                    *renderer_, panels_, settings_, title_, fo);
+            }
+            written_.push_back(path);
+        }
         times_.figure += since(t0);
     }
     return written_;

@@ -32,7 +32,8 @@ public:
     void frame(const Snapshot& s);
     /// A figure panel (kept until finish()).
     void panel(const Snapshot& s);
-    /// Closes the movie files and writes figure.png. Lists the files written.
+    /// Closes the movie files and writes the figure (figure.png / .pdf / .svg as the plan
+    /// lists). Lists the files written.
     std::vector<std::filesystem::path> finish();
 
     const SinkTimes& times() const { return times_; }

@@ -267,8 +267,9 @@ private:
 
 /// The known files of a run directory: a new run (with --force) removes them first.
 void clearRunFiles(const std::filesystem::path& dir) {
-    for (const char* f : {"run.json", "metrics.csv", "series.pvd", "figure.png", "movie.mp4",
-                          "movie.gif", "checkpoint.sphchk", "metrics.png", "metrics.pdf"})
+    for (const char* f :
+         {"run.json", "metrics.csv", "series.pvd", "figure.png", "figure.pdf", "figure.svg",
+          "movie.mp4", "movie.gif", "checkpoint.sphchk", "metrics.png", "metrics.pdf"})
         std::filesystem::remove(dir / f);
     for (const char* d : {"snapshots", "vtk", "frames"})
         std::filesystem::remove_all(dir / d);

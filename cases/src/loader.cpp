@@ -126,6 +126,12 @@ void checkType(const toml::node& n, const KeySpec& spec, const std::string& name
             ok = a->size() == 2;
         break;
     }
+    case Type::StringList: {
+        const auto* a = n.as_array();
+        ok = a &&
+             std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_string(); });
+        break;
+    }
     case Type::PointList: {
         const auto* a = n.as_array();
         ok = a && std::all_of(a->begin(), a->end(), [](const toml::node& e) {
@@ -368,6 +374,25 @@ public:
         for (const auto& e : *node(table, key).as_array()) {
             out.push_back(e.value<double>().value());
             checkRange(table, key, out.back());
+        }
+        return out;
+    }
+    /// A list of strings, each one of the key's choices.
+    std::vector<std::string> strings(std::string_view table, std::string_view key) {
+        std::vector<std::string> out;
+        const KeySpec* spec = schema::find(table, key);
+        for (const auto& e : *node(table, key).as_array()) {
+            std::string v = e.value<std::string>().value();
+            if (!spec->choices.empty() &&
+                std::find(spec->choices.begin(), spec->choices.end(), v) == spec->choices.end()) {
+                const std::string near = nearest(v, spec->choices);
+                fail(where(table, key),
+                     fmt::format("{}.{} lists \"{}\", which is not allowed; allowed values: {}{}",
+                                 table, key, v, join(spec->choices),
+                                 near.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", near)));
+            }
+            if (std::find(out.begin(), out.end(), v) == out.end())
+                out.push_back(v);
         }
         return out;
     }
@@ -634,7 +659,36 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     op.snapshot_format = s.str("output", "snapshot_format");
     op.checkpoint_interval = s.num("output", "checkpoint_interval");
     op.figure_columns = s.integer("output", "figure_columns");
-    op.figure_width = s.integer("output", "figure_width");
+    op.figure_dpi = s.num("output", "figure_dpi");
+    op.figure_width_cm = s.num("output", "figure_width_cm");
+    if (s.has("output", "figure_width")) {
+        op.figure_width = s.integer("output", "figure_width");
+        const double given_cm = op.figure_width_cm;
+        const bool both = s.has("output", "figure_width_cm");
+        // Both given (an effective case file lists both) is fine when they agree.
+        if (both && std::lround(given_cm / 2.54 * op.figure_dpi) != op.figure_width)
+            fail(s.where("output", "figure_width"),
+                 fmt::format("output.figure_width = {} px and output.figure_width_cm = {} cm "
+                             "disagree at output.figure_dpi = {} ({:.0f} px); give one of them: "
+                             "the pixel width is figure_width_cm / 2.54 * figure_dpi",
+                             op.figure_width, given_cm, op.figure_dpi,
+                             given_cm / 2.54 * op.figure_dpi));
+        if (!both) {
+            op.figure_width_cm = op.figure_width / op.figure_dpi * 2.54;
+            s.derive("output", "figure_width_cm", toml::value<double>(op.figure_width_cm));
+        }
+    } else {
+        const double px = op.figure_width_cm / 2.54 * op.figure_dpi;
+        const KeySpec* spec = schema::find("output", "figure_width");
+        if (px < spec->lo || px > spec->hi)
+            fail(s.where("output", "figure_width_cm"),
+                 fmt::format("output.figure_width_cm = {} cm at output.figure_dpi = {} is {:.0f} "
+                             "pixels; the sheet must be {:g} to {:g} pixels wide",
+                             op.figure_width_cm, op.figure_dpi, px, spec->lo, spec->hi));
+        op.figure_width = static_cast<int>(std::lround(px));
+        s.derive("output", "figure_width", toml::value<std::int64_t>(op.figure_width));
+    }
+    op.figure_formats = s.strings("output", "figure_format");
     op.crf = s.integer("output", "crf");
 
     RenderSettings& rs = sc.render;
@@ -687,6 +741,8 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     rs.colorbar = s.boolean("render", "colorbar");
     rs.time_label = s.boolean("render", "time_label");
     rs.axes = s.boolean("render", "axes");
+    rs.figure_axes = s.boolean("render", "figure_axes");
+    rs.panel_letters = s.boolean("render", "panel_letters");
     rs.title = s.str("render", "title");
     rs.backend = s.str("render", "backend");
 

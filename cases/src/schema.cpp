@@ -70,7 +70,10 @@ std::vector<KeySpec> makeKeys() {
         {"output", "snapshot_format", T::String, "\"sphsnap\"", "", -kInf, kInf, false, false, {"sphsnap", "h5part"}, "", "snapshots/ files: sphmovie's .sphsnap, or H5Part (HDF5) for SPLASH, h5py, VisIt"},
         {"output", "checkpoint_interval", T::Float, "0.05", "", 0, 1e6, false, false, {}, "s", "a checkpoint (for --resume) at the first output stop after every this much simulated time; 0 = only when interrupted"},
         {"output", "figure_columns", T::Int, "3", "", 1, 16, false, false, {}, "", "figure sheet columns"},
-        {"output", "figure_width", T::Int, "1800", "", 200, 16384, false, false, {}, "px", "figure sheet width"},
+        {"output", "figure_width", T::Int, "", "output.figure_width_cm / 2.54 output.figure_dpi (2008 px: 17 cm at 300 dpi)", 200, 16384, false, false, {}, "px", "figure sheet width in pixels; give it or figure_width_cm, not both"},
+        {"output", "figure_width_cm", T::Float, "17.0", "", 1, 200, false, false, {}, "cm", "printed width of the figure sheet (17 cm: a two-column journal page)"},
+        {"output", "figure_dpi", T::Float, "300.0", "", 50, 2400, false, false, {}, "1/inch", "figure print resolution: the PNG's pHYs chunk, the PDF/SVG page size, and text sizes in points (labels 8 pt, ticks 7 pt)"},
+        {"output", "figure_format", T::StringList, "[\"png\"]", "", -kInf, kInf, false, false, {"png", "pdf", "svg"}, "", "figure files: figure.png, figure.pdf, figure.svg (vector: the same layout, particles as discs, text as text, field images embedded)"},
         {"output", "crf", T::Int, "20", "", 0, 51, false, false, {}, "", "H.264 constant rate factor (lower = better)"},
 
         {"render", "mode", T::String, "\"particles\"", "", -kInf, kInf, false, false, {"particles", "field"}, "", "a disc per particle, or the colour quantity interpolated with the run's kernel onto the pixels (SPH field image, fluid where the fluid fraction reaches render.field_threshold)"},
@@ -85,7 +88,9 @@ std::vector<KeySpec> makeKeys() {
         {"render", "background", T::String, "\"#ffffff\"", "", -kInf, kInf, false, false, {}, "", "background colour (#rrggbb)"},
         {"render", "colorbar", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "draw the colour bar"},
         {"render", "time_label", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "draw the time label"},
-        {"render", "axes", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "draw axes in metres"},
+        {"render", "axes", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "draw axes in metres on movie frames"},
+        {"render", "figure_axes", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "draw axes in metres on figure sheets"},
+        {"render", "panel_letters", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "label figure panels (a), (b), ... before their time labels"},
         {"render", "title", T::String, "\"\"", "", -kInf, kInf, false, false, {}, "", "title drawn on every frame"},
         {"render", "backend", T::String, "\"auto\"", "", -kInf, kInf, false, false, {"auto", "egl", "osmesa"}, "", "headless OpenGL: auto tries EGL (a GPU or Mesa's llvmpipe), then OSMesa; run.json records the one that drew"},
 
@@ -161,6 +166,8 @@ std::string_view typeName(Type t) {
         return "an array of numbers, e.g. [0.1, 0.2]";
     case Type::PointList:
         return "an array of [x, y] points, e.g. [[0, 0], [1, 0]]";
+    case Type::StringList:
+        return "an array of strings, e.g. [\"png\", \"pdf\"]";
     }
     return "?";
 }

@@ -6,7 +6,7 @@
 
 namespace sph::schema {
 
-enum class Type { Float, Int, Bool, String, FloatPair, FloatList, PointList };
+enum class Type { Float, Int, Bool, String, FloatPair, FloatList, PointList, StringList };
 
 struct KeySpec {
     std::string_view table; ///< "physics", or "fluid[]" for an array-of-tables entry
@@ -16,7 +16,7 @@ struct KeySpec {
     std::string_view derived;      ///< how an empty default is found (empty = optional)
     double lo = -1e300, hi = 1e300;
     bool lo_open = false, hi_open = false;
-    std::vector<std::string_view> choices; ///< allowed strings (String keys)
+    std::vector<std::string_view> choices; ///< allowed strings (String and StringList keys)
     std::string_view unit;
     std::string_view help;
 };

@@ -1,9 +1,12 @@
-// Figure sheet composition on the CPU from individually rendered panels.
+// Figure sheets: one layout, drawn onto an image (panels rendered by GL, blitted) or onto a PDF or
+// SVG page (panels as vector discs, or the field image embedded), overlays through one Canvas
+// code path for both.
 #include "sph/render/figure.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 
 #include "sph/error.hpp"
 
@@ -13,96 +16,265 @@ namespace {
 
 constexpr Rgb kText{25, 25, 25};
 
-void blit(Image& dst, const Image& src, int x0, int y0) {
-    for (int y = 0; y < src.height; ++y) {
-        const int dy = y0 + y;
-        if (dy < 0 || dy >= dst.height) {
-            continue;
+struct Sizes {
+    double k = 1; // pixels per point
+    double f = 0, ft = 0, ftitle = 0, lw = 1, tick_len = 4, pad = 4;
+};
+
+Sizes sizesFor(double dpi) {
+    Sizes z;
+    z.k = dpi / 72.0;
+    z.f = kFigureLabelPt * z.k;
+    z.ft = kFigureTickPt * z.k;
+    z.ftitle = kFigureTitlePt * z.k;
+    z.lw = std::max(1.0, std::round(0.5 * z.k)); // 0.5 pt, whole pixels so the lines stay crisp
+    z.tick_len = std::round(2.5 * z.k);
+    z.pad = std::round(0.6 * z.f);
+    return z;
+}
+
+AxesStyle axesStyle(const Sizes& z, const PixelRect& box) {
+    AxesStyle ax;
+    ax.font_px = z.f;
+    ax.tick_px = z.ft;
+    ax.line = z.lw;
+    ax.tick_len = z.tick_len;
+    ax.x_ticks = std::clamp(static_cast<int>(box.width() / (4.5 * z.ft)), 2, 8);
+    ax.y_ticks = std::clamp(static_cast<int>(box.height() / (2.5 * z.ft)), 2, 6);
+    return ax;
+}
+
+ColorbarStyle barStyle(const Sizes& z, const ColorExtend& e) {
+    ColorbarStyle cb;
+    cb.font_px = z.f;
+    cb.tick_px = z.ft;
+    cb.line = z.lw;
+    cb.extend = e;
+    return cb;
+}
+
+std::string panelLetter(int i) {
+    std::string s = "(";
+    if (i >= 26) {
+        s += static_cast<char>('a' + i / 26 - 1);
+    }
+    s += static_cast<char>('a' + i % 26);
+    return s + ")";
+}
+
+/// Camera putting the world box `w` onto the pixel box `b` (same scale in x and y).
+Camera cameraFor(const WorldBox& w, const PixelRect& b) {
+    Camera c;
+    c.metres_per_pixel = (w.xmax - w.xmin) / b.width();
+    c.origin_x = w.xmin - b.x0 * c.metres_per_pixel;
+    // Centre the box vertically in its rounded pixel height.
+    const double extra = b.height() * c.metres_per_pixel - (w.ymax - w.ymin);
+    c.origin_y = w.ymax + 0.5 * extra + b.y0 * c.metres_per_pixel;
+    return c;
+}
+
+/// The same camera relative to the box's own top-left pixel (a panel image of the box's size).
+Camera localCamera(const Camera& c, const PixelRect& b) {
+    Camera l = c;
+    l.origin_x = c.origin_x + b.x0 * c.metres_per_pixel;
+    l.origin_y = c.origin_y - b.y0 * c.metres_per_pixel;
+    return l;
+}
+
+/// Overlays of the sheet (everything but the panels' contents).
+void drawOverlays(Canvas& cv, const FigureLayout& L, const std::vector<Snapshot>& panels,
+                  const RenderSettings& s, const std::string& title, int cols) {
+    const Sizes z = sizesFor(L.dpi);
+    const int n = static_cast<int>(panels.size());
+    const int rows = (n + cols - 1) / cols;
+    for (int i = 0; i < n; ++i) {
+        const PixelRect& b = L.boxes[i];
+        const int r = i / cols, c = i % cols;
+        if (s.figure_axes) {
+            AxesStyle ax = axesStyle(z, b);
+            ax.y_labels = ax.y_title = c == 0;
+            // "x (m)" under the bottom panel of each column.
+            ax.x_title = r == rows - 1 || i + cols >= n;
+            drawAxes(cv, b, L.cameras[i], ax);
         }
-        for (int x = 0; x < src.width; ++x) {
-            const int dx = x0 + x;
-            if (dx < 0 || dx >= dst.width) {
-                continue;
-            }
-            std::memcpy(dst.at(dx, dy), src.at(x, y), 3);
+        // Label line: "(a)  t = 0.30 s" just above the box.
+        const double y = b.y0 - (s.figure_axes ? z.lw : 0) - 0.35 * z.f;
+        double x = b.x0;
+        if (s.panel_letters) {
+            const std::string letter = panelLetter(i);
+            cv.text(letter, x, y, z.f, kText, HAlign::Left, VAlign::Bottom);
+            x += cv.textWidth(letter, z.f) + 0.6 * z.f;
         }
+        if (s.time_label) {
+            cv.text(timeLabel(panels[i].time), x, y, z.f, kText, HAlign::Left, VAlign::Bottom);
+        }
+    }
+    if (!title.empty()) {
+        cv.text(title, L.width / 2.0, z.pad, z.ftitle, kText, HAlign::Center, VAlign::Top);
+    }
+    if (!L.colorbar.empty()) {
+        drawColorbar(cv, L.colorbar, s, barStyle(z, L.extend));
     }
 }
 
 } // namespace
 
-Image composeFigure(Renderer& renderer, const std::vector<Snapshot>& panels,
-                    const RenderSettings& settings, const std::string& title, int columns,
-                    int width_px) {
+FigureLayout figureLayout(const std::vector<Snapshot>& panels, const RenderSettings& s,
+                          const std::string& title, const FigureOptions& opt) {
     if (panels.empty()) {
         throw InputError("figure: no panels to compose; list at least one time in output.times");
     }
-    if (columns < 1) {
-        throw InputError("figure: columns = " + std::to_string(columns) + " must be at least 1");
+    if (opt.columns < 1) {
+        throw InputError("figure: columns = " + std::to_string(opt.columns) +
+                         " must be at least 1");
+    }
+    if (!(opt.dpi > 0)) {
+        throw InputError("figure: dpi must be positive");
     }
     const int n = static_cast<int>(panels.size());
-    const int cols = std::min(columns, n);
+    const int cols = std::min(opt.columns, n);
     const int rows = (n + cols - 1) / cols;
-    const int W = std::max(width_px, 1800);
-    const int f = std::clamp(W / 75, 14, 48);
-    const int pad = f;
-    const int gap = f / 2 + 2;
-    const bool bar = settings.colorbar && settings.style != "paper";
-    const int bar_w = std::max(12, f);
-    const int right = bar ? pad + bar_w + 5 * f : 0;
-    const int title_band = title.empty() ? pad : static_cast<int>(std::lround(2.6 * f));
-    const int label_band = settings.time_label ? static_cast<int>(std::lround(1.7 * f)) : 0;
-    const int pw = std::max(32, (W - 2 * pad - right - (cols - 1) * gap) / cols);
+    const int W = opt.width_px;
+    const Sizes z = sizesFor(opt.dpi);
+    Image scratch(1, 1, 3);
+    Canvas m(scratch); // text measurements only
 
-    // Panels: no colour bar, title or own time label; the sheet draws those.
-    RenderSettings ps = settings;
-    ps.colorbar = false;
-    ps.title.clear();
-    ps.time_label = false;
-    // Pick the panel height so the fitted domain fills the panel width.
-    int ph = pw;
-    {
-        const FrameLayout probe = computeLayout(pw, pw, panels.front(), ps);
-        const double domain_aspect =
-            static_cast<double>(probe.domain.height()) / std::max(1, probe.domain.width());
-        const int plot_w = probe.plot.width();
-        const int need = static_cast<int>(std::ceil(plot_w * domain_aspect * 1.02));
-        ph = std::max(32, pw - probe.plot.height() + need);
-    }
-    const int H = title_band + rows * (label_band + ph) + (rows - 1) * gap + pad;
-    Image sheet(W, H, 3, 255);
-    TextRenderer& text = renderer.text();
+    FigureLayout L;
+    L.width = W;
+    L.dpi = opt.dpi;
+    L.label_px = z.f;
+    L.tick_px = z.ft;
+    L.title_px = z.ftitle;
+    L.line = z.lw;
+    const bool bar = s.colorbar && s.style != "paper";
+    const bool axes = s.figure_axes;
+    const double tick_h = m.ascent(z.ft) + m.descent(z.ft);
+    const double label_h = m.ascent(z.f) + m.descent(z.f);
+    const int title_band =
+        title.empty() ? 0 : static_cast<int>(std::lround(z.pad + 1.25 * z.ftitle));
+    const bool top_labels = s.time_label || s.panel_letters;
+    const int label_band = static_cast<int>(
+        std::lround(top_labels ? 0.5 * z.pad + label_h + 0.35 * z.f : 0.5 * z.pad));
+    // Below a box: ticks and their labels; under the bottom row also "x (m)".
+    const int below = axes ? static_cast<int>(std::lround(z.lw + z.tick_len + 0.15 * z.ft + tick_h))
+                           : static_cast<int>(std::lround(0.3 * z.f));
+    const int x_title = axes ? static_cast<int>(std::lround(label_h)) : 0;
+    const int row_gap = static_cast<int>(std::lround(0.4 * z.f));
+    const int bar_w = static_cast<int>(std::lround(0.9 * z.f));
+    const int bar_gap = static_cast<int>(std::lround(1.0 * z.f));
 
-    int content_w = cols * pw + (cols - 1) * gap;
-    const int x_start = pad + (W - 2 * pad - right - content_w) / 2;
-    for (int i = 0; i < n; ++i) {
-        const int r = i / cols, c = i % cols;
-        const int x = x_start + c * (pw + gap);
-        const int y = title_band + r * (label_band + ph + gap);
-        const Image panel = renderer.draw(panels[i], ps, pw, ph);
-        blit(sheet, panel, x, y + label_band);
-        if (settings.time_label) {
-            const FrameLayout L = computeLayout(pw, ph, panels[i], ps);
-            text.draw(sheet, timeLabel(panels[i].time), x + L.domain.x0, y + label_band - f / 4, f,
-                      kText, HAlign::Left, VAlign::Bottom);
+    // Two passes: the tick labels' widths depend on the boxes' size, the boxes on the margins.
+    const WorldBox world = domainBox(panels.front());
+    double y_label_w = m.textWidth("0.0", z.ft), x_label_w = m.textWidth("0.0", z.ft);
+    double bar_label_w = m.textWidth("0.0", z.ft);
+    int box_w = 0, box_h = 0, left = 0, gap = 0, right = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+        left = static_cast<int>(std::ceil(axes ? z.pad + label_h + 0.25 * z.f + y_label_w +
+                                                     0.2 * z.ft + z.tick_len + z.lw
+                                               : z.pad));
+        gap = static_cast<int>(std::ceil(axes ? x_label_w + 0.8 * z.f : 0.8 * z.f));
+        const double tick_len = std::max(3.0, std::round(z.ft / 3));
+        right = bar ? static_cast<int>(
+                          std::ceil(bar_gap + bar_w + tick_len + z.ft / 3 + bar_label_w + z.pad))
+                    : static_cast<int>(z.pad);
+        box_w = (W - left - right - (cols - 1) * gap) / cols;
+        if (box_w < 32) {
+            throw InputError("figure: a sheet " + std::to_string(W) + " px wide at " +
+                             std::to_string(opt.dpi) + " dpi leaves " + std::to_string(box_w) +
+                             " px per panel; widen output.figure_width(_cm) or use fewer columns");
         }
+        box_h = std::max(16, static_cast<int>(std::lround(box_w * (world.ymax - world.ymin) /
+                                                          (world.xmax - world.xmin))));
+        const PixelRect probe{0, 0, box_w, box_h};
+        const Camera cam = cameraFor(world, probe);
+        const AxesStyle ax = axesStyle(z, probe);
+        y_label_w = tickLabelWidth(m, probe, cam, ax, true);
+        x_label_w = tickLabelWidth(m, probe, cam, ax, false);
+        const int bar_h =
+            rows * box_h + (rows - 1) * (below + row_gap + label_band) - 2 * extendLength(bar_w);
+        bar_label_w = bar ? colorbarLabelWidth(m, bar_h, s, barStyle(z, {})) : 0;
     }
-    if (!title.empty()) {
-        text.draw(sheet, title, W / 2, title_band / 2, static_cast<int>(std::lround(f * 1.25)),
-                  kText, HAlign::Center, VAlign::Middle);
+    // Centre the grid in the width left by the margins.
+    const int content_w = cols * box_w + (cols - 1) * gap;
+    const int x_start = left + std::max(0, (W - left - right - content_w) / 2);
+    int y = title_band;
+    for (int r = 0; r < rows; ++r) {
+        y += label_band;
+        for (int c = 0; c < cols && r * cols + c < n; ++c) {
+            const int x = x_start + c * (box_w + gap);
+            const PixelRect b{x, y, x + box_w, y + box_h};
+            L.boxes.push_back(b);
+            L.cameras.push_back(cameraFor(domainBox(panels[r * cols + c]), b));
+        }
+        y += box_h + below + (r + 1 < rows ? row_gap : 0);
     }
+    L.height = y + x_title + static_cast<int>(z.pad);
     if (bar) {
-        const int y0 = title_band + label_band + static_cast<int>(1.6 * f);
-        const int y1 = H - pad - static_cast<int>(0.5 * f);
-        const int x0 = x_start + content_w + pad;
-        PixelRect rect{x0, y0, x0 + bar_w, std::max(y0 + 8 * f, y1)};
-        if (rows == 1) { // keep a single row's bar to the panel height
-            rect.y0 = title_band + label_band + std::max(static_cast<int>(1.6 * f), ph / 12);
-            rect.y1 = title_band + label_band + ph - ph / 12;
+        for (const Snapshot& p : panels) {
+            L.extend |= colorExtend(p, s);
         }
-        drawColorbar(sheet, text, rect, settings, f);
+        const int tri = extendLength(bar_w);
+        const int x0 = x_start + content_w + bar_gap;
+        L.colorbar = {x0, L.boxes.front().y0 + tri, x0 + bar_w, L.boxes.back().y1 - tri};
     }
+    m.finish();
+    return L;
+}
+
+Image composeFigure(Renderer& renderer, const std::vector<Snapshot>& panels,
+                    const RenderSettings& settings, const std::string& title,
+                    const FigureOptions& options) {
+    const FigureLayout L = figureLayout(panels, settings, title, options);
+    Image sheet(L.width, L.height, 3, 255);
+    for (std::size_t i = 0; i < panels.size(); ++i) {
+        const PixelRect& b = L.boxes[i];
+        const Image panel = renderer.drawScene(panels[i], settings, b.width(), b.height(),
+                                               localCamera(L.cameras[i], b));
+        for (int y = 0; y < panel.height; ++y) {
+            std::memcpy(sheet.at(b.x0, b.y0 + y), panel.at(0, y),
+                        static_cast<std::size_t>(panel.width) * 3);
+        }
+    }
+    Canvas cv(sheet);
+    drawOverlays(cv, L, panels, settings, title, std::min(options.columns, int(panels.size())));
+    cv.finish();
     return sheet;
+}
+
+Image composeFigure(Renderer& renderer, const std::vector<Snapshot>& panels,
+                    const RenderSettings& settings, const std::string& title, int columns,
+                    int width_px) {
+    FigureOptions o;
+    o.columns = columns;
+    o.width_px = width_px;
+    return composeFigure(renderer, panels, settings, title, o);
+}
+
+void writeFigure(const std::string& path, VectorFormat format, Renderer& renderer,
+                 const std::vector<Snapshot>& panels, const RenderSettings& settings,
+                 const std::string& title, const FigureOptions& options) {
+    const FigureLayout L = figureLayout(panels, settings, title, options);
+    Canvas cv(path, format, L.width, L.height, options.dpi);
+    cv.fillRect(0, 0, L.width, L.height, {255, 255, 255});
+    const bool paper = settings.style == "paper";
+    const Rgb background = paper ? Rgb{255, 255, 255} : parseHexColor(settings.background);
+    for (std::size_t i = 0; i < panels.size(); ++i) {
+        const PixelRect& b = L.boxes[i];
+        if (settings.mode == "field") {
+            cv.image(renderer.drawScene(panels[i], settings, b.width(), b.height(),
+                                        localCamera(L.cameras[i], b)),
+                     b.x0, b.y0);
+            continue;
+        }
+        cv.clip(b.x0, b.y0, b.x1, b.y1);
+        cv.fillRect(b.x0, b.y0, b.x1, b.y1, background);
+        for (const Disc& d : particleDiscs(panels[i], settings, L.cameras[i])) {
+            cv.disc(d.x, d.y, d.r, d.color);
+        }
+        cv.resetClip();
+    }
+    drawOverlays(cv, L, panels, settings, title, std::min(options.columns, int(panels.size())));
+    cv.finish();
 }
 
 } // namespace sph::render

@@ -21,3 +21,17 @@ if(SPH_NM)
              COMMAND sh -c "if ${SPH_NM} -u \"$1\" | grep -E ' gl[A-Z]'; then echo 'render/src calls these GL functions directly: add them to SPH_GL_FUNCTIONS in render/src/gl.hpp'; exit 1; fi" sh $<TARGET_FILE:sph_render>)
     set_tests_properties(Render.NoDirectGlCalls PROPERTIES LABELS render)
 endif()
+
+# Figure sheets for print: pHYs, sizes in points, extend arrows, PDF/SVG through real readers
+# (Debian poppler-utils: pdftoppm, pdftotext; librsvg2-bin: rsvg-convert), playback label.
+sph_add_gtest(test_figure LABEL render SOURCES test_figure.cpp LIBS sph_render sph_media)
+find_program(SPH_PDFTOPPM_EXE pdftoppm)
+find_program(SPH_PDFTOTEXT_EXE pdftotext)
+find_program(SPH_RSVG_CONVERT_EXE rsvg-convert)
+foreach(_tool PDFTOPPM PDFTOTEXT RSVG_CONVERT)
+    if(SPH_${_tool}_EXE)
+        target_compile_definitions(test_figure PRIVATE SPH_${_tool}="${SPH_${_tool}_EXE}")
+    else()
+        message(STATUS "test_figure: ${_tool} not found; install poppler-utils / librsvg2-bin")
+    endif()
+endforeach()

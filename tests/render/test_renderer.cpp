@@ -178,8 +178,8 @@ TEST(Renderer, ColourBarShowsTheGradient) {
         const double t = (h - 1 - row + 0.5) / h;
         EXPECT_LE(maxDiff(pixel(img, x, bar.y0 + row), mapColor("viridis", t)), 2) << "row " << row;
     }
-    EXPECT_LE(maxDiff(pixel(img, x, bar.y1 - 3), mapColor("viridis", 0.0)), 12);
-    EXPECT_LE(maxDiff(pixel(img, x, bar.y0 + 2), mapColor("viridis", 1.0)), 12);
+    EXPECT_LE(maxDiff(pixel(img, x, bar.y1 - 2), mapColor("viridis", 0.0)), 12);
+    EXPECT_LE(maxDiff(pixel(img, x, bar.y0 + 1), mapColor("viridis", 1.0)), 12);
     // Tick labels: dark text pixels right of the bar.
     int dark = 0;
     for (int y = bar.y0; y < bar.y1; ++y) {
@@ -289,7 +289,7 @@ TEST(Figure, SheetIsPrintWideWithPanelsAndSharedColourBar) {
     RenderSettings st;
     st.range_max = 5886;
     const Image fig = composeFigure(renderer(), panels, st, "Dam break", 2, 1200);
-    EXPECT_GE(fig.width, 1800);
+    EXPECT_EQ(fig.width, 1200); // as asked: the print size comes from the dpi (test_figure.cpp)
     EXPECT_GT(fig.height, 400);
     media::writePng((outDir() / "figure.png").string(), fig);
     // Every panel contributes wall-coloured pixels in its quadrant.
