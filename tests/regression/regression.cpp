@@ -149,8 +149,12 @@ RenderSettings fieldMode(RenderSettings settings) {
 
 Image renderFigure(const RunResult& run, const std::vector<Snapshot>& panels) {
     const Scene& sc = run.scene;
+    render::FigureOptions o;
+    o.columns = sc.output.figure_columns;
+    o.width_px = sc.output.figure_width;
+    o.dpi = sc.output.figure_dpi;
     return render::composeFigure(rendererFor(sc.render.width, sc.render.height), panels, sc.render,
-                                 sc.title, sc.output.figure_columns, sc.output.figure_width);
+                                 sc.title, o);
 }
 
 // ------------------------------------------------------------------------------ references

@@ -17,7 +17,7 @@
 namespace sph::regress {
 
 /// Largest compareImages metric for a render to count as matching its reference: 3e-5, i.e.
-/// 3 pixels of a 400x300 frame (19 of the 1800x352 figure sheet). Tighter than the CLI's
+/// 3 pixels of a 400x300 frame (27 of the 2008x461 figure sheet). Tighter than the CLI's
 /// default media::kInvisible (1e-4 = 12 px here) because these frames are small: one fluid
 /// particle is a ~5 px disc, and moving one inside the fluid by a spacing changes only 9..20
 /// pixels (its neighbour has nearly its colour; the hole it leaves is what shows), so 12 px
@@ -61,7 +61,8 @@ Image renderFrame(const RunResult& run, const Snapshot& snap);
 Image renderFrame(const RunResult& run, const Snapshot& snap, const RenderSettings& settings);
 /// `settings` with render.mode = "field" (the field-mode references and controls).
 RenderSettings fieldMode(RenderSettings settings);
-/// The case's figure sheet of the given snapshots (1800 px wide, the renderer's minimum).
+/// The case's figure sheet of the given snapshots (output.figure_width: 17 cm at 300 dpi =
+/// 2008 px, with axes).
 Image renderFigure(const RunResult& run, const std::vector<Snapshot>& panels);
 
 // ------------------------------------------------------------------------------ references

@@ -66,9 +66,10 @@ TEST(ReferenceImages, DamBreakFieldT030) {
                                       renderFrame(run, run.at(0.3), fieldMode(run.scene.render))));
 }
 
-// Figure sheet of the dam break at 0, 0.1 and 0.3 s: panel layout, shared colour bar, panel
-// labels and the title (1800 x 352 px, the sheet's minimum width). Same threshold, 3e-5 of its
-// 633600 pixels = 19 px: about one fluid particle's disc (~6 px across on these panels).
+// Figure sheet of the dam break at 0, 0.1 and 0.3 s: panel layout, axes in metres with tick
+// labels, shared colour bar with extend arrows, time labels and the title (2008 x 461 px: 17 cm
+// at 300 dpi). Same threshold, 3e-5 of its 925688 pixels = 27 px: about one fluid particle's
+// disc (~8 px across on these panels).
 TEST(ReferenceImages, DamBreakFigure) {
     const RunResult& run = cachedRun(damBreak());
     EXPECT_TRUE(matchesReferenceImage("dam_break_figure",
