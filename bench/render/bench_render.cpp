@@ -10,6 +10,7 @@
 
 #include "sph/media/png.hpp"
 #include "sph/media/video.hpp"
+#include "sph/render/figure.hpp"
 #include "sph/render/renderer.hpp"
 #include "synthetic_snapshot.hpp"
 
@@ -116,6 +117,58 @@ BENCHMARK(BM_DrawModeDamBreak)
     ->Args({1280, 720, 0})
     ->Args({1280, 720, 1})
     ->Unit(benchmark::kMillisecond);
+
+// What the CPU overlays cost: one 1280x720 frame of the dam-break-like scene with colour bar,
+// time label, title and axes (arg 1) against the same frame with none (arg 0); the difference
+// is the overlay time.
+void BM_Overlays(benchmark::State& state) {
+    sph::render::Renderer r(1280, 720);
+    const sph::Snapshot snap = sph::synth::makeDamBreak(0.01);
+    auto st = settings();
+    st.range_max = 5886;
+    const bool on = state.range(0) != 0;
+    st.colorbar = st.time_label = st.axes = on;
+    if (!on) {
+        st.title.clear();
+    }
+    for (auto _ : state) {
+        sph::Image img = r.draw(snap, st);
+        benchmark::DoNotOptimize(img.pixels.data());
+    }
+    state.SetLabel(on ? "overlays" : "bare");
+}
+BENCHMARK(BM_Overlays)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// A figure sheet of six dam-break panels (dx = 1 cm: 3600 fluid particles each), 17 cm at
+// 300 dpi, written as PNG (GL panels + cairo overlays + PNG encoding), PDF or SVG (vector discs,
+// text as text). arg: 0 = png, 1 = pdf, 2 = svg.
+void BM_FigureSheet(benchmark::State& state) {
+    sph::render::Renderer r(1280, 720);
+    std::vector<sph::Snapshot> panels;
+    for (int i = 0; i < 6; ++i) {
+        panels.push_back(sph::synth::makeDamBreak(0.01, 1.6, 0.8, 0.6, 0.6, 3, 0.1 * i));
+    }
+    auto st = settings();
+    st.range_max = 5886;
+    const sph::render::FigureOptions o;
+    const int fmt = static_cast<int>(state.range(0));
+    const char* ext = fmt == 0 ? "png" : fmt == 1 ? "pdf" : "svg";
+    const std::string path = scratch(std::string("figure.") + ext);
+    for (auto _ : state) {
+        if (fmt == 0) {
+            sph::media::writePng(path, sph::render::composeFigure(r, panels, st, "benchmark", o),
+                                 o.dpi);
+        } else {
+            sph::render::writeFigure(
+                path, fmt == 1 ? sph::render::VectorFormat::Pdf : sph::render::VectorFormat::Svg, r,
+                panels, st, "benchmark", o);
+        }
+    }
+    state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(path));
+    state.SetLabel(ext);
+    std::filesystem::remove(path);
+}
+BENCHMARK(BM_FigureSheet)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_WritePng(benchmark::State& state) {
     sph::render::Renderer r(1280, 720);
