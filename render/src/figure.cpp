@@ -62,6 +62,14 @@ std::string panelLetter(int i) {
     return s + ")";
 }
 
+/// The part of the world a panel shows: the domain box with a margin of 1% of its width on
+/// every side, so that splashes just above the walls stay inside the axes.
+WorldBox panelWorld(const Snapshot& snap) {
+    WorldBox w = domainBox(snap);
+    const double m = 0.01 * (w.xmax - w.xmin);
+    return {w.xmin - m, w.ymin - m, w.xmax + m, w.ymax + m};
+}
+
 /// Camera putting the world box `w` onto the pixel box `b` (same scale in x and y).
 Camera cameraFor(const WorldBox& w, const PixelRect& b) {
     Camera c;
@@ -164,7 +172,7 @@ FigureLayout figureLayout(const std::vector<Snapshot>& panels, const RenderSetti
     const int bar_gap = static_cast<int>(std::lround(1.0 * z.f));
 
     // Two passes: the tick labels' widths depend on the boxes' size, the boxes on the margins.
-    const WorldBox world = domainBox(panels.front());
+    const WorldBox world = panelWorld(panels.front());
     double y_label_w = m.textWidth("0.0", z.ft), x_label_w = m.textWidth("0.0", z.ft);
     double bar_label_w = m.textWidth("0.0", z.ft);
     int box_w = 0, box_h = 0, left = 0, gap = 0, right = 0;
@@ -204,7 +212,7 @@ FigureLayout figureLayout(const std::vector<Snapshot>& panels, const RenderSetti
             const int x = x_start + c * (box_w + gap);
             const PixelRect b{x, y, x + box_w, y + box_h};
             L.boxes.push_back(b);
-            L.cameras.push_back(cameraFor(domainBox(panels[r * cols + c]), b));
+            L.cameras.push_back(cameraFor(panelWorld(panels[r * cols + c]), b));
         }
         y += box_h + below + (r + 1 < rows ? row_gap : 0);
     }

@@ -37,7 +37,8 @@ struct FigureLayout {
 };
 
 /// The layout composeFigure and writeFigure use. A grid of panels (row-major, `columns` per
-/// row, fewer when there are fewer panels), each the domain box (domainBox) at one scale,
+/// row, fewer when there are fewer panels), each the domain box (domainBox) grown by 1% of its
+/// width on every side, at one scale,
 /// "(a)" (settings.panel_letters) and "t = ..." (settings.time_label) above it; with
 /// settings.figure_axes a frame with ticks in metres around each box, tick labels below every
 /// box and left of the first column, "x (m)" under the bottom row, "y (m)" left of the first
