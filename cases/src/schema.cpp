@@ -70,10 +70,10 @@ std::vector<KeySpec> makeKeys() {
         {"output", "snapshot_format", T::String, "\"sphsnap\"", "", -kInf, kInf, false, false, {"sphsnap", "h5part"}, "", "snapshots/ files: sphmovie's .sphsnap, or H5Part (HDF5) for SPLASH, h5py, VisIt"},
         {"output", "checkpoint_interval", T::Float, "0.05", "", 0, 1e6, false, false, {}, "s", "a checkpoint (for --resume) at the first output stop after every this much simulated time; 0 = only when interrupted"},
         {"output", "figure_columns", T::Int, "3", "", 1, 16, false, false, {}, "", "figure sheet columns"},
-        {"output", "figure_width", T::Int, "", "output.figure_width_cm / 2.54 output.figure_dpi (2008 px: 17 cm at 300 dpi)", 200, 16384, false, false, {}, "px", "figure sheet width in pixels; give it or figure_width_cm, not both"},
+        {"output", "figure_width", T::Int, "", "output.figure_width_cm / 2.54 output.figure_dpi (2008 px: 17 cm at 300 dpi)", 200, 16384, false, false, {}, "px", "figure sheet width in pixels (instead of figure_width_cm; when both are given they must agree)"},
         {"output", "figure_width_cm", T::Float, "17.0", "", 1, 200, false, false, {}, "cm", "printed width of the figure sheet (17 cm: a two-column journal page)"},
         {"output", "figure_dpi", T::Float, "300.0", "", 50, 2400, false, false, {}, "1/inch", "figure print resolution: the PNG's pHYs chunk, the PDF/SVG page size, and text sizes in points (labels 8 pt, ticks 7 pt)"},
-        {"output", "figure_format", T::StringList, "[\"png\"]", "", -kInf, kInf, false, false, {"png", "pdf", "svg"}, "", "figure files: figure.png, figure.pdf, figure.svg (vector: the same layout, particles as discs, text as text, field images embedded)"},
+        {"output", "figure_format", T::StringList, "[\"png\"]", "", -kInf, kInf, false, false, {"png", "pdf", "svg"}, "", "figure files: figure.png, figure.pdf, figure.svg (vector: the same layout, particles as discs, text as text in the PDF and glyph outlines in the SVG, field images embedded)"},
         {"output", "crf", T::Int, "20", "", 0, 51, false, false, {}, "", "H.264 constant rate factor (lower = better)"},
 
         {"render", "mode", T::String, "\"particles\"", "", -kInf, kInf, false, false, {"particles", "field"}, "", "a disc per particle, or the colour quantity interpolated with the run's kernel onto the pixels (SPH field image, fluid where the fluid fraction reaches render.field_threshold)"},
