@@ -8,10 +8,11 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <benchmark/benchmark.h>
+#include <cstdio>
 #include <memory>
 #include <omp.h>
 #include <string>
-#include <sys/resource.h>
+#include <unistd.h>
 
 namespace {
 
@@ -47,10 +48,12 @@ BENCHMARK_CAPTURE(BM_Step, dam_break, std::string("dam_break"))->Unit(benchmark:
 BENCHMARK_CAPTURE(BM_Step, bore, std::string("bore"))->Unit(benchmark::kMillisecond);
 
 /// Throughput on the dam break at a chosen dx (range(0), in micrometres) and thread count
-/// (range(1)): the shipped case with no relaxation (the gate goes at t = 0 and the column starts
-/// to fall at once, so every step is a moving-flow step), timed per step. Counters: all
+/// (range(1)): the shipped case with no relaxation (the gate goes at t = 0), timed over its
+/// first 40 steps (10 at 1 M particles), so every resolution is measured in the same physical
+/// state: the column just released, nearly at rest. (A moving flow, where approach and
+/// separation of pairs are mixed, is BM_Step: the paper's resolution at t = 0.1 s.) Counters: all
 /// particles (fluid and boundary) times steps per second, each phase's share of the step, and
-/// the process's peak resident memory per particle. The 1 M-particle point is dx = 500 um
+/// the process's resident memory per particle. The 1 M-particle point is dx = 500 um
 /// (1000 x 1000 fluid particles in the 0.5 m column).
 void BM_DamBreak(benchmark::State& state) {
     const double dx = double(state.range(0)) * 1e-6;
@@ -76,9 +79,15 @@ void BM_DamBreak(benchmark::State& state) {
         if (p != sph::PhaseTimes::Shepard)
             state.counters["share_" + std::string(sph::PhaseTimes::names[p])] =
                 (sim.phaseTimes().seconds[p] - before.seconds[p]) / std::max(total, 1e-300);
-    rusage ru{};
-    getrusage(RUSAGE_SELF, &ru);
-    state.counters["peak_rss_B/particle"] = double(ru.ru_maxrss) * 1024.0 / n;
+    // Resident memory now (the process's peak would carry an earlier, larger case's): the
+    // bytes per particle mean what they say where the particles dominate (1 M: bench/run.sh).
+    long pages = 0, resident = 0;
+    if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2)
+            resident = 0;
+        std::fclose(f);
+    }
+    state.counters["rss_B/particle"] = double(resident) * double(sysconf(_SC_PAGESIZE)) / n;
     omp_set_num_threads(omp_get_num_procs());
 }
 BENCHMARK(BM_DamBreak)
@@ -86,7 +95,7 @@ BENCHMARK(BM_DamBreak)
     ->ArgNames({"dx_um", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
-    ->MinTime(2.0);
+    ->Iterations(40);
 BENCHMARK(BM_DamBreak)
     ->Args({500, 2})
     ->ArgNames({"dx_um", "threads"})

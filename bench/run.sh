@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Solver throughput on this machine, as one table: the dam break at dx = 0.02 ... 0.00125 m on 1
 # and 2 threads and at about 1 M particles on 2 threads (bench_solver's BM_DamBreak), with each
-# phase's share of a step and the peak memory per particle. Timings are noisy on a shared
+# phase's share of a step and the resident memory per particle (meaningful where the particles
+# dominate the process: the 1 M-particle point). Timings are noisy on a shared
 # machine: run it on a quiet one; --benchmark_repetitions=N (passed through) reports medians.
 # Usage: bench/run.sh [BUILD_DIR] [extra bench_solver arguments]
 set -euo pipefail
@@ -22,7 +23,7 @@ ctx = doc["context"]
 print(f"# bench_solver BM_DamBreak, {ctx['date']}, {ctx['num_cpus']} CPUs at {ctx['mhz_per_cpu']} MHz,"
       f" load average {' '.join(f'{x:.2f}' for x in ctx.get('load_avg', []))}")
 print()
-print("| dx (m) | threads | particles | ms/step | M particle-steps/s | fluid pairs | boundary | neighbours | integrate | peak RSS (B/particle) |")
+print("| dx (m) | threads | particles | ms/step | M particle-steps/s | fluid pairs | boundary | neighbours | integrate | RSS (B/particle) |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 rows = [b for b in doc["benchmarks"] if b.get("run_type") == "iteration" or b.get("aggregate_name") == "median"]
 for b in rows:
@@ -33,5 +34,5 @@ for b in rows:
     print(f"| {dx:g} | {parts['threads']} | {b['particles']:.0f} | {b['real_time']:.3g} | "
           f"{b['particle_steps/s'] / 1e6:.2f} | {b['share_fluid_forces']:.0%} | "
           f"{b['share_boundary_force']:.0%} | {b['share_neighbours']:.0%} | {b['share_integrate']:.0%} | "
-          f"{b['peak_rss_B/particle']:.0f} |")
+          f"{b['rss_B/particle']:.0f} |")
 PYEOF

@@ -49,9 +49,10 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
         });
     };
     // One search per particle: each thread appends the lists of its own contiguous range of
-    // particles to its own buffer, then copies it into place once the offsets are known. A
-    // particle's list is in grid order whatever the thread count, so the sums over it are too.
-    start_.assign(n + 1, 0);
+    // particles to its own buffer, which then stays the storage of those lists. A particle's
+    // list is in grid order whatever the thread count, so the sums over it are too.
+    offset_.resize(n);
+    first_.resize(n);
 #pragma omp parallel
     {
         const auto nt = static_cast<std::size_t>(omp_get_num_threads());
@@ -62,18 +63,12 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
         part.clear();
         const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
         for (std::size_t i = begin; i < end; ++i) {
-            const std::size_t before = part.size();
+            offset_[i] = static_cast<std::uint32_t>(part.size());
             visit(i, [&](std::size_t j) { part.push_back(static_cast<std::uint32_t>(j)); });
-            count_[i] = static_cast<std::uint32_t>(part.size() - before);
+            count_[i] = static_cast<std::uint32_t>(part.size()) - offset_[i];
         }
-#pragma omp barrier
-#pragma omp single
-        {
-            for (std::size_t i = 0; i < n; ++i)
-                start_[i + 1] = start_[i] + count_[i];
-            list_.resize(start_[n]);
-        }
-        std::copy(part.begin(), part.end(), list_.begin() + start_[begin]);
+        for (std::size_t i = begin; i < end; ++i) // the buffer no longer moves
+            first_[i] = part.data() + offset_[i];
     }
     x0_.assign(x, x + n);
     y0_.assign(y, y + n);

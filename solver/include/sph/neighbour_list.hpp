@@ -13,6 +13,14 @@ namespace sph {
 
 class NeighbourList {
 public:
+    NeighbourList() = default;
+    // first_ points into parts_: a copy would point into the original's buffers. A move keeps
+    // the buffers (and so the pointers) valid.
+    NeighbourList(const NeighbourList&) = delete;
+    NeighbourList& operator=(const NeighbourList&) = delete;
+    NeighbourList(NeighbourList&&) = default;
+    NeighbourList& operator=(NeighbourList&&) = default;
+
     /// Makes the list valid for the current positions; returns true when it was rebuilt.
     /// `skip[i] != 0` leaves particle i out (as a neighbour and as a centre); `skipped` is how
     /// many are, so a change of it forces a rebuild.
@@ -20,15 +28,10 @@ public:
                 std::size_t skipped, double radius, double skin, const Bounds& box);
 
     template <class F> void forEach(std::size_t i, F&& f) const {
-        for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k)
-            f(static_cast<std::size_t>(list_[k]));
+        const std::uint32_t* list = first_[i];
+        for (std::uint32_t k = 0; k < count_[i]; ++k)
+            f(static_cast<std::size_t>(list[k]));
     }
-
-    /// Particle i's neighbours are neighbourData()[begin(i) .. end(i)): the raw form of
-    /// forEach for loops the compiler vectorises.
-    std::uint32_t begin(std::size_t i) const { return start_[i]; }
-    std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
-    const std::uint32_t* neighbourData() const { return list_.data(); }
 
     /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
     /// radius up to radius + skin / 2 around current positions while the list is valid.
@@ -51,8 +54,12 @@ private:
     void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                std::size_t skipped, double radius, double skin, const Bounds& box);
     NeighbourGrid grid_;
-    std::vector<std::uint32_t> start_, list_, count_;
-    std::vector<std::vector<std::uint32_t>> parts_; ///< per-thread lists while building
+    /// The lists live in one buffer per building thread (each holds a contiguous range of
+    /// particles); particle i's are first_[i][0 .. count_[i]). No copy into one array: the
+    /// buffers are the list, so it costs its entries once (4 bytes each) plus 12 per particle.
+    std::vector<std::vector<std::uint32_t>> parts_;
+    std::vector<const std::uint32_t*> first_;
+    std::vector<std::uint32_t> count_, offset_;
     std::vector<double> x0_, y0_;
     std::vector<std::uint8_t> skip0_;
     std::size_t n_ = 0, skipped_ = 0, builds_ = 0;
