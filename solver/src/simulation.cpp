@@ -161,7 +161,27 @@ void Simulation::finishRelaxation(bool relaxed) {
 void Simulation::checkGuards() {
     const PhysicsParams& ph = cfg_.physics;
     const std::size_t n = state_.n_fluid;
-    for (std::size_t i = 0; i < n; ++i) {
+    // A parallel scan finds the first particle that needs the checks below (a non-finite
+    // value, a density beyond the guard, a position beyond the walls); the particles before it
+    // pass them all, so the serial loop starts there, with the same outcome and messages as
+    // from particle 0. (The minimum index is the same whatever the threads' shares.)
+    const Bounds& box = containment_;
+    std::size_t first = n;
+    const auto nn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(min : first)
+    for (std::ptrdiff_t ii = 0; ii < nn; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        if (state_.lost[i])
+            continue;
+        const double x = state_.x[i], y = state_.y[i];
+        const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(state_.u[i]) &&
+                            std::isfinite(state_.v[i]) && std::isfinite(state_.rho[i]);
+        const bool dense = std::abs(state_.rho[i] / ph.rho0 - 1.0) > ph.density_guard;
+        const bool outside = x < box.xmin || x > box.xmax || y < box.ymin;
+        if (!finite || dense || outside)
+            first = std::min(first, i);
+    }
+    for (std::size_t i = first; i < n; ++i) {
         if (state_.lost[i])
             continue;
         const double vals[5] = {state_.x[i], state_.y[i], state_.u[i], state_.v[i], state_.rho[i]};
