@@ -10,8 +10,10 @@ bool NeighbourList::update(const double* x, const double* y, std::size_t n,
                            double skin, const Bounds& box) {
     if (valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_) {
         const double limit2 = 0.25 * skin * skin;
-        double moved2 = 0;
-        for (std::size_t i = 0; i < n; ++i) {
+        double moved2 = 0; // a maximum: the same whatever the threads' shares
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+        for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
             if (skip && skip[i])
                 continue;
             const double dx = x[i] - x0_[i], dy = y[i] - y0_[i];

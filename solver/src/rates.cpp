@@ -314,8 +314,9 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     {
         PhaseTimer t(times, PhaseTimes::Neighbours);
         std::size_t lost = 0;
-        for (std::size_t i = 0; i < nf; ++i)
-            lost += s.lost[i];
+#pragma omp parallel for schedule(static) reduction(+ : lost)
+        for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(nf); ++i)
+            lost += s.lost[static_cast<std::size_t>(i)];
         fluid_list_.update(s.x.data(), s.y.data(), nf, s.lost.data(), lost, 2.0 * cfg_.h(),
                            kNeighbourSkin * cfg_.h(), box_);
     }
