@@ -67,7 +67,13 @@ void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTe
                        IntegratorScratch& half) {
     const std::size_t n = s.n_fluid;
     const bool energy = terms.energy, xsph = terms.xsph;
-    save(half, s, energy); // sized here; holds the half-step velocity, density and energy below
+    // The half-step velocity, density and energy, written below for every particle the kick
+    // reads back (positions are not kept: leapfrog needs no copy of them).
+    half.u.resize(n);
+    half.v.resize(n);
+    half.rho.resize(n);
+    if (energy)
+        half.e.resize(n);
     const double hdt = 0.5 * dt;
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {

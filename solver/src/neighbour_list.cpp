@@ -62,6 +62,15 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
 #pragma omp single
         parts_.resize(nt);
         std::vector<std::uint32_t>& part = parts_[t];
+        // Grown by push_back, a buffer can hold up to twice its list: from the second build
+        // on it is sized to the last list plus 10 % instead (lists change little between
+        // builds), which keeps the list's memory near 4 bytes per entry.
+        const std::size_t last = part.size();
+        if (last > 0 && part.capacity() > last + last / 4) {
+            part.clear();
+            part.shrink_to_fit();
+            part.reserve(last + last / 10);
+        }
         part.clear();
         const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
         for (std::size_t i = begin; i < end; ++i) {
