@@ -20,19 +20,25 @@ void save(IntegratorScratch& o, const ParticleSet& s, bool energy) {
         o.e.assign(s.e.begin(), s.e.begin() + n);
 }
 
+/// Runs f(i) for every fluid particle still in the flow, shared among the threads.
+template <class F> void forActiveFluid(const ParticleSet& s, F&& f) {
+    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        if (!s.lost[i])
+            f(i);
+    }
+}
+
 } // namespace
 
 void predictorHalfStep(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
                        IntegratorScratch& o) {
-    const std::size_t n = s.n_fluid;
     const bool energy = terms.energy, xsph = terms.xsph;
     save(o, s, energy);
     const double hdt = 0.5 * dt;
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        if (s.lost[i])
-            continue;
+    forActiveFluid(s, [&](std::size_t i) {
         s.x[i] = o.x[i] + hdt * (o.u[i] + (xsph ? r.xu[i] : 0.0));
         s.y[i] = o.y[i] + hdt * (o.v[i] + (xsph ? r.xv[i] : 0.0));
         s.u[i] = o.u[i] + hdt * r.ax[i];
@@ -40,19 +46,14 @@ void predictorHalfStep(ParticleSet& s, const Rates& r, double dt, const ActiveTe
         s.rho[i] = o.rho[i] + hdt * r.drho[i];
         if (energy)
             s.e[i] = o.e[i] + hdt * r.de[i];
-    }
+    });
 }
 
 void correctorFullStep(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
                        const IntegratorScratch& o) {
-    const std::size_t n = s.n_fluid;
     const bool energy = terms.energy, xsph = terms.xsph;
     const double hdt = 0.5 * dt;
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        if (s.lost[i])
-            continue;
+    forActiveFluid(s, [&](std::size_t i) {
         s.u[i] = o.u[i] + dt * r.ax[i];
         s.v[i] = o.v[i] + dt * r.ay[i];
         s.x[i] = o.x[i] + hdt * (o.u[i] + s.u[i]) + (xsph ? dt * r.xu[i] : 0.0);
@@ -60,7 +61,7 @@ void correctorFullStep(ParticleSet& s, const Rates& r, double dt, const ActiveTe
         s.rho[i] = o.rho[i] + dt * r.drho[i];
         if (energy)
             s.e[i] = o.e[i] + dt * r.de[i];
-    }
+    });
 }
 
 void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
@@ -75,11 +76,7 @@ void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTe
     if (energy)
         half.e.resize(n);
     const double hdt = 0.5 * dt;
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        if (s.lost[i])
-            continue;
+    forActiveFluid(s, [&](std::size_t i) {
         half.u[i] = s.u[i] + hdt * r.ax[i];
         half.v[i] = s.v[i] + hdt * r.ay[i];
         half.rho[i] = s.rho[i] + hdt * r.drho[i];
@@ -93,25 +90,20 @@ void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTe
         s.rho[i] += dt * r.drho[i];
         if (energy)
             s.e[i] += dt * r.de[i];
-    }
+    });
 }
 
 void leapfrogKick(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
                   const IntegratorScratch& half) {
-    const std::size_t n = s.n_fluid;
     const bool energy = terms.energy;
     const double hdt = 0.5 * dt;
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        if (s.lost[i])
-            continue;
+    forActiveFluid(s, [&](std::size_t i) {
         s.u[i] = half.u[i] + hdt * r.ax[i];
         s.v[i] = half.v[i] + hdt * r.ay[i];
         s.rho[i] = half.rho[i] + hdt * r.drho[i];
         if (energy)
             s.e[i] = half.e[i] + hdt * r.de[i];
-    }
+    });
 }
 
 void integratorStage(IntegratorType type, int stage, ParticleSet& s, const Rates& r, double dt,
