@@ -66,6 +66,22 @@ double processCpuSeconds() {
            1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+/// Draws `snap` once per iteration; reports ms of CPU per frame summed over all threads (less
+/// sensitive to other load on the machine than the wall time when the cores are shared), the
+/// particle count, and the mode as the label.
+void timeDraws(benchmark::State& state, sph::render::Renderer& r, const sph::Snapshot& snap,
+               const sph::RenderSettings& st) {
+    const double cpu0 = processCpuSeconds();
+    for (auto _ : state) {
+        sph::Image img = r.draw(snap, st);
+        benchmark::DoNotOptimize(img.pixels.data());
+    }
+    state.counters["all_threads_cpu_ms"] =
+        1e3 * (processCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
+    state.counters["particles"] = static_cast<double>(snap.size());
+    state.SetLabel(st.mode);
+}
+
 // Particle mode against field mode (render.mode) on one scene. args: width, height, particles,
 // mode (0 = particles, 1 = field). The lattice fills the frame's domain, so every field splat
 // lands on pixels: the field's worst case for its particle count.
@@ -75,17 +91,7 @@ void BM_DrawMode(benchmark::State& state) {
     const sph::Snapshot snap = sph::synth::makeLattice(static_cast<std::size_t>(state.range(2)));
     auto st = settings();
     st.mode = state.range(3) ? "field" : "particles";
-    const double cpu0 = processCpuSeconds();
-    for (auto _ : state) {
-        sph::Image img = r.draw(snap, st);
-        benchmark::DoNotOptimize(img.pixels.data());
-    }
-    // ms of CPU per frame summed over all threads: less sensitive to other load on the machine
-    // than the wall time when the cores are shared.
-    state.counters["all_threads_cpu_ms"] =
-        1e3 * (processCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
-    state.counters["particles"] = static_cast<double>(snap.size());
-    state.SetLabel(st.mode);
+    timeDraws(state, r, snap, st);
 }
 BENCHMARK(BM_DrawMode)
     ->Args({1280, 720, 10000, 0})
@@ -103,15 +109,7 @@ void BM_DrawModeDamBreak(benchmark::State& state) {
     auto st = settings();
     st.range_max = 5886;
     st.mode = state.range(2) ? "field" : "particles";
-    const double cpu0 = processCpuSeconds();
-    for (auto _ : state) {
-        sph::Image img = r.draw(snap, st);
-        benchmark::DoNotOptimize(img.pixels.data());
-    }
-    state.counters["all_threads_cpu_ms"] =
-        1e3 * (processCpuSeconds() - cpu0) / static_cast<double>(state.iterations());
-    state.counters["particles"] = static_cast<double>(snap.size());
-    state.SetLabel(st.mode);
+    timeDraws(state, r, snap, st);
 }
 BENCHMARK(BM_DrawModeDamBreak)
     ->Args({1280, 720, 0})
