@@ -90,6 +90,23 @@ cairo_status_t writeToFile(void* closure, const unsigned char* data, unsigned in
                                                      : CAIRO_STATUS_WRITE_ERROR;
 }
 
+/// The closed polygon through `pts` as cairo's current path.
+void closedPath(cairo_t* cr, const std::vector<std::pair<double, double>>& pts) {
+    cairo_move_to(cr, pts[0].first, pts[0].second);
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+        cairo_line_to(cr, pts[i].first, pts[i].second);
+    }
+    cairo_close_path(cr);
+}
+
+/// Strokes the current path in `color`, `width` wide, with mitred corners.
+void mitredStroke(cairo_t* cr, const Rgb& color, double width) {
+    setColor(cr, color);
+    cairo_set_line_width(cr, width);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+    cairo_stroke(cr);
+}
+
 } // namespace
 
 const std::string& labelFontPath() {
@@ -152,7 +169,7 @@ struct Canvas::Impl {
                     if (FT_Get_Kerning(face, static_cast<FT_UInt>(glyphs[i - 1].index),
                                        static_cast<FT_UInt>(glyphs[i].index), FT_KERNING_UNSCALED,
                                        &k) == 0) {
-                        shift += k.x * scale;
+                        shift += static_cast<double>(k.x) * scale;
                     }
                     glyphs[i].x += shift;
                 }
@@ -375,18 +392,11 @@ void Canvas::polygon(const std::vector<std::pair<double, double>>& pts, const Rg
         return;
     }
     cairo_t* cr = impl_->cr;
-    cairo_move_to(cr, pts[0].first, pts[0].second);
-    for (std::size_t i = 1; i < pts.size(); ++i) {
-        cairo_line_to(cr, pts[i].first, pts[i].second);
-    }
-    cairo_close_path(cr);
+    closedPath(cr, pts);
     setColor(cr, fill);
     if (outline_width > 0) {
         cairo_fill_preserve(cr);
-        setColor(cr, outline);
-        cairo_set_line_width(cr, outline_width);
-        cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
-        cairo_stroke(cr);
+        mitredStroke(cr, outline, outline_width);
     } else {
         cairo_fill(cr);
     }
@@ -398,15 +408,8 @@ void Canvas::outline(const std::vector<std::pair<double, double>>& pts, const Rg
         return;
     }
     cairo_t* cr = impl_->cr;
-    cairo_move_to(cr, pts[0].first, pts[0].second);
-    for (std::size_t i = 1; i < pts.size(); ++i) {
-        cairo_line_to(cr, pts[i].first, pts[i].second);
-    }
-    cairo_close_path(cr);
-    setColor(cr, color);
-    cairo_set_line_width(cr, width);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
-    cairo_stroke(cr);
+    closedPath(cr, pts);
+    mitredStroke(cr, color, width);
 }
 
 void Canvas::disc(double x, double y, double r, const Rgb& color) {
