@@ -161,40 +161,47 @@ void Simulation::finishRelaxation(bool relaxed) {
 void Simulation::checkGuards() {
     const PhysicsParams& ph = cfg_.physics;
     const std::size_t n = state_.n_fluid;
-    // A parallel scan finds the first particle that needs the checks below (a non-finite
-    // value, a density beyond the guard, a position beyond the walls); the particles before it
+    // The three checks, each written once: every value finite, the density within the guard,
+    // the position inside the walls' particle lines.
+    const Bounds& c = containment_;
+    const auto finite = [&](std::size_t i) {
+        return std::isfinite(state_.x[i]) && std::isfinite(state_.y[i]) &&
+               std::isfinite(state_.u[i]) && std::isfinite(state_.v[i]) &&
+               std::isfinite(state_.rho[i]);
+    };
+    const auto deviation = [&](std::size_t i) { return state_.rho[i] / ph.rho0 - 1.0; };
+    const auto beyond = [&](std::size_t i) {
+        return state_.x[i] < c.xmin || state_.x[i] > c.xmax || state_.y[i] < c.ymin;
+    };
+    // A parallel scan finds the first particle that fails one of them; the particles before it
     // pass them all, so the serial loop starts there, with the same outcome and messages as
     // from particle 0. (The minimum index is the same whatever the threads' shares.)
-    const Bounds& box = containment_;
     std::size_t first = n;
     const auto nn = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) reduction(min : first)
     for (std::ptrdiff_t ii = 0; ii < nn; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        if (state_.lost[i])
-            continue;
-        const double x = state_.x[i], y = state_.y[i];
-        const bool finite = std::isfinite(x) && std::isfinite(y) && std::isfinite(state_.u[i]) &&
-                            std::isfinite(state_.v[i]) && std::isfinite(state_.rho[i]);
-        const bool dense = std::abs(state_.rho[i] / ph.rho0 - 1.0) > ph.density_guard;
-        const bool outside = x < box.xmin || x > box.xmax || y < box.ymin;
-        if (!finite || dense || outside)
+        if (!state_.lost[i] &&
+            (!finite(i) || std::abs(deviation(i)) > ph.density_guard || beyond(i)))
             first = std::min(first, i);
     }
     for (std::size_t i = first; i < n; ++i) {
         if (state_.lost[i])
             continue;
-        const double vals[5] = {state_.x[i], state_.y[i], state_.u[i], state_.v[i], state_.rho[i]};
-        static constexpr const char* names[5] = {"x", "y", "u", "v", "density"};
-        for (int q = 0; q < 5; ++q) {
-            if (!std::isfinite(vals[q]))
-                throw InstabilityError(fmt::format(
-                    "unstable at step {}, t = {:.6f} s: fluid particle {} has {} = {} (last dt "
-                    "{:.3g} s, limited by {}). Try a smaller time.cfl, a larger physics.alpha "
-                    "or physics.delta > 0.",
-                    steps_, time_, i, names[q], vals[q], last_dt_, stepLimitName(last_limit_)));
+        if (!finite(i)) {
+            const double vals[5] = {state_.x[i], state_.y[i], state_.u[i], state_.v[i],
+                                    state_.rho[i]};
+            static constexpr const char* names[5] = {"x", "y", "u", "v", "density"};
+            int q = 0;
+            while (std::isfinite(vals[q]))
+                ++q;
+            throw InstabilityError(fmt::format(
+                "unstable at step {}, t = {:.6f} s: fluid particle {} has {} = {} (last dt "
+                "{:.3g} s, limited by {}). Try a smaller time.cfl, a larger physics.alpha "
+                "or physics.delta > 0.",
+                steps_, time_, i, names[q], vals[q], last_dt_, stepLimitName(last_limit_)));
         }
-        const double dev = state_.rho[i] / ph.rho0 - 1.0;
+        const double dev = deviation(i);
         if (std::abs(dev) > ph.density_guard)
             throw InstabilityError(fmt::format(
                 "unstable at step {}, t = {:.6f} s: fluid particle {} at ({:.4f}, {:.4f}) m has "
@@ -203,9 +210,7 @@ void Simulation::checkGuards() {
                 "time.cfl.",
                 steps_, time_, i, state_.x[i], state_.y[i], state_.rho[i], std::abs(dev),
                 ph.density_guard));
-        const Bounds& c = containment_;
-        const bool outside = state_.x[i] < c.xmin || state_.x[i] > c.xmax || state_.y[i] < c.ymin;
-        if (outside) {
+        if (beyond(i)) {
             state_.lost[i] = 1;
             ++lost_count_;
             const double speed = std::hypot(state_.u[i], state_.v[i]);
