@@ -32,8 +32,11 @@ double wallLayerExcess(const Simulation& sim, const MetricsSpec& spec) {
     const ParticleSet& s = sim.particles();
     const double dx = sim.config().dx, half = 0.5 * dx;
     // Distances from the walls' particle lines: the first fluid column stands about one
-    // spacing off the line, so [0.5, 1.5) dx holds it and [3.5, 4.5) dx the column three
-    // spacings further in.
+    // spacing off the line, so [0.5, 1.5) dx holds it; the surface three spacings further in
+    // is the highest particle in [3, 5) dx. That band is two spacings wide because, once the
+    // flow has sheared the lattice, a band one spacing wide can hold no surface particle: in the
+    // dam break at t = 0.31 s the surface particles near x = 0.035 m had moved into the bands
+    // on either side, and the band's highest particle lay 3.4 dx below the surface there.
     double top[2][2];
     for (auto& side : top)
         side[0] = side[1] = -std::numeric_limits<double>::infinity();
@@ -42,7 +45,7 @@ double wallLayerExcess(const Simulation& sim, const MetricsSpec& spec) {
             continue;
         const double dist[2] = {(s.x[i] - c.xmin) / dx, (c.xmax - s.x[i]) / dx};
         for (int w = 0; w < 2; ++w) {
-            const int band = dist[w] < 1.5 ? 0 : (dist[w] >= 3.5 && dist[w] < 4.5) ? 1 : -1;
+            const int band = dist[w] < 1.5 ? 0 : (dist[w] >= 3.0 && dist[w] < 5.0) ? 1 : -1;
             if (band >= 0 && s.y[i] + half > top[w][band] &&
                 fluidNeighbours(sim, i) >= spec.min_neighbours)
                 top[w][band] = s.y[i] + half;
@@ -111,10 +114,23 @@ Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
             if (s.y[i] + half > eta[c] && fluidNeighbours(sim, i) >= spec.min_neighbours)
                 eta[c] = s.y[i] + half;
         }
-        double front = d.xmin;
+        // The front is where the surface falls through pond_depth + bore_threshold, interpolated
+        // linearly between the centres of the last column above it and the next, so that a
+        // sloping front is followed between columns (the column's edge alone moves in steps of
+        // dx). A plunging breaker's tip still advances in jumps of about dx as it reaches the
+        // next column: a 0.01 m step is 1.6 % of the 0.62 m the bore runs in the 0.2 s over
+        // which its speed is fitted.
+        const double level = spec.pond_depth + spec.bore_threshold;
+        std::size_t last = ncol;
         for (std::size_t c = 0; c < ncol; ++c)
-            if (eta[c] > spec.pond_depth + spec.bore_threshold)
-                front = d.xmin + (double(c) + 1.0) * cfg.dx;
+            if (eta[c] > level)
+                last = c;
+        double front = d.xmin;
+        if (last < ncol) {
+            const double xc = d.xmin + (double(last) + 0.5) * cfg.dx;
+            const double next = last + 1 < ncol ? std::max(eta[last + 1], 0.0) : 0.0;
+            front = xc + cfg.dx * (eta[last] - level) / (eta[last] - next);
+        }
         out.bore_x = front;
         double sum = 0;
         int cnt = 0;

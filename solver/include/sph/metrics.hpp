@@ -28,7 +28,9 @@ struct Metrics {
     std::size_t n_fluid_inside = 0;
     /// Fluid standing on a side wall (m): the surface (highest particle top with
     /// min_neighbours fluid neighbours) of the fluid column next to the wall, minus the surface
-    /// of the column three spacings further in, at zero when lower; the larger of the left and
+    /// three spacings further in (highest particle 2.5-4.5 dx from the wall's face; a band of
+    /// two spacings, so that a sheared lattice cannot hide the surface), at zero when lower;
+    /// the larger of the left and
     /// right walls. 0 without side walls, or where either column holds no fluid (a jet that
     /// reaches a wall before the flow behind it).
     double wall_layer_excess = 0;
