@@ -433,6 +433,41 @@ private:
 constexpr double kMaxParticles = 2e7;
 constexpr double kMaxEvents = 1e6;
 
+/// Hydrostatic density of row j of a block whose rows stand at heights `rows` (the surface half
+/// a row spacing above the top row).
+double rowDensity(const std::vector<double>& rows, std::size_t j, double dx,
+                  const PhysicsParams& ph) {
+    const double surface = rows.back() + 0.5 * dx;
+    return densityFromPressure(ph.rho0 * ph.gravity * (surface - rows[j]), ph);
+}
+
+/// Heights of a block's rows, compressed to their hydrostatic density: with every particle's
+/// mass rho0 dx^2, row j spans dx rho0 / rho_j, so that the particles' volumes m / rho tile the
+/// block. On an even lattice with hydrostatic densities the volumes are smaller than the
+/// lattice's cells (by g depth / c0^2, 1 % at the bottom of a column with c0 = 10 sqrt(g H)),
+/// the SPH pressure gradient comes out that much too small, and a column at rest settles with
+/// its pressure about 2 % high at every resolution (measured in the 0.5 m tank: +1.9 % at
+/// dx = 0.02 and 0.01 m, +0.8 % with c0 doubled). The bottom row stays half a spacing above the
+/// block's floor, one boundary-force range r0 from the wall's particles.
+std::vector<double> compressedRows(double y0, std::size_t ny, double dx, const PhysicsParams& ph) {
+    std::vector<double> rows(ny);
+    for (std::size_t j = 0; j < ny; ++j)
+        rows[j] = y0 + (double(j) + 0.5) * dx;
+    if (ny == 0 || !(ph.gravity > 0))
+        return rows;
+    for (int pass = 0; pass < 3; ++pass) { // the densities depend on the compressed surface
+        std::vector<double> next(ny);
+        next[0] = rows[0];
+        for (std::size_t j = 1; j < ny; ++j) {
+            const double below = ph.rho0 / rowDensity(rows, j - 1, dx, ph);
+            const double here = ph.rho0 / rowDensity(rows, j, dx, ph);
+            next[j] = next[j - 1] + 0.5 * dx * (below + here);
+        }
+        rows = std::move(next);
+    }
+    return rows;
+}
+
 /// Boundary particles a polyline (or, `closed`, a polygon's outline; `filled`, also its inside)
 /// would get at `spacing`.
 double expectedBoundaryCount(const std::vector<geometry::Vec2>& pts, double spacing, bool closed,
@@ -498,11 +533,24 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     SolverConfig& cfg = sc.solver;
     cfg.dx = s.num("particles", "dx");
     cfg.h_factor = s.num("particles", "h_factor");
+    // physics.model = "tang_mao_2001": the paper's model as published. Every term beyond it
+    // defaults to off and the walls to the paper's: boundary particles one fluid spacing apart
+    // (its particle counts), in eq. (7) only. A key the case or a --set gives still wins.
+    const bool paper_model = s.str("physics", "model") == "tang_mao_2001";
+    if (paper_model) {
+        for (const char* key : {"alpha", "beta", "delta", "xsph"})
+            if (!s.has("physics", key))
+                s.derive("physics", key, toml::value<double>(0.0));
+        if (!s.has("physics", "shepard_interval"))
+            s.derive("physics", "shepard_interval", toml::value<int64_t>(0));
+        if (!s.has("physics", "wall_model"))
+            s.derive("physics", "wall_model", toml::value<std::string>("force_only"));
+    }
     // dx/2 by default: at spacing dx the wall is rough on the scale of the force's range r0 = dx
     // and carries fluid weight by friction (README, "Boundary spacing").
     cfg.boundary_spacing = s.has("particles", "boundary_spacing")
                                ? s.num("particles", "boundary_spacing")
-                               : 0.5 * cfg.dx;
+                               : (paper_model ? 1.0 : 0.5) * cfg.dx;
 
     // Fluid blocks first: the derived defaults need the water depth.
     const auto* fluids = doc.get_as<toml::array>("fluid");
@@ -766,12 +814,12 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     std::vector<double> fluid_rho;
     std::vector<std::uint8_t> fluid_edge; // on its block's outermost row or column
     for (const Block& b : blocks) {
+        const std::vector<double> rows = compressedRows(b.y0, b.ny, cfg.dx, ph);
         for (std::size_t j = 0; j < b.ny; ++j)
             for (std::size_t i = 0; i < b.nx; ++i) {
                 const double x = b.x0 + (double(i) + 0.5) * cfg.dx;
-                const double y = b.y0 + (double(j) + 0.5) * cfg.dx;
-                fluid_pts.push_back({x, y});
-                fluid_rho.push_back(densityFromPressure(ph.rho0 * ph.gravity * (b.y1 - y), ph));
+                fluid_pts.push_back({x, rows[j]});
+                fluid_rho.push_back(rowDensity(rows, j, cfg.dx, ph));
                 fluid_edge.push_back(i == 0 || j == 0 || i + 1 == b.nx || j + 1 == b.ny);
             }
         sc.fluid_blocks.push_back({b.x0, b.y0, b.x1, b.y1, b.nx, b.ny});
@@ -1161,8 +1209,8 @@ namespace sph {
 const std::vector<QualityPreset>& qualityPresets() {
     static const std::vector<QualityPreset> p = {
         {"draft",
-         {"particles.dx=0.02", "time.relax=0.15"},
-         "dx = 0.02 m, 0.15 s relaxation: a quarter of the particles, for trying a scene out"},
+         {"particles.dx=0.02"},
+         "dx = 0.02 m: a quarter of the particles, for trying a scene out"},
         {"paper", {"particles.dx=0.01"}, "dx = 0.01 m: the paper's resolution (the cases' own)"},
         {"fine",
          {"particles.dx=0.005", "physics.c0_factor=15"},

@@ -19,8 +19,9 @@ std::vector<KeySpec> makeKeys() {
 
         {"particles", "dx", T::Float, "0.01", "", 0, 1, true, false, {}, "m", "fluid lattice spacing; particle mass = rho0 dx^2"},
         {"particles", "h_factor", T::Float, "1.3", "", 0.5, 4, false, false, {}, "", "smoothing length h = h_factor dx (support 2h)"},
-        {"particles", "boundary_spacing", T::Float, "", "particles.dx / 2", 0, 1, true, false, {}, "m", "spacing of boundary particles along walls and obstacles"},
+        {"particles", "boundary_spacing", T::Float, "", "particles.dx / 2 (particles.dx with physics.model = \"tang_mao_2001\")", 0, 1, true, false, {}, "m", "spacing of boundary particles along walls and obstacles"},
 
+        {"physics", "model", T::String, "\"sphmovie\"", "", -kInf, kInf, false, false, {"sphmovie", "tang_mao_2001"}, "", "\"tang_mao_2001\": the defaults of every key beyond the paper become the paper's (alpha, beta, delta, xsph, shepard_interval 0; wall_model force_only; boundary_spacing dx); keys given explicitly still win"},
         {"physics", "rho0", T::Float, "1000.0", "", 0, kInf, true, false, {}, "kg/m^3", "reference density"},
         {"physics", "c0", T::Float, "", "physics.c0_factor sqrt(gravity H), H the deepest fluid block", 0, kInf, true, false, {}, "m/s", "reference sound speed of the weakly compressible EOS"},
         {"physics", "c0_factor", T::Float, "10.0", "", 0, 1000, true, false, {}, "", "c0 = c0_factor sqrt(g H) when physics.c0 is not given"},
@@ -33,7 +34,7 @@ std::vector<KeySpec> makeKeys() {
         {"physics", "delta", T::Float, "0.1", "", 0, 1, false, false, {}, "", "density diffusion (delta-SPH) coefficient; 0 = off"},
         {"physics", "delta_hydrostatic", T::Bool, "true", "", -kInf, kInf, false, false, {}, "", "diffuse only the dynamic part of the density"},
         {"physics", "boundary", T::String, "\"tang_mao\"", "", -kInf, kInf, false, false, {"tang_mao", "lennard_jones"}, "", "boundary force: eq. (7) or eq. (6)"},
-        {"physics", "wall_model", T::String, "\"force_only\"", "", -kInf, kInf, false, false, {"force_only", "adami"}, "", "wall particles in the boundary force only (the paper), or also in the pressure and continuity sums with a pressure extrapolated from the fluid (Adami et al. 2012)"},
+        {"physics", "wall_model", T::String, "\"adami\"", "", -kInf, kInf, false, false, {"adami", "force_only"}, "", "wall particles also in the pressure and continuity sums with a pressure extrapolated from the fluid (Adami et al. 2012), eq. (7) kept against penetration; or in eq. (7) only, as in the paper (fluid then stands on side walls, docs/WALLS.md)"},
         {"physics", "A", T::Float, "600.0", "", 0, kInf, true, false, {}, "m/s^2", "eq. (7) strength (force per unit mass)"},
         {"physics", "n", T::Float, "4.0", "", 0, 16, true, false, {}, "", "eq. (7) exponent"},
         {"physics", "r0", T::Float, "", "particles.dx (the initial particle spacing)", 0, 1, true, false, {}, "m", "boundary force cut-off"},

@@ -3,6 +3,7 @@
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 
+#include <algorithm>
 #include <gtest/gtest.h>
 
 namespace {
@@ -44,9 +45,14 @@ TEST(Cases, BoreCounts) {
 
 TEST(Cases, HydrostaticStart) {
     const auto sc = sph::loadSceneFromString(kMinimal, "mini.toml");
-    // Bottom row at y = dx/2 below a 0.1 m surface: p = rho0 g (0.1 - 0.005).
+    // Bottom row at y = dx/2 below the surface, which lies half a spacing above the top row
+    // (0.1 m less the column's compression): p = rho0 g (surface - 0.005).
     const double c0 = sc.solver.physics.c0;
-    EXPECT_NEAR(sc.particles.rho[0], 1000.0 + 1000.0 * 9.81 * 0.095 / (c0 * c0), 1e-9);
+    const auto& ps = sc.particles;
+    const double surface = *std::max_element(ps.y.begin(), ps.y.begin() + long(ps.n_fluid)) + 0.005;
+    EXPECT_NEAR(surface, 0.1 - 9.81 * 0.01 / (2 * c0 * c0), 1e-4); // g H^2 / (2 c0^2) lower
+    EXPECT_NEAR(ps.y[0], 0.005, 1e-15);
+    EXPECT_NEAR(ps.rho[0], 1000.0 + 1000.0 * 9.81 * (surface - 0.005) / (c0 * c0), 1e-9);
 }
 
 TEST(Cases, UnknownKeyNamesFileLineAndNearest) {
@@ -318,3 +324,63 @@ TEST(Cases, MissingFile) {
 }
 
 } // namespace
+
+TEST(Cases, PaperModelTurnsOffEveryAdditionUnlessAKeySaysOtherwise) {
+    // physics.model = "tang_mao_2001": no artificial viscosity, no density diffusion, no XSPH or
+    // Shepard filter, walls in eq. (7) only with particles one spacing apart.
+    const auto ours = sph::loadScene(kCases + "dam_break.toml");
+    EXPECT_EQ(ours.solver.physics.alpha, 0.1);
+    EXPECT_EQ(ours.solver.physics.delta, 0.1);
+    EXPECT_EQ(ours.solver.physics.wall_model, sph::WallModel::Adami);
+    EXPECT_NEAR(ours.solver.boundary_spacing, 0.5 * ours.solver.dx, 1e-15);
+
+    const auto paper = sph::loadScene(kCases + "dam_break.toml",
+                                      {sph::parseOverride("physics.model=tang_mao_2001")});
+    const auto& ph = paper.solver.physics;
+    EXPECT_EQ(ph.alpha, 0.0);
+    EXPECT_EQ(ph.beta, 0.0);
+    EXPECT_EQ(ph.delta, 0.0);
+    EXPECT_EQ(ph.xsph, 0.0);
+    EXPECT_EQ(ph.shepard_interval, 0);
+    EXPECT_EQ(ph.wall_model, sph::WallModel::ForceOnly);
+    EXPECT_EQ(ph.boundary, sph::BoundaryModel::TangMao);
+    EXPECT_NEAR(paper.solver.boundary_spacing, paper.solver.dx, 1e-15);
+    EXPECT_LT(paper.particles.nBoundary(), ours.particles.nBoundary());
+
+    // A key given explicitly wins over the model's default.
+    const auto mixed = sph::loadScene(kCases + "dam_break.toml",
+                                      {sph::parseOverride("physics.model=tang_mao_2001"),
+                                       sph::parseOverride("physics.alpha=0.05")});
+    EXPECT_EQ(mixed.solver.physics.alpha, 0.05);
+    EXPECT_EQ(mixed.solver.physics.delta, 0.0);
+}
+
+TEST(Cases, FluidRowsAreCompressedToTheirHydrostaticDensity) {
+    // Every particle has mass rho0 dx^2; row j holds density rho_j = rho0 + rho0 g depth / c0^2,
+    // so its particles' volume m / rho_j must be dx times the row's spacing for the volumes to
+    // tile the water (on an even lattice they fall short by g depth / c0^2 and a column at rest
+    // settles with its pressure about 2 % high). Reference: the EOS and mass conservation.
+    const auto sc = sph::loadScene(kCases + "hydrostatic_tank.toml");
+    const auto& ps = sc.particles;
+    const double dx = sc.solver.dx, rho0 = sc.solver.physics.rho0, m = rho0 * dx * dx;
+    std::vector<std::pair<double, double>> rows; // (y, rho) of the column at x = dx/2
+    for (std::size_t i = 0; i < ps.n_fluid; ++i)
+        if (std::abs(ps.x[i] - 0.5 * dx) < 1e-12)
+            rows.emplace_back(ps.y[i], ps.rho[i]);
+    std::sort(rows.begin(), rows.end());
+    ASSERT_EQ(rows.size(), 50u);
+    EXPECT_NEAR(rows.front().first, 0.5 * dx, 1e-15); // one r0 above the floor's particles
+    for (std::size_t j = 1; j < rows.size(); ++j) {
+        const double spacing = rows[j].first - rows[j - 1].first;
+        const double volumes = 0.5 * (m / rows[j].second + m / rows[j - 1].second) / dx;
+        EXPECT_NEAR(spacing, volumes, 1e-6 * dx) << "row " << j;
+    }
+    // The surface: half a spacing above the top row, where the pressure is zero; the 0.5 m of
+    // water stands lower by its mean compression, g H^2 / (2 c0^2) = 2.5 mm with
+    // c0 = 10 sqrt(g H). Tolerance 0.1 mm (4 % of it): the bottom half row is not compressed
+    // (0.05 mm) and the rows sum the compression by the midpoint rule.
+    const double c0 = sc.solver.physics.c0, g = sc.solver.physics.gravity;
+    const double top = rows.back().first + 0.5 * dx;
+    EXPECT_NEAR(top, 0.5 - g * 0.25 / (2 * c0 * c0), 1e-4);
+    EXPECT_NEAR(rows.back().second, rho0 * (1 + g * 0.5 * dx / (c0 * c0)), 1e-9 * rho0);
+}

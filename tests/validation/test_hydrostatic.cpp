@@ -1,6 +1,7 @@
 // Hydrostatic tank at rest for 2 s (reference: hydrostatics, p = rho0 g (H - y); a fluid at rest
 // stays at rest): cases/hydrostatic_tank.toml, 0.5 m x 0.5 m of water in a closed box built like
-// the cases' walls (boundary spacing dx/2, eq. 7 force), relaxed for 0.3 s like the cases.
+// the cases' walls (boundary spacing dx/2, eq. 7 force, wall pressure), relaxed for 0.1 s like
+// the dam break.
 #include "run_case.hpp"
 
 #include <fmt/format.h>
@@ -10,7 +11,7 @@ namespace {
 
 /// Checks the tank at every metrics row (every 0.05 s) of the driver's run.
 struct TankWatch : sph::run::RunSink {
-    double umax_early = 0, umax_late = 0, ratio_sum = 0, worst_ratio = 1;
+    double umax_early = 0, umax_late = 0, ratio_sum = 0, worst_ratio = 1, spread_sum = 0;
     int ratio_n = 0;
     std::string crossed; ///< the first wall crossing seen, if any
     void metrics(const sph::Simulation& sim, const sph::Metrics& m) override {
@@ -26,6 +27,7 @@ struct TankWatch : sph::run::RunSink {
             umax_late = std::max(umax_late, m.umax);
             // Bottom pressure (metrics p_bottom_ratio: the two lowest rows of the central 60 %).
             ratio_sum += m.p_bottom_ratio;
+            spread_sum += m.p_spread;
             ++ratio_n;
             if (std::abs(m.p_bottom_ratio - 1) > std::abs(worst_ratio - 1))
                 worst_ratio = m.p_bottom_ratio;
@@ -44,16 +46,21 @@ TEST(Hydrostatic, TankStaysAtRest) {
     const double umax_early = w.umax_early, umax_late = w.umax_late, worst_ratio = w.worst_ratio;
     ASSERT_GT(w.ratio_n, 0);
     EXPECT_EQ(sim.lostCount(), 0u);
-    const double mean_ratio = w.ratio_sum / w.ratio_n;
-    std::printf("hydrostatic tank: bottom p / (rho0 g H) over t = 1.5..2 s: mean %.3f, worst %.3f; "
-                "|u|max %.3f m/s (t <= 0.5 s), %.3f m/s (t >= 1.5 s)\n",
-                mean_ratio, worst_ratio, umax_early, umax_late);
-    // Tolerance 10 %: a boundary-force wall carries the load through a compressed layer about one
-    // spacing thick in which SPH pressure runs a few per cent above hydrostatic (measured 4-8 %),
-    // plus the residual acoustic oscillation (+-3 %). A wall that leaks or carries the weight by
-    // friction (boundary spacing dx: measured 0.58-1.73) fails it.
-    EXPECT_NEAR(mean_ratio, 1.0, 0.10);
-    EXPECT_NEAR(worst_ratio, 1.0, 0.15);
+    const double mean_ratio = w.ratio_sum / w.ratio_n, spread = w.spread_sum / w.ratio_n;
+    std::printf("hydrostatic tank: bottom p / (rho0 g H) over t = 1.5..2 s: mean %.4f, worst %.4f; "
+                "spread (RMS of p - rho0 g depth over rho0 g H) %.4f; |u|max %.3f m/s "
+                "(t <= 0.5 s), %.3f m/s (t >= 1.5 s)\n",
+                mean_ratio, worst_ratio, spread, umax_early, umax_late);
+    // Tolerance 1 % on the mean (accuracy near walls: measured +0.7 %): the reference is
+    // incompressible, while the weakly compressible water's own hydrostatic pressure is higher
+    // by g depth / (2 c0^2), 0.5 % at the bottom with c0 = 10 sqrt(g H). Walls in eq. (7) only
+    // (+4.5 %) or fluid rows at an even spacing with hydrostatic densities (+1.9 %) fail it.
+    // Worst row 3 %: the residual acoustic oscillation about the mean (measured within 1 %).
+    EXPECT_NEAR(mean_ratio, 1.0, 0.01);
+    EXPECT_NEAR(worst_ratio, 1.0, 0.03);
+    // Spread below 3 % of rho0 g H (the same target; measured 0.5 %): speckle at the walls (eq. 7
+    // alone: 2.1 %, with single particles far above that) raises it.
+    EXPECT_LT(spread, 0.03);
     // Velocities decay: below 5 cm/s late, and well below the start-up transient.
     EXPECT_LT(umax_late, 0.05);
     EXPECT_LT(umax_late, 0.5 * umax_early);

@@ -147,6 +147,7 @@ TEST(WallLayer, ForcesOnTheDamBreakWallLayer) {
         "cases/dam_break.toml",
         {sph::parseOverride("time.end=0.4"), sph::parseOverride("output.times=[]"),
          sph::parseOverride(fmt::format("particles.dx={}", dx)),
+         sph::parseOverride("physics.wall_model=force_only"), sph::parseOverride("time.relax=0.3"),
          sph::parseOverride("output.metrics_interval=0.01")},
         [&](const sph::Simulation& sim) {
             const double t = sim.time();
@@ -213,7 +214,8 @@ TEST(WallLayer, HydrostaticTankBottomRows) {
     sph::testing::runCase(
         "cases/hydrostatic_tank.toml",
         {sph::parseOverride("time.end=1.0"), sph::parseOverride("output.times=[]"),
-         sph::parseOverride(fmt::format("particles.dx={}", dx))},
+         sph::parseOverride(fmt::format("particles.dx={}", dx)),
+         sph::parseOverride("physics.wall_model=force_only"), sph::parseOverride("time.relax=0.3")},
         [&](const sph::Simulation& sim) {
             if (sim.time() < 1.0 - 1e-9)
                 return;
@@ -257,41 +259,45 @@ TEST(WallLayer, HydrostaticTankBottomRows) {
 
 namespace {
 
-TEST(WallLayer, ExcessMetricSeesTheForceOnlyLayer) {
+TEST(WallLayer, NoFluidStandsOnTheWalls) {
     // wall_layer_excess (metrics.csv): how far the fluid column next to a side wall stands above
-    // the column three spacings further in. Target (accuracy near walls): at most one spacing
-    // at every output time, dx = 0.01. Window, from the physics and the run's own data: until
-    // the surge front reaches the far wall (front_x within 4 dx of x = 1.5 m); after that the
-    // water running up that wall is a thin jet, which the metric measures too, and is physical.
-    // Asserted: the control -- the force-only wall holds the known layer (about 5 particles
-    // high), so the metric must see more than 3 spacings there. Printed for the record, not
-    // asserted: the Adami wall's series, which meets the target at every row but one (measured:
-    // 0.1 dx, with one 3.5 dx row at t = 0.31 s), so the target is not met yet.
+    // the surface three spacings further in. Target (accuracy near walls): at most one spacing
+    // at every output time, dx = 0.01. Window, from the physics: until the surge front reaches
+    // the far wall (front_x within 4 dx of x = 1.5 m); after that the water running up that wall
+    // is a thin jet, which the metric measures too, and which is physical (printed, not
+    // asserted). Asserted: the case's walls (physics.wall_model = "adami") stay within one
+    // spacing (measured 0.1 dx worst); and the control -- eq. (7) alone holds the known layer
+    // (about 5 particles high), so the metric must see more than 3 spacings there.
     const double dx = 0.01, far_wall = 1.5;
-    for (const std::string model : {"force_only", "adami"}) {
+    for (const std::string model : {"adami", "force_only"}) {
         const auto run = sph::testing::runCase(
-            "cases/dam_break.toml",
-            {sph::parseOverride("time.end=0.45"), sph::parseOverride("output.times=[]"),
-             sph::parseOverride(fmt::format("particles.dx={}", dx)),
-             sph::parseOverride("physics.wall_model=" + model),
-             sph::parseOverride("output.metrics_interval=0.01")});
+            "cases/dam_break.toml", {sph::parseOverride("output.times=[]"),
+                                     sph::parseOverride(fmt::format("particles.dx={}", dx)),
+                                     sph::parseOverride("physics.wall_model=" + model),
+                                     sph::parseOverride("output.metrics_interval=0.01")});
         double worst = 0, worst_t = 0;
-        std::string series;
+        std::string series, after;
         for (const auto& m : run.rows) {
-            if (m.front_x >= far_wall - 4 * dx)
-                break;
-            series += fmt::format(" {:.2f}:{:.1f}", m.t, m.wall_layer_excess / dx);
+            const std::string row = fmt::format(" {:.2f}:{:.1f}", m.t, m.wall_layer_excess / dx);
+            if (m.front_x >= far_wall - 4 * dx) {
+                after += row;
+                continue;
+            }
+            series += row;
             if (m.wall_layer_excess > worst) {
                 worst = m.wall_layer_excess;
                 worst_t = m.t;
             }
         }
         fmt::print("wall_layer_excess / dx, {} wall (t: excess):{}\n  worst {:.2f} dx at t = "
-                   "{:.2f} s\n",
-                   model, series, worst / dx, worst_t);
-        if (model == "force_only")
+                   "{:.2f} s\n  after the surge reaches the far wall (run-up, not asserted):{}\n",
+                   model, series, worst / dx, worst_t, after);
+        if (model == "force_only") {
             EXPECT_GT(worst, 3 * dx)
                 << "the metric no longer sees the force-only wall's layer:" << series;
+        } else {
+            EXPECT_LE(worst, dx) << "fluid stands on a wall:" << series;
+        }
     }
 }
 
@@ -303,9 +309,9 @@ TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
     // The first figure panel (t = 0, after the relaxation) colours the column at rest by
     // pressure. Reference: hydrostatics, p = rho0 g (surface - y), surface = the top row's top
     // edge. Target (accuracy near walls): no fluid particle more than 10 % of rho0 g H off it,
-    // at dx = 0.01. Asserted for the Adami wall (measured 3.0 %, RMS 0.5 %); the force-only wall
-    // (the default) is printed, not asserted: its bottom rows are speckled (measured 29 %, RMS 3.6
-    // %), so the target is not met with the default yet.
+    // at dx = 0.01. Asserted for the case's walls (physics.wall_model = "adami"; measured 2.6 %,
+    // RMS 0.5 %); eq. (7) alone is printed, not asserted: its bottom rows are speckled (measured
+    // 29 %, RMS 3.6 % after a 0.3 s relaxation).
     for (const std::string model : {"force_only", "adami"}) {
         double worst = 0, rms = 0, worst_y = 0;
         bool seen = false;
@@ -340,8 +346,9 @@ TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
             "{} wall, t = 0: worst |p - rho0 g (H - y)| = {:.3f} rho0 g H (at y = {:.3f} m), "
             "RMS {:.4f}\n",
             model, worst, worst_y, rms);
-        if (model == "adami")
+        if (model == "adami") {
             EXPECT_LE(worst, 0.10);
+        }
     }
 }
 
