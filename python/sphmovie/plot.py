@@ -4,6 +4,7 @@ Command line::
 
     python3 -m sphmovie.plot sweep SWEEP_CSV --out a.png [--out b.pdf ...] [--title T]
     python3 -m sphmovie.plot run RUN_DIR [--data DATA_DIR] --out a.png [--out b.pdf ...] [--title T]
+    python3 -m sphmovie.plot bore-profile RUN_DIR [--tmax 0.3] --out a.png [--title T]
 
 ``sweep`` draws error against wall time for every ``err_*`` column of a sweep.csv, with the
 Pareto front; ``run`` draws a run's metrics.csv against its references (Martin & Moyce 1952 for
@@ -32,6 +33,7 @@ from matplotlib.transforms import Bbox
 
 from ._io import read_csv, to_float, write_with
 from .run import Run
+from .stoker import Stoker, plateau_depth, surface_profile
 
 # --- figure style and output -------------------------------------------------------------
 
@@ -688,6 +690,65 @@ def bore_figure(run: Run, title: str | None = None) -> Figure:
     return fig
 
 
+def stoker_of(run: Run) -> Stoker:
+    """Stoker's solution for a bore run, from run.json's "reference"."""
+    need = {k: run.reference(k) for k in ("pond_depth", "stoker_h2", "stoker_bore_speed",
+                                          "gate_x")}
+    missing = [k for k, v in need.items() if v is None]
+    if missing:
+        raise ValueError(f"{run.dir / 'run.json'}: \"reference\" lacks {', '.join(missing)} "
+                         "(a bore run written by sphmovie has them)")
+    return Stoker.from_intermediate(need["pond_depth"], need["stoker_h2"],
+                                    need["stoker_bore_speed"], need["gate_x"],
+                                    float(run.setting("physics.gravity", 9.81)))
+
+
+def bore_profile_figure(run: Run, title: str | None = None, tmax: float = 0.3) -> Figure:
+    """The surface h(x) of the snapshots up to tmax against Stoker's profile (one panel each),
+    and the mean surface over Stoker's plateau (Stoker.plateau) of every snapshot against h2."""
+    st = stoker_of(run)
+    snaps = [s for s in run if 0 < s.time <= tmax + 1e-9]
+    if not snaps:
+        raise ValueError(f"{run.snapshot_dir}: no snapshot with 0 < t <= {tmax:g} s")
+    snaps = snaps[:: max(1, math.ceil(len(snaps) / 6))]
+    series = [(s.time, plateau_depth(s, st)) for s in run if s.time > 0]
+    with matplotlib.rc_context(STYLE):
+        rows = math.ceil(len(snaps) / 2) + 1
+        fig = new_figure(7.2, 1.9 * rows)
+        axes = fig.subplots(rows, 2, squeeze=False)
+        for ax, s in zip(axes[:-1].flat, snaps):
+            xc, eta = surface_profile(s)
+            xs = np.linspace(float(np.nanmin(xc)), float(np.nanmax(xc)), 800)
+            ax.plot(xc, eta, color=SPH_COLOR, lw=1.0, label="SPH surface")
+            ax.plot(xs, st.depth(xs, s.time), color=REF_COLOR, ls=(0, (5, 3)), lw=1.0,
+                    label="Stoker")
+            lo, hi = st.plateau(s.time)
+            if lo < hi:
+                ax.axvspan(lo, hi, color="0.9", zorder=0, label="plateau window")
+            ax.set_title(f"t = {s.time:.2f} s", loc="left")
+            ax.set_xlabel("x (m)")
+            ax.set_ylabel("depth (m)")
+            ax.set_ylim(0, 1.05 * st.h0)
+        for ax in list(axes[:-1].flat)[len(snaps):]:
+            ax.set_visible(False)
+        axes[0][0].legend(loc="upper right")
+        gs = axes[-1][0].get_gridspec()
+        for ax in axes[-1]:
+            ax.remove()
+        ax = fig.add_subplot(gs[-1, :])
+        t = np.array([a for a, _ in series])
+        d = np.array([b for _, b in series])
+        ax.plot(t, d, "o-", color=SPH_COLOR, ms=3, label="SPH, mean over the plateau window")
+        ax.axhline(st.h2, color=REF_COLOR, ls=(0, (5, 3)), lw=1.0,
+                   label=f"Stoker h2 = {st.h2:.3f} m")
+        ax.set_xlabel("time t (s)")
+        ax.set_ylabel("intermediate depth (m)")
+        ax.set_ylim(0, 1.3 * st.h2)
+        ax.legend(loc="lower right")
+        _finish_run_figure(fig, None, run, title)
+    return fig
+
+
 def energy_figure(run: Run, title: str | None = None) -> Figure:
     """ekin, epot and umax against t, for runs without a case-specific reference."""
     t = _column(run, "t")
@@ -755,7 +816,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python3 -m sphmovie.plot",
         description="Figures of sphmovie sweeps and runs (PNG, PDF, SVG, ... by extension).")
-    sub = p.add_subparsers(dest="command", required=True, metavar="{sweep,run}")
+    sub = p.add_subparsers(dest="command", required=True, metavar="{sweep,run,bore-profile}")
     s = sub.add_parser("sweep", help="error against wall time of a sweep.csv, Pareto front",
                        description="One panel per err_* column: |error| against wall time, "
                                    "each run labelled with its settings, the Pareto front "
@@ -770,7 +831,14 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--data", type=Path, metavar="DATA_DIR", default=default,
                    help="folder with martin_moyce_1952_square_{front,height}.csv"
                         + (f" (default: {default})" if default else ""))
-    for q in (s, r):
+    b = sub.add_parser("bore-profile", help="a bore run's surface against Stoker's profile",
+                       description="The surface h(x) of the snapshots up to --tmax against "
+                                   "Stoker's profile, and the mean surface over Stoker's "
+                                   "plateau (0.1 m past the fan's tail to h2 short of the bore) "
+                                   "of every snapshot against h2.")
+    b.add_argument("run_dir", type=Path, metavar="RUN_DIR")
+    b.add_argument("--tmax", type=float, default=0.3, help="last profile panel's time (s)")
+    for q in (s, r, b):
         q.add_argument("--out", type=Path, action="append", required=True, metavar="FILE",
                        help="output image, format from the extension (repeatable)")
         q.add_argument("--title", default=None, help="figure title (default: none)")
@@ -786,6 +854,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             output_format(out)
         if args.command == "sweep":
             fig = sweep_figure(read_sweep(args.sweep_csv), args.title)
+        elif args.command == "bore-profile":
+            fig = bore_profile_figure(Run(args.run_dir), args.title, args.tmax)
         else:
             fig = run_figure(Run(args.run_dir), args.data, args.title)
         save_figure(fig, args.out)
