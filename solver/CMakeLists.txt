@@ -7,6 +7,7 @@ add_library(sph_solver STATIC
     src/neighbour_grid.cpp
     src/neighbour_list.cpp
     src/rates.cpp
+    src/shifting.cpp
     src/simulation.cpp)
 target_include_directories(sph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_solver PUBLIC sph_common Eigen3::Eigen OpenMP::OpenMP_CXX

@@ -586,6 +586,9 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
                                                    ph.n2, ph.n1));
     ph.energy = s.boolean("physics", "energy");
     ph.xsph = s.num("physics", "xsph");
+    ph.shifting = s.str("physics", "shifting") == "delta_plus" ? ShiftingModel::DeltaPlus
+                                                               : ShiftingModel::None;
+    ph.shifting_mach = s.num("physics", "shifting_mach");
     ph.shepard_interval = s.integer("physics", "shepard_interval");
     ph.density_guard = s.num("physics", "density_guard");
     ph.max_lost_fraction = s.num("physics", "max_lost_fraction");

@@ -42,6 +42,8 @@ std::vector<KeySpec> makeKeys() {
         {"physics", "n2", T::Float, "4.0", "", 0, 32, true, false, {}, "", "eq. (6) attractive exponent (< n1)"},
         {"physics", "energy", T::Bool, "false", "", -kInf, kInf, false, false, {}, "", "integrate internal energy, eq. (3)"},
         {"physics", "xsph", T::Float, "0.0", "", 0, 1, false, false, {}, "", "XSPH epsilon: positions move with the velocity averaged over neighbours (0 = off; 0.5 is usual)"},
+        {"physics", "shifting", T::String, "\"none\"", "", -kInf, kInf, false, false, {"none", "delta_plus"}, "", "particle shifting after each step: none (the paper), or delta_plus (Sun et al. 2017: down the concentration gradient, tangential only in the free-surface layer; docs/WALLS.md)"},
+        {"physics", "shifting_mach", T::Float, "0.1", "", 0, 1, true, false, {}, "", "delta_plus shifting scale Ma = U / c0 (shift = Ma 2h c0 dt times the concentration gradient); 0.1 is Sun et al.'s, the Mach number of c0 = 10 U"},
         {"physics", "shepard_interval", T::Int, "0", "", 0, 1000000, false, false, {}, "steps", "Shepard re-initialisation of density every N steps (0 = off; 20-30 is usual)"},
         {"physics", "density_guard", T::Float, "0.25", "", 0, 1, true, false, {}, "", "stop when |rho/rho0 - 1| exceeds this"},
         {"physics", "max_lost_fraction", T::Float, "0.01", "", 0, 1, false, false, {}, "", "stop when more than this fraction of fluid leaves the domain"},

@@ -29,7 +29,7 @@ Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bound
                        std::string case_name, std::string title)
     : cfg_(cfg), terms_(activeTerms(cfg_.physics)), state_(std::move(initial)), domain_(domain),
       view_(domain), containment_(domain), case_name_(std::move(case_name)),
-      title_(std::move(title)), evaluator_(cfg_, state_, domain_) {
+      title_(std::move(title)), evaluator_(cfg_, state_, domain_), shifter_(cfg_) {
     state_.lost.resize(state_.size(), 0);
     evaluator_.evaluate(state_, rates_, &times_);
 }
@@ -117,6 +117,13 @@ void Simulation::step(double t_limit) {
     if (terms_.shepard && steps_ % cfg_.physics.shepard_interval == 0) {
         PhaseTimer t(&times_, PhaseTimes::Shepard);
         evaluator_.shepard(state_);
+    }
+    // shifting (when on): the particles moved down the concentration gradient (shifting.hpp),
+    // from the neighbour list of the last rate evaluation, at the positions it saw.
+    if (terms_.shifting) {
+        PhaseTimer t(&times_, PhaseTimes::Shifting);
+        shifter_.apply(state_, dt, evaluator_.fluidNeighbours(), evaluator_.wallGrid(),
+                       evaluator_.wallVolume());
     }
     // guards: NaN/inf, density range, particles leaving the domain.
     {

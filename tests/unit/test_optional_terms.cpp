@@ -80,7 +80,7 @@ TEST(Xsph, OffMeansNoCorrectionArrays) {
 
 TEST(PhaseTimes, EveryPhaseIsTimedOnceAndShepardOnlyWhenOn) {
     // Each phase has its own scoped timer and none is derived from another, so the phases sum
-    // to at most the wall time of the steps; Shepard is timed only when it runs.
+    // to at most the wall time of the steps; Shepard and shifting are timed only when they run.
     for (const int interval : {0, 5}) {
         auto cfg = config();
         cfg.physics.shepard_interval = interval;
@@ -98,6 +98,8 @@ TEST(PhaseTimes, EveryPhaseIsTimedOnceAndShepardOnlyWhenOn) {
             sum += spent;
             if (p == sph::PhaseTimes::Shepard)
                 EXPECT_EQ(spent > 0.0, interval > 0) << sph::PhaseTimes::names[p];
+            else if (p == sph::PhaseTimes::Shifting) // off here; timed when on: test_shifting
+                EXPECT_EQ(spent, 0.0) << sph::PhaseTimes::names[p];
             else
                 EXPECT_GT(spent, 0.0) << sph::PhaseTimes::names[p];
         }

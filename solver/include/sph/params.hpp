@@ -11,6 +11,9 @@ enum class BoundaryModel { TangMao, LennardJones };
 /// continuity sums with a pressure extrapolated from the fluid (Adami, Hu & Adams 2012).
 enum class WallModel { ForceOnly, Adami };
 enum class IntegratorType { PredictorCorrector, Leapfrog };
+/// Particle shifting after each step: none (the paper), or the delta-plus form of Sun et al.
+/// (2017) with its free-surface treatment (shifting.hpp).
+enum class ShiftingModel { None, DeltaPlus };
 
 struct PhysicsParams {
     double rho0 = 1000.0;  ///< reference density (kg/m^3)
@@ -33,14 +36,17 @@ struct PhysicsParams {
     double n2 = 4.0;     ///< eq. (6) attractive exponent
     bool energy = false; ///< integrate eq. (3), internal energy per unit mass
     double xsph = 0.0; ///< XSPH epsilon: positions move with a neighbour-averaged velocity; 0 = off
-    int shepard_interval = 0;        ///< Shepard density re-initialisation every N steps; 0 = off
+    ShiftingModel shifting = ShiftingModel::None;
+    double shifting_mach = 0.1; ///< delta-plus shifting: the flow's Mach number U / c0 it scales by
+    int shepard_interval = 0;   ///< Shepard density re-initialisation every N steps; 0 = off
     double density_guard = 0.25;     ///< stop when |rho/rho0 - 1| exceeds this
     double max_lost_fraction = 0.01; ///< stop when this fraction of fluid has left the domain
 };
 
 /// Which optional terms a run evaluates, decided once from its physics settings: the rate
 /// evaluator compiles the others out of its pair loop, the integrator moves particles with the
-/// XSPH velocity only when it is on, and the step filters the density only when Shepard is on.
+/// XSPH velocity only when it is on, and the step filters the density only when Shepard is on
+/// and shifts the particles only when shifting is on.
 struct ActiveTerms {
     bool viscosity = false;     ///< artificial viscosity (alpha > 0 or beta > 0)
     bool diffusion = false;     ///< density diffusion (delta > 0)
@@ -48,6 +54,7 @@ struct ActiveTerms {
     bool xsph = false;          ///< XSPH position correction (xsph > 0)
     bool shepard = false;       ///< Shepard density re-initialisation (shepard_interval > 0)
     bool wall_pressure = false; ///< wall particles in the pressure and continuity sums (adami)
+    bool shifting = false;      ///< particle shifting after each step (delta_plus)
 };
 
 inline ActiveTerms activeTerms(const PhysicsParams& p) {
@@ -56,7 +63,8 @@ inline ActiveTerms activeTerms(const PhysicsParams& p) {
             .energy = p.energy,
             .xsph = p.xsph > 0.0,
             .shepard = p.shepard_interval > 0,
-            .wall_pressure = p.wall_model == WallModel::Adami};
+            .wall_pressure = p.wall_model == WallModel::Adami,
+            .shifting = p.shifting == ShiftingModel::DeltaPlus};
 }
 
 struct TimeParams {

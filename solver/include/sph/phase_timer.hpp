@@ -17,12 +17,13 @@ struct PhaseTimes {
         Integrate,
         Guards,
         Shepard,
+        Shifting,
         Count
     };
     std::array<double, Count> seconds{};
     static constexpr std::array<std::string_view, Count> names = {
         "neighbours", "pressure", "fluid_forces", "boundary_force",
-        "integrate",  "guards",   "shepard"};
+        "integrate",  "guards",   "shepard",      "shifting"};
 };
 
 /// Adds the time from construction to destruction to one phase of `times` (nothing when

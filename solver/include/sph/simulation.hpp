@@ -5,6 +5,7 @@
 #include "sph/params.hpp"
 #include "sph/particles.hpp"
 #include "sph/rates.hpp"
+#include "sph/shifting.hpp"
 #include "sph/snapshot.hpp"
 
 #include <array>
@@ -52,7 +53,8 @@ public:
     /// One step that does not pass t_limit (and lands on it exactly when it would), as timed
     /// phases (phaseTimes()): integrate (step size and the integrator's update stages),
     /// neighbours, pressure, fluid_forces and boundary_force (each rate evaluation between
-    /// stages), shepard (every physics.shepard_interval steps, when on), guards.
+    /// stages), shepard (every physics.shepard_interval steps, when on), shifting (when on),
+    /// guards.
     /// Throws InstabilityError when a guard trips.
     void step(double t_limit = std::numeric_limits<double>::infinity());
 
@@ -130,6 +132,7 @@ private:
     Bounds containment_;
     std::string case_name_, title_;
     RateEvaluator evaluator_;
+    Shifter shifter_;
     Rates rates_;
     IntegratorScratch scratch_;
     PhaseTimes times_;

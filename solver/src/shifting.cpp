@@ -1,0 +1,141 @@
+#include "sph/shifting.hpp"
+
+#include "sph/kernel.hpp"
+#include "sph/physics.hpp"
+
+#include <cstddef>
+
+namespace sph {
+namespace {
+
+/// The per-particle sums of the shifting pass, gathered over fluid neighbours (list order) and
+/// wall particles (grid order): the renormalisation matrix L^-1 = [[a, b], [b, c]] =
+/// -sum_j F r_ij r_ij^T V_j, its smallest eigenvalue lambda, and the shifting gradient
+/// g = sum_j [1 + R (W_ij / W(dx))^4] F r_ij V_j.
+template <class Kernel>
+void shiftingSums(const ParticleSet& s, const SolverConfig& cfg, const NeighbourList& nbrs,
+                  const std::vector<double>& volume, const NeighbourGrid& wall_grid,
+                  const std::vector<double>& wall_volume, std::vector<double>& lambda,
+                  std::vector<double> (&linv)[3], std::vector<double>& gx,
+                  std::vector<double>& gy) {
+    const Kernel k(cfg.h());
+    const double support2 = k.support() * k.support(), w_dx = k.W(cfg.dx);
+    const std::size_t nf = s.n_fluid;
+    const auto n = static_cast<std::ptrdiff_t>(nf);
+#pragma omp parallel for schedule(dynamic, 128)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        double a = 0, b = 0, c = 0, sx = 0, sy = 0;
+        if (!s.lost[i]) {
+            const double xi = s.x[i], yi = s.y[i];
+            const auto add = [&](std::size_t j, double V) {
+                const double dx = xi - s.x[j], dy = yi - s.y[j], r2 = dx * dx + dy * dy;
+                if (r2 >= support2 || r2 == 0.0)
+                    return;
+                const double r = std::sqrt(r2);
+                const double F = kernelGradientFactor(k, r);
+                a -= V * F * dx * dx;
+                b -= V * F * dx * dy;
+                c -= V * F * dy * dy;
+                const double w = shiftingSummand(k.W(r), w_dx, F, V);
+                sx += w * dx;
+                sy += w * dy;
+            };
+            nbrs.forEach(i, [&](std::size_t j) { add(j, volume[j]); });
+            wall_grid.forEachCandidate(xi, yi, [&](std::size_t w) { add(w, wall_volume[w - nf]); });
+        }
+        linv[0][i] = a;
+        linv[1][i] = b;
+        linv[2][i] = c;
+        lambda[i] = minEigenvalue(a, b, c);
+        gx[i] = sx;
+        gy[i] = sy;
+    }
+}
+
+/// Each particle's shift from its sums: the surface normal from grad lambda (renormalised by
+/// L_i) where lambda puts it in the surface layer, then the free-surface rule and the limit
+/// (shiftDisplacement).
+template <class Kernel>
+void shiftingDisplacements(const ParticleSet& s, const SolverConfig& cfg, double dt,
+                           const NeighbourList& nbrs, const std::vector<double>& volume,
+                           const std::vector<double>& lambda, const std::vector<double> (&linv)[3],
+                           const std::vector<double>& gx, const std::vector<double>& gy,
+                           std::vector<double>& out_x, std::vector<double>& out_y) {
+    const Kernel k(cfg.h());
+    const PhysicsParams& ph = cfg.physics;
+    const double support2 = k.support() * k.support();
+    const double scale = ph.shifting_mach * 2.0 * cfg.h() * ph.c0 * dt;
+    const double limit = kShiftLimit * ph.shifting_mach * ph.c0 * dt;
+    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
+#pragma omp parallel for schedule(dynamic, 128)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        out_x[i] = out_y[i] = 0.0;
+        const double li = lambda[i];
+        if (s.lost[i] || li < kSurfaceLambda)
+            continue;
+        Eigen::Vector2d normal = Eigen::Vector2d::Zero();
+        if (li < kInteriorLambda) {
+            double nx = 0, ny = 0;
+            nbrs.forEach(i, [&](std::size_t j) {
+                const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], r2 = dx * dx + dy * dy;
+                if (r2 >= support2)
+                    return;
+                const double f =
+                    (lambda[j] - li) * kernelGradientFactor(k, std::sqrt(r2)) * volume[j];
+                nx += f * dx;
+                ny += f * dy;
+            });
+            // Renormalised by L_i = (L_i^-1)^-1 where that is invertible (the direction is all
+            // that is used).
+            const double a = linv[0][i], b = linv[1][i], c = linv[2][i], det = a * c - b * b;
+            if (det > 1e-12 * (a * a + c * c)) {
+                const double rx = (c * nx - b * ny) / det, ry = (a * ny - b * nx) / det;
+                nx = rx;
+                ny = ry;
+            }
+            const double len = std::hypot(nx, ny);
+            if (len > 0.0)
+                normal = Eigen::Vector2d(nx / len, ny / len);
+        }
+        const Eigen::Vector2d d =
+            shiftDisplacement(Eigen::Vector2d(gx[i], gy[i]), scale, li, normal, limit);
+        out_x[i] = d.x();
+        out_y[i] = d.y();
+    }
+}
+
+} // namespace
+
+void Shifter::apply(ParticleSet& s, double dt, const NeighbourList& nbrs,
+                    const NeighbourGrid& wall_grid, const std::vector<double>& wall_volume) {
+    const std::size_t nf = s.n_fluid;
+    for (auto* v : {&volume_, &lambda_, &gx_, &gy_, &linv_[0], &linv_[1], &linv_[2], &dx_, &dy_})
+        v->resize(nf);
+    const double m = cfg_.mass();
+    const auto n = static_cast<std::ptrdiff_t>(nf);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii)
+        volume_[static_cast<std::size_t>(ii)] = m / s.rho[static_cast<std::size_t>(ii)];
+    if (cfg_.physics.kernel == KernelType::CubicSpline) {
+        shiftingSums<CubicSplineKernel>(s, cfg_, nbrs, volume_, wall_grid, wall_volume, lambda_,
+                                        linv_, gx_, gy_);
+        shiftingDisplacements<CubicSplineKernel>(s, cfg_, dt, nbrs, volume_, lambda_, linv_, gx_,
+                                                 gy_, dx_, dy_);
+    } else {
+        shiftingSums<WendlandC2Kernel>(s, cfg_, nbrs, volume_, wall_grid, wall_volume, lambda_,
+                                       linv_, gx_, gy_);
+        shiftingDisplacements<WendlandC2Kernel>(s, cfg_, dt, nbrs, volume_, lambda_, linv_, gx_,
+                                                gy_, dx_, dy_);
+    }
+    // The move, after every shift is known (the sums read the neighbours' old positions).
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        s.x[i] += dx_[i];
+        s.y[i] += dy_[i];
+    }
+}
+
+} // namespace sph
