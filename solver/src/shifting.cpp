@@ -3,19 +3,19 @@
 #include "sph/kernel.hpp"
 #include "sph/physics.hpp"
 
+#include <algorithm>
 #include <cstddef>
 
 namespace sph {
 namespace {
 
-/// The per-particle sums of the shifting pass, gathered over fluid neighbours (list order) and
-/// wall particles (grid order): the renormalisation matrix L^-1 = [[a, b], [b, c]] =
+/// The per-particle sums of the shifting pass, gathered over the fluid neighbours in list order:
+/// the renormalisation matrix L^-1 = [[a, b], [b, c]] =
 /// -sum_j F r_ij r_ij^T V_j, its smallest eigenvalue lambda, and the shifting gradient
 /// g = sum_j [1 + R (W_ij / W(dx))^4] F r_ij V_j.
 template <class Kernel>
 void shiftingSums(const ParticleSet& s, const SolverConfig& cfg, const NeighbourList& nbrs,
-                  const std::vector<double>& volume, const NeighbourGrid& wall_grid,
-                  const std::vector<double>& wall_volume, std::vector<double>& lambda,
+                  const std::vector<double>& volume, std::vector<double>& lambda,
                   std::vector<double> (&linv)[3], std::vector<double>& gx,
                   std::vector<double>& gy) {
     const Kernel k(cfg.h());
@@ -28,11 +28,11 @@ void shiftingSums(const ParticleSet& s, const SolverConfig& cfg, const Neighbour
         double a = 0, b = 0, c = 0, sx = 0, sy = 0;
         if (!s.lost[i]) {
             const double xi = s.x[i], yi = s.y[i];
-            const auto add = [&](std::size_t j, double V) {
+            nbrs.forEach(i, [&](std::size_t j) {
                 const double dx = xi - s.x[j], dy = yi - s.y[j], r2 = dx * dx + dy * dy;
                 if (r2 >= support2 || r2 == 0.0)
                     return;
-                const double r = std::sqrt(r2);
+                const double r = std::sqrt(r2), V = volume[j];
                 const double F = kernelGradientFactor(k, r);
                 a -= V * F * dx * dx;
                 b -= V * F * dx * dy;
@@ -40,9 +40,7 @@ void shiftingSums(const ParticleSet& s, const SolverConfig& cfg, const Neighbour
                 const double w = shiftingSummand(k.W(r), w_dx, F, V);
                 sx += w * dx;
                 sy += w * dy;
-            };
-            nbrs.forEach(i, [&](std::size_t j) { add(j, volume[j]); });
-            wall_grid.forEachCandidate(xi, yi, [&](std::size_t w) { add(w, wall_volume[w - nf]); });
+            });
         }
         linv[0][i] = a;
         linv[1][i] = b;
@@ -53,9 +51,9 @@ void shiftingSums(const ParticleSet& s, const SolverConfig& cfg, const Neighbour
     }
 }
 
-/// Each particle's shift from its sums: the surface normal from grad lambda (renormalised by
-/// L_i) where lambda puts it in the surface layer, then the free-surface rule and the limit
-/// (shiftDisplacement).
+/// Each particle's shift from its sums: whether it is in the surface layer (its lambda or a
+/// neighbour's below kInteriorLambda) and there the surface normal from grad lambda
+/// (renormalised by L_i), then the free-surface rule and the limit (shiftDisplacement).
 template <class Kernel>
 void shiftingDisplacements(const ParticleSet& s, const SolverConfig& cfg, double dt,
                            const NeighbourList& nbrs, const std::vector<double>& volume,
@@ -75,18 +73,22 @@ void shiftingDisplacements(const ParticleSet& s, const SolverConfig& cfg, double
         const double li = lambda[i];
         if (s.lost[i] || li < kSurfaceLambda)
             continue;
+        // The surface layer: lambda_i below kInteriorLambda, or a neighbour's (the particle's
+        // kernel reaches into the layer, so it is truncated too and its gradient has a normal
+        // part that is the surface's, not the lattice's). There the normal is grad lambda.
+        double nx = 0, ny = 0, lambda_min = li;
+        nbrs.forEach(i, [&](std::size_t j) {
+            const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], r2 = dx * dx + dy * dy;
+            if (r2 >= support2)
+                return;
+            lambda_min = std::min(lambda_min, lambda[j]);
+            const double f = (lambda[j] - li) * kernelGradientFactor(k, std::sqrt(r2)) * volume[j];
+            nx += f * dx;
+            ny += f * dy;
+        });
+        const bool layer = lambda_min < kInteriorLambda;
         Eigen::Vector2d normal = Eigen::Vector2d::Zero();
-        if (li < kInteriorLambda) {
-            double nx = 0, ny = 0;
-            nbrs.forEach(i, [&](std::size_t j) {
-                const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j], r2 = dx * dx + dy * dy;
-                if (r2 >= support2)
-                    return;
-                const double f =
-                    (lambda[j] - li) * kernelGradientFactor(k, std::sqrt(r2)) * volume[j];
-                nx += f * dx;
-                ny += f * dy;
-            });
+        if (layer) {
             // Renormalised by L_i = (L_i^-1)^-1 where that is invertible (the direction is all
             // that is used).
             const double a = linv[0][i], b = linv[1][i], c = linv[2][i], det = a * c - b * b;
@@ -100,7 +102,7 @@ void shiftingDisplacements(const ParticleSet& s, const SolverConfig& cfg, double
                 normal = Eigen::Vector2d(nx / len, ny / len);
         }
         const Eigen::Vector2d d =
-            shiftDisplacement(Eigen::Vector2d(gx[i], gy[i]), scale, li, normal, limit);
+            shiftDisplacement(Eigen::Vector2d(gx[i], gy[i]), scale, li, layer, normal, limit);
         out_x[i] = d.x();
         out_y[i] = d.y();
     }
@@ -108,8 +110,7 @@ void shiftingDisplacements(const ParticleSet& s, const SolverConfig& cfg, double
 
 } // namespace
 
-void Shifter::apply(ParticleSet& s, double dt, const NeighbourList& nbrs,
-                    const NeighbourGrid& wall_grid, const std::vector<double>& wall_volume) {
+void Shifter::apply(ParticleSet& s, double dt, const NeighbourList& nbrs) {
     const std::size_t nf = s.n_fluid;
     for (auto* v : {&volume_, &lambda_, &gx_, &gy_, &linv_[0], &linv_[1], &linv_[2], &dx_, &dy_})
         v->resize(nf);
@@ -119,13 +120,11 @@ void Shifter::apply(ParticleSet& s, double dt, const NeighbourList& nbrs,
     for (std::ptrdiff_t ii = 0; ii < n; ++ii)
         volume_[static_cast<std::size_t>(ii)] = m / s.rho[static_cast<std::size_t>(ii)];
     if (cfg_.physics.kernel == KernelType::CubicSpline) {
-        shiftingSums<CubicSplineKernel>(s, cfg_, nbrs, volume_, wall_grid, wall_volume, lambda_,
-                                        linv_, gx_, gy_);
+        shiftingSums<CubicSplineKernel>(s, cfg_, nbrs, volume_, lambda_, linv_, gx_, gy_);
         shiftingDisplacements<CubicSplineKernel>(s, cfg_, dt, nbrs, volume_, lambda_, linv_, gx_,
                                                  gy_, dx_, dy_);
     } else {
-        shiftingSums<WendlandC2Kernel>(s, cfg_, nbrs, volume_, wall_grid, wall_volume, lambda_,
-                                       linv_, gx_, gy_);
+        shiftingSums<WendlandC2Kernel>(s, cfg_, nbrs, volume_, lambda_, linv_, gx_, gy_);
         shiftingDisplacements<WendlandC2Kernel>(s, cfg_, dt, nbrs, volume_, lambda_, linv_, gx_,
                                                 gy_, dx_, dy_);
     }

@@ -3,7 +3,8 @@
 // the interior does not move; a particle displaced from its lattice site sits where the
 // concentration of its neighbours rises in the direction it was moved, so the shift takes it
 // back; on a straight free surface the whole gradient is normal to the surface, and the surface
-// layer keeps only the tangential part, so it does not move; off, the step never calls it.
+// layer (the rows whose kernels reach the surface row) keeps only the tangential part, so it does
+// not move; off, the step never calls it.
 #include "sph/rates.hpp"
 #include "sph/shifting.hpp"
 #include "sph/simulation.hpp"
@@ -52,7 +53,7 @@ sph::Shifter shiftOnce(sph::ParticleSet& s) {
     sph::Rates r;
     ev.evaluate(s, r);
     sph::Shifter sh(cfg);
-    sh.apply(s, kDt, ev.fluidNeighbours(), ev.wallGrid(), ev.wallVolume());
+    sh.apply(s, kDt, ev.fluidNeighbours());
     return sh;
 }
 
@@ -106,22 +107,23 @@ TEST(Shifting, FreeSurfaceLayerKeepsOnlyTheTangentialPart) {
     auto s = lattice();
     const auto before = s;
     const sph::Shifter sh = shiftOnce(s);
-    // The top rows, away from the side edges: the gradient is normal to the surface (upward
-    // shift if it were applied), large; in the surface layer (lambda < 0.75) nothing of it is
-    // applied, on the surface row (lambda < 0.4) no shift at all.
+    // The top three rows, away from the side edges: the top row has lambda < 0.75 and the
+    // kernels of the two below reach it, so all three are the surface layer. Their gradient is
+    // normal to the surface (an upward shift if it were applied) and large; nothing of it is
+    // applied.
+    for (std::size_t col = 4; col + 4 < kSide; ++col)
+        EXPECT_LT(sh.lambda()[index(col, kSide - 1)], sph::kInteriorLambda);
     int layer = 0;
     for (std::size_t row = kSide - 3; row < kSide; ++row)
         for (std::size_t col = 4; col + 4 < kSide; ++col) {
             const std::size_t i = index(col, row);
-            if (sh.lambda()[i] >= sph::kInteriorLambda)
-                continue;
             ++layer;
             const double free = unlimitedShift(sh, i);
             ASSERT_GT(free, 0.0);
             EXPECT_LE(std::hypot(s.x[i] - before.x[i], s.y[i] - before.y[i]), 1e-9 * free)
                 << col << "," << row << " lambda " << sh.lambda()[i];
         }
-    EXPECT_GE(layer, int(kSide - 8)); // at least the top row is in the surface layer
+    EXPECT_EQ(layer, 3 * int(kSide - 8));
     // A surface particle moved along the surface is shifted back along it, not off it.
     auto t = lattice();
     const std::size_t top = index(10, kSide - 1);

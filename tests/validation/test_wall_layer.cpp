@@ -299,6 +299,51 @@ TEST(WallLayer, ExcessMetricSeesTheForceOnlyLayer) {
 
 namespace {
 
+/// How far the dam's column at rest (t = 0, after the relaxation) is from hydrostatics, p =
+/// rho0 g (surface - y) with the surface at the top row's top edge, over rho0 g H: the worst
+/// fluid particle (and its height) and the RMS over all of them. `settings` are --set overrides.
+struct RestPressure {
+    double worst = 0, rms = 0, worst_y = 0;
+};
+
+RestPressure pressureAtRest(const std::vector<std::string>& settings) {
+    RestPressure out;
+    bool seen = false;
+    std::vector<sph::Override> overrides = {sph::parseOverride("time.end=0.01"),
+                                            sph::parseOverride("output.times=[]")};
+    for (const auto& set : settings)
+        overrides.push_back(sph::parseOverride(set));
+    sph::testing::runCase("cases/dam_break.toml", overrides, [&](const sph::Simulation& sim) {
+        if (seen || sim.time() != 0.0)
+            return;
+        seen = true;
+        const auto& s = sim.particles();
+        const auto& p = sim.pressure();
+        const double rho_g = sim.config().physics.rho0 * sim.config().physics.gravity;
+        double surface = 0;
+        for (std::size_t i = 0; i < s.n_fluid; ++i)
+            surface = std::max(surface, s.y[i] + 0.5 * sim.config().dx);
+        double sum2 = 0;
+        for (std::size_t i = 0; i < s.n_fluid; ++i) {
+            const double dev = std::abs(p[i] - rho_g * (surface - s.y[i])) / (rho_g * surface);
+            sum2 += dev * dev;
+            if (dev > out.worst) {
+                out.worst = dev;
+                out.worst_y = s.y[i];
+            }
+        }
+        out.rms = std::sqrt(sum2 / double(s.n_fluid));
+    });
+    EXPECT_TRUE(seen) << "no metrics row at t = 0";
+    return out;
+}
+
+void printRestPressure(const std::string& what, const RestPressure& r) {
+    fmt::print("{}, t = 0: worst |p - rho0 g (H - y)| = {:.3f} rho0 g H (at y = {:.3f} m), RMS "
+               "{:.4f}\n",
+               what, r.worst, r.worst_y, r.rms);
+}
+
 TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
     // The first figure panel (t = 0, after the relaxation) colours the column at rest by
     // pressure. Reference: hydrostatics, p = rho0 g (surface - y), surface = the top row's top
@@ -307,41 +352,10 @@ TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
     // (the default) is printed, not asserted: its bottom rows are speckled (measured 29 %, RMS 3.6
     // %), so the target is not met with the default yet.
     for (const std::string model : {"force_only", "adami"}) {
-        double worst = 0, rms = 0, worst_y = 0;
-        bool seen = false;
-        sph::testing::runCase(
-            "cases/dam_break.toml",
-            {sph::parseOverride("time.end=0.01"), sph::parseOverride("output.times=[]"),
-             sph::parseOverride("physics.wall_model=" + model)},
-            [&](const sph::Simulation& sim) {
-                if (seen || sim.time() != 0.0)
-                    return;
-                seen = true;
-                const auto& s = sim.particles();
-                const auto& p = sim.pressure();
-                const double rho_g = sim.config().physics.rho0 * sim.config().physics.gravity;
-                double surface = 0;
-                for (std::size_t i = 0; i < s.n_fluid; ++i)
-                    surface = std::max(surface, s.y[i] + 0.5 * sim.config().dx);
-                double sum2 = 0;
-                for (std::size_t i = 0; i < s.n_fluid; ++i) {
-                    const double dev =
-                        std::abs(p[i] - rho_g * (surface - s.y[i])) / (rho_g * surface);
-                    sum2 += dev * dev;
-                    if (dev > worst) {
-                        worst = dev;
-                        worst_y = s.y[i];
-                    }
-                }
-                rms = std::sqrt(sum2 / double(s.n_fluid));
-            });
-        ASSERT_TRUE(seen) << "no metrics row at t = 0";
-        fmt::print(
-            "{} wall, t = 0: worst |p - rho0 g (H - y)| = {:.3f} rho0 g H (at y = {:.3f} m), "
-            "RMS {:.4f}\n",
-            model, worst, worst_y, rms);
+        const RestPressure r = pressureAtRest({"physics.wall_model=" + model});
+        printRestPressure(model + " wall", r);
         if (model == "adami")
-            EXPECT_LE(worst, 0.10);
+            EXPECT_LE(r.worst, 0.10);
     }
 }
 

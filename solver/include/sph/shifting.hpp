@@ -8,20 +8,29 @@
 //
 //   delta r_i = -Ma (2h) c0 dt sum_j [1 + R (W_ij / W(dx))^n] grad_i W_ij V_j
 //
-// over fluid neighbours (V_j = m / rho_j) and the active wall particles (V_w = wallVolume, the
-// layer a wall particle stands for, so the concentration is complete at a wall and a wall is not
-// mistaken for a free surface). R = 0.2, n = 4 is Monaghan's (2000) anti-clumping term. By
-// lambda_i, the smallest eigenvalue of the renormalisation matrix L_i^-1 = -sum_j F r_ij r_ij^T V_j
-// (1 in a full kernel, about 0.5 on a straight free surface, small on a splash):
-//   lambda_i >= 0.75: the whole shift;
-//   0.4 <= lambda_i < 0.75 (the surface layer): its tangential part, (I - n n^T) delta r_i, with
-//   n_i the direction of grad lambda_i = sum_j (lambda_j - lambda_i) L_i grad_i W_ij V_j;
-//   lambda_i < 0.4 (the surface row itself, splashes): no shift.
+// over the fluid neighbours (V_j = m / rho_j). R = 0.2, n = 4 is Monaghan's (2000) anti-clumping
+// term. By lambda_i, the smallest eigenvalue of the renormalisation matrix L_i^-1 = -sum_j F
+// r_ij r_ij^T V_j (1 in a full kernel, about 0.5 on a straight free surface, small on a splash):
+//   lambda_i < 0.4 (corners of the surface and of the tank, splashes): no shift;
+//   the surface layer -- lambda_i < 0.75, or a neighbour's lambda_j < 0.75 (the particle's
+//   kernel reaches the layer, so it is truncated as well and the normal part of its gradient
+//   is the surface's, not disorder): the tangential part only, (I - n n^T) delta r_i, with n_i
+//   the direction of grad lambda_i = sum_j (lambda_j - lambda_i) L_i grad_i W_ij V_j;
+//   elsewhere: the whole shift.
+// Sun et al. mark that layer by the particles within reach of the free-surface ones; lambda_j
+// of the neighbours is that test with the neighbour list the pass already walks.
+// Wall particles are left out of the sums: the fluid next to a wall has a truncated kernel, so
+// the same rule treats the band along a wall as a surface layer, shifted along the wall only
+// (never into or away from it), and a tank's corners not at all. (With the wall particles in the
+// sums, at the volume of the layer they stand for, wallVolume, the hydrostatic tank's surface
+// rose 6 % over its relaxation and its bottom pressure came out 6 % high at dx = 0.02: one wall
+// line completes the concentration but not its gradient, and the first rows are pushed off the
+// floor every step.)
 // The shift is limited to half the reference flow's travel in the step, Ma c0 dt / 2 (see
 // kShiftLimit). Density and velocity are not corrected for the move (no Taylor term), as in
-// delta-plus SPH: the shift is small and the density diffusion smooths what it leaves.
+// delta-plus SPH: the shift is small, and a density correction along grad rho changed nothing
+// measurable in the tank (bottom pressure and spread to 0.1 %).
 // Boundary particles never move.
-#include "sph/neighbour_grid.hpp"
 #include "sph/neighbour_list.hpp"
 #include "sph/params.hpp"
 #include "sph/particles.hpp"
@@ -36,7 +45,8 @@ namespace sph {
 inline constexpr double kShiftingR = 0.2;
 /// lambda below which a particle is on the free surface (or a splash) and is not shifted.
 inline constexpr double kSurfaceLambda = 0.4;
-/// lambda below which a particle is in the surface layer and keeps the tangential shift only.
+/// lambda below which a particle is in the surface layer, and so is every particle whose kernel
+/// reaches it: these keep the tangential shift only.
 inline constexpr double kInteriorLambda = 0.75;
 /// Largest shift per step, as a fraction of the reference flow's travel Ma c0 dt: the shift
 /// velocity stays below half the flow speed it regularises, so shifting never outruns the
@@ -58,15 +68,17 @@ inline double minEigenvalue(double a, double b, double c) {
     return mean - std::sqrt(half * half + b * b);
 }
 
-/// The shift of one particle (m) from its gradient sum g = sum_j [..] F r_ij V_j (1/m),
-/// the scale s = Ma (2h) c0 dt (m^2), lambda and the surface normal n (unit, or zero when it has
-/// none), limited to `limit` (m): the free-surface rule of the header comment.
+/// The shift of one particle (m) from its gradient sum g = sum_j [..] F r_ij V_j (1/m), the
+/// scale s = Ma (2h) c0 dt (m^2), its lambda, whether it is in the surface layer and there the
+/// surface normal n (unit, or zero when it has none), limited to `limit` (m): the free-surface
+/// rule of the header comment.
 inline Eigen::Vector2d shiftDisplacement(const Eigen::Vector2d& g, double s, double lambda,
-                                         const Eigen::Vector2d& n, double limit) {
+                                         bool surface_layer, const Eigen::Vector2d& n,
+                                         double limit) {
     if (lambda < kSurfaceLambda)
         return Eigen::Vector2d::Zero();
     Eigen::Vector2d d = -s * g;
-    if (lambda < kInteriorLambda)
+    if (surface_layer)
         d -= n * n.dot(d);
     const double len = d.norm();
     if (len > limit)
@@ -75,7 +87,7 @@ inline Eigen::Vector2d shiftDisplacement(const Eigen::Vector2d& g, double s, dou
 }
 
 /// The shifting pass: its own sums over the fluid neighbour list of the last rate evaluation
-/// (valid for the positions at the end of a step) and over the wall particles, then the move.
+/// (valid for the positions at the end of a step), then the move.
 /// Every loop writes only its own particle and reads its neighbours in list order, so the
 /// result is the same for any thread count.
 class Shifter {
@@ -83,12 +95,9 @@ public:
     explicit Shifter(const SolverConfig& cfg) : cfg_(cfg) {}
 
     /// Shifts the active fluid particles of `s` for a step of `dt`. `nbrs` is the fluid list
-    /// valid at the current positions; `wall_grid` holds the active boundary particles (cell =
-    /// 2h) and `wall_volume` their volumes (indexed by boundary particle - n_fluid). The
-    /// neighbour list sees the move at its next update (it measures displacements from its
-    /// build).
-    void apply(ParticleSet& s, double dt, const NeighbourList& nbrs, const NeighbourGrid& wall_grid,
-               const std::vector<double>& wall_volume);
+    /// valid at the current positions; it sees the move at its next update (it measures
+    /// displacements from its build).
+    void apply(ParticleSet& s, double dt, const NeighbourList& nbrs);
 
     /// The last pass's per-particle results (for tests and diagnostics): lambda and the
     /// displacement applied (m).
