@@ -294,7 +294,7 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
         skip[i] = i < s.n_fluid || s.lost[i];
     const double cell = std::max(cfg_.physics.r0, 1e-12);
     boundary_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), cell, box_);
-    if (terms_.wall_pressure) {
+    if (terms_.wall_pressure || terms_.shifting) {
         wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * cfg_.h(), box_);
         if (cfg_.physics.kernel == KernelType::CubicSpline)
             wallVolumes<CubicSplineKernel>(s, cfg_, wall_grid_, wall_volume_);

@@ -122,7 +122,7 @@ void Simulation::step(double t_limit) {
     // from the neighbour list of the last rate evaluation, at the positions it saw.
     if (terms_.shifting) {
         PhaseTimer t(&times_, PhaseTimes::Shifting);
-        shifter_.apply(state_, dt, evaluator_.fluidNeighbours());
+        shifter_.apply(state_, dt, evaluator_.fluidNeighbours(), evaluator_.wallGrid());
     }
     // guards: NaN/inf, density range, particles leaving the domain.
     {

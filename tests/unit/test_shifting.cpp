@@ -1,10 +1,10 @@
-// Particle shifting (physics.shifting = "delta_plus", shifting.hpp) on a 21 x 21 fluid lattice
-// (no walls, no gravity). References: on a uniform lattice the concentration has no gradient, so
-// the interior does not move; a particle displaced from its lattice site sits where the
-// concentration of its neighbours rises in the direction it was moved, so the shift takes it
-// back; on a straight free surface the whole gradient is normal to the surface, and the surface
-// layer (the rows whose kernels reach the surface row) keeps only the tangential part, so it does
-// not move; off, the step never calls it.
+// Particle shifting (physics.shifting = "delta_plus", shifting.hpp) on a 21 x 21 fluid lattice,
+// no gravity. References: on a uniform lattice the concentration has no gradient, so the interior
+// does not move; a particle displaced from its lattice site sits where the concentration of its
+// neighbours rises in the direction it was moved, so the shift takes it back; on a straight free
+// surface the whole gradient is normal to the surface, and the surface layer (the rows whose
+// kernels reach the surface row) keeps only the tangential part, so it does not move; fluid
+// within reach of a wall is not shifted; off, the step never calls it.
 #include "sph/rates.hpp"
 #include "sph/shifting.hpp"
 #include "sph/simulation.hpp"
@@ -53,7 +53,7 @@ sph::Shifter shiftOnce(sph::ParticleSet& s) {
     sph::Rates r;
     ev.evaluate(s, r);
     sph::Shifter sh(cfg);
-    sh.apply(s, kDt, ev.fluidNeighbours());
+    sh.apply(s, kDt, ev.fluidNeighbours(), ev.wallGrid());
     return sh;
 }
 
@@ -138,6 +138,32 @@ TEST(Shifting, FreeSurfaceLayerKeepsOnlyTheTangentialPart) {
         EXPECT_EQ(t.x[top], x0);
         EXPECT_EQ(t.y[top], y0);
     }
+}
+
+TEST(Shifting, FluidWithinReachOfAWallIsNotShifted) {
+    // A wall line (spacing dx/2) one spacing below the bottom row. The bottom rows' kernels are
+    // cut by the wall, so their gradient is the wall's: within 2h of a wall particle no shift.
+    // Control: the same displacement in the interior is shifted.
+    auto s = lattice();
+    const std::size_t nf = s.n_fluid, nw = 2 * kSide + 1;
+    s.resize(nf + nw);
+    for (std::size_t w = 0; w < nw; ++w) {
+        s.x[nf + w] = 0.5 * kDx * double(w);
+        s.y[nf + w] = -kDx;
+        s.rho[nf + w] = 1000.0;
+        s.kind[nf + w] = sph::ParticleKind::Boundary;
+    }
+    const std::size_t bottom = index(10, 0), inside = kCentre;
+    s.x[bottom] += 0.2 * kDx;
+    s.x[inside] += 0.2 * kDx;
+    const double xb = s.x[bottom], yb = s.y[bottom], xi = s.x[inside];
+    const sph::Shifter sh = shiftOnce(s);
+    EXPECT_GT(unlimitedShift(sh, bottom), 0.0); // it has a gradient ...
+    EXPECT_EQ(s.x[bottom], xb);                 // ... and is not moved
+    EXPECT_EQ(s.y[bottom], yb);
+    EXPECT_LT(s.x[inside], xi); // the interior one is shifted back
+    for (std::size_t w = nf; w < s.size(); ++w)
+        EXPECT_EQ(s.y[w], -kDx); // boundary particles never move
 }
 
 TEST(Shifting, OffChangesNothingAndIsNotTimed) {

@@ -41,6 +41,9 @@ public:
     const NeighbourGrid& fluidGrid() const { return fluid_list_.grid(); }
     /// The fluid neighbour list of the last evaluate(): valid for the positions it saw.
     const NeighbourList& fluidNeighbours() const { return fluid_list_; }
+    /// The active boundary particles in cells of 2h (built when the wall pressure or particle
+    /// shifting is on; empty otherwise).
+    const NeighbourGrid& wallGrid() const { return wall_grid_; }
 
     /// What evaluate() carries from one call to the next (the neighbour list's build, the last
     /// pressures): a checkpoint holds it so that a resumed run is bitwise the uninterrupted one.
@@ -63,8 +66,9 @@ private:
     std::vector<double> inv_rho_;     ///< 1 / rho of every fluid particle (m^3/kg)
     std::vector<double> min_dist_;
     std::vector<double> scratch_;
+    /// Active boundary particles, cell = kernel support (adami or shifting; empty otherwise).
+    NeighbourGrid wall_grid_;
     // physics.wall_model = "adami" only (empty otherwise), indexed by boundary particle - n_fluid:
-    NeighbourGrid wall_grid_;              ///< active boundary particles, cell = kernel support
     std::vector<double> wall_volume_;      ///< m^2 (wallVolume)
     std::vector<double> wall_rho_;         ///< kg/m^3, from the extrapolated pressure (EOS)
     std::vector<double> wall_p_over_rho2_; ///< P_w/rho_w^2 (m^5/(kg s^2))

@@ -19,24 +19,28 @@
 //   elsewhere: the whole shift.
 // Sun et al. mark that layer by the particles within reach of the free-surface ones; lambda_j
 // of the neighbours is that test with the neighbour list the pass already walks.
-// Wall particles are left out of the sums: the fluid next to a wall has a truncated kernel, so
-// the same rule treats the band along a wall as a surface layer, shifted along the wall only
-// (never into or away from it), and a tank's corners not at all. (With the wall particles in the
-// sums, at the volume of the layer they stand for, wallVolume, the hydrostatic tank's surface
-// rose 6 % over its relaxation and its bottom pressure came out 6 % high at dx = 0.02: one wall
-// line completes the concentration but not its gradient, and the first rows are pushed off the
-// floor every step.)
+// Wall particles are left out of the sums, and the fluid within 2h of a wall particle is not
+// shifted: its kernel is truncated by the wall, so its gradient is the wall's, not disorder, and
+// a shift along the wall moves the first rows over the wall particles' corrugation. Measured
+// (dx = 0.02, Adami wall): shifted along the wall as a surface layer, the tank's pressure spread
+// about hydrostatics was 4.5 % (1.1 % without shifting) and the dam's column at rest had a
+// particle 61 % off hydrostatics; with the wall particles in the sums, at the volume of the layer
+// they stand for (wallVolume), the tank's surface rose 6 % over its relaxation (one wall line
+// completes the concentration but not its gradient, and the first rows are pushed off the
+// floor every step).
 // The shift is limited to half the reference flow's travel in the step, Ma c0 dt / 2 (see
 // kShiftLimit). Density and velocity are not corrected for the move (no Taylor term), as in
 // delta-plus SPH: the shift is small, and a density correction along grad rho changed nothing
 // measurable in the tank (bottom pressure and spread to 0.1 %).
 // Boundary particles never move.
+#include "sph/neighbour_grid.hpp"
 #include "sph/neighbour_list.hpp"
 #include "sph/params.hpp"
 #include "sph/particles.hpp"
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace sph {
@@ -96,8 +100,10 @@ public:
 
     /// Shifts the active fluid particles of `s` for a step of `dt`. `nbrs` is the fluid list
     /// valid at the current positions; it sees the move at its next update (it measures
-    /// displacements from its build).
-    void apply(ParticleSet& s, double dt, const NeighbourList& nbrs);
+    /// displacements from its build). `wall_grid` holds the active boundary particles in cells
+    /// of 2h: the fluid within 2h of one is not shifted.
+    void apply(ParticleSet& s, double dt, const NeighbourList& nbrs,
+               const NeighbourGrid& wall_grid);
 
     /// The last pass's per-particle results (for tests and diagnostics): lambda and the
     /// displacement applied (m).
@@ -111,6 +117,7 @@ public:
 
 private:
     SolverConfig cfg_;
+    std::vector<std::uint8_t> near_wall_;
     std::vector<double> volume_, lambda_, gx_, gy_, linv_[3], dx_, dy_;
 };
 
