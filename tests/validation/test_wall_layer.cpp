@@ -361,18 +361,17 @@ TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
 
 TEST(WallLayer, PressureAtRestWithShifting) {
     // The same column at rest with particle shifting on (physics.shifting = "delta_plus"), both
-    // wall models, against the same reference (hydrostatics). Shifting does not smooth it
-    // (measured at dx = 0.01: force-only worst 25 %, RMS 5.3 %; Adami worst 73 %, RMS 2.3 %,
-    // against 29 % / 3.6 % and 3.0 % / 0.5 % without), so the 10 % target is not asserted.
-    // Asserted, for the Adami wall: RMS below 5 %, a bound that catches a shift that lifts the
-    // column off the floor (with the wall particles in the shifting sums the column rose 5 % in
-    // the relaxation and the RMS was 11.5 %).
+    // wall models, against the same reference (hydrostatics) and target (no particle more than
+    // 10 % of rho0 g H off it, dx = 0.01). Asserted for the Adami wall (measured 3.2 %, RMS
+    // 0.50 %; shifted along the wall, or with the wall particles in the shifting sums, it was
+    // 61-73 %, which this catches). Printed for the force-only wall: shifting does not cure its
+    // speckle (measured 76 %, RMS 5.6 %, against 29 %, 3.6 % without).
     for (const std::string model : {"force_only", "adami"}) {
         const RestPressure r =
             pressureAtRest({"physics.wall_model=" + model, "physics.shifting=delta_plus"});
         printRestPressure(model + " wall, delta_plus shifting", r);
         if (model == "adami")
-            EXPECT_LT(r.rms, 0.05);
+            EXPECT_LE(r.worst, 0.10);
     }
 }
 
