@@ -30,8 +30,8 @@
 // floor every step).
 // The shift is limited to half the reference flow's travel in the step, Ma c0 dt / 2 (see
 // kShiftLimit). Density and velocity are not corrected for the move (no Taylor term), as in
-// delta-plus SPH: the shift is small, and a density correction along grad rho changed nothing
-// measurable in the tank (bottom pressure and spread to 0.1 %).
+// delta-plus SPH: the shift is small, and a density correction along grad rho changed the
+// tank's bottom pressure and spread by less than 0.1 % (measured with the wall band shifted).
 // Boundary particles never move.
 #include "sph/neighbour_grid.hpp"
 #include "sph/neighbour_list.hpp"
