@@ -305,6 +305,51 @@ TEST(WallLayer, NoFluidStandsOnTheWalls) {
 
 namespace {
 
+/// How far the dam's column at rest (t = 0, after the relaxation) is from hydrostatics, p =
+/// rho0 g (surface - y) with the surface at the top row's top edge, over rho0 g H: the worst
+/// fluid particle (and its height) and the RMS over all of them. `settings` are --set overrides.
+struct RestPressure {
+    double worst = 0, rms = 0, worst_y = 0;
+};
+
+RestPressure pressureAtRest(const std::vector<std::string>& settings) {
+    RestPressure out;
+    bool seen = false;
+    std::vector<sph::Override> overrides = {sph::parseOverride("time.end=0.01"),
+                                            sph::parseOverride("output.times=[]")};
+    for (const auto& set : settings)
+        overrides.push_back(sph::parseOverride(set));
+    sph::testing::runCase("cases/dam_break.toml", overrides, [&](const sph::Simulation& sim) {
+        if (seen || sim.time() != 0.0)
+            return;
+        seen = true;
+        const auto& s = sim.particles();
+        const auto& p = sim.pressure();
+        const double rho_g = sim.config().physics.rho0 * sim.config().physics.gravity;
+        double surface = 0;
+        for (std::size_t i = 0; i < s.n_fluid; ++i)
+            surface = std::max(surface, s.y[i] + 0.5 * sim.config().dx);
+        double sum2 = 0;
+        for (std::size_t i = 0; i < s.n_fluid; ++i) {
+            const double dev = std::abs(p[i] - rho_g * (surface - s.y[i])) / (rho_g * surface);
+            sum2 += dev * dev;
+            if (dev > out.worst) {
+                out.worst = dev;
+                out.worst_y = s.y[i];
+            }
+        }
+        out.rms = std::sqrt(sum2 / double(s.n_fluid));
+    });
+    EXPECT_TRUE(seen) << "no metrics row at t = 0";
+    return out;
+}
+
+void printRestPressure(const std::string& what, const RestPressure& r) {
+    fmt::print("{}, t = 0: worst |p - rho0 g (H - y)| = {:.3f} rho0 g H (at y = {:.3f} m), RMS "
+               "{:.4f}\n",
+               what, r.worst, r.worst_y, r.rms);
+}
+
 TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
     // The first figure panel (t = 0, after the relaxation) colours the column at rest by
     // pressure. Reference: hydrostatics, p = rho0 g (surface - y), surface = the top row's top
@@ -313,41 +358,28 @@ TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
     // RMS 0.5 %); eq. (7) alone is printed, not asserted: its bottom rows are speckled (measured
     // 29 %, RMS 3.6 % after a 0.3 s relaxation).
     for (const std::string model : {"force_only", "adami"}) {
-        double worst = 0, rms = 0, worst_y = 0;
-        bool seen = false;
-        sph::testing::runCase(
-            "cases/dam_break.toml",
-            {sph::parseOverride("time.end=0.01"), sph::parseOverride("output.times=[]"),
-             sph::parseOverride("physics.wall_model=" + model)},
-            [&](const sph::Simulation& sim) {
-                if (seen || sim.time() != 0.0)
-                    return;
-                seen = true;
-                const auto& s = sim.particles();
-                const auto& p = sim.pressure();
-                const double rho_g = sim.config().physics.rho0 * sim.config().physics.gravity;
-                double surface = 0;
-                for (std::size_t i = 0; i < s.n_fluid; ++i)
-                    surface = std::max(surface, s.y[i] + 0.5 * sim.config().dx);
-                double sum2 = 0;
-                for (std::size_t i = 0; i < s.n_fluid; ++i) {
-                    const double dev =
-                        std::abs(p[i] - rho_g * (surface - s.y[i])) / (rho_g * surface);
-                    sum2 += dev * dev;
-                    if (dev > worst) {
-                        worst = dev;
-                        worst_y = s.y[i];
-                    }
-                }
-                rms = std::sqrt(sum2 / double(s.n_fluid));
-            });
-        ASSERT_TRUE(seen) << "no metrics row at t = 0";
-        fmt::print(
-            "{} wall, t = 0: worst |p - rho0 g (H - y)| = {:.3f} rho0 g H (at y = {:.3f} m), "
-            "RMS {:.4f}\n",
-            model, worst, worst_y, rms);
+        const RestPressure r = pressureAtRest({"physics.wall_model=" + model});
+        printRestPressure(model + " wall", r);
         if (model == "adami") {
-            EXPECT_LE(worst, 0.10);
+            EXPECT_LE(r.worst, 0.10);
+        }
+    }
+}
+
+TEST(WallLayer, PressureAtRestWithShifting) {
+    // The same column at rest with particle shifting on (physics.shifting = "delta_plus"), both
+    // wall models, against the same reference (hydrostatics) and target (no particle more than
+    // 10 % of rho0 g H off it, dx = 0.01). Asserted for the Adami wall (measured 3.2 %, RMS
+    // 0.50 % on an even lattice after a 0.3 s relaxation; shifted along the wall, or with the wall
+    // particles in the shifting sums, it was 61-73 %, which this catches). Printed for the
+    // force-only wall: shifting does not cure its speckle (measured 76 %, RMS 5.6 %, against 29
+    // %, 3.6 % without).
+    for (const std::string model : {"force_only", "adami"}) {
+        const RestPressure r =
+            pressureAtRest({"physics.wall_model=" + model, "physics.shifting=delta_plus"});
+        printRestPressure(model + " wall, delta_plus shifting", r);
+        if (model == "adami") {
+            EXPECT_LE(r.worst, 0.10);
         }
     }
 }
