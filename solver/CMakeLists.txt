@@ -13,5 +13,7 @@ target_link_libraries(sph_solver PUBLIC sph_common Eigen3::Eigen OpenMP::OpenMP_
                       PRIVATE fmt::fmt sph_warnings)
 # No contraction of a * b + c into FMA: the pair loops' AVX2 clones (rates.cpp) and the portable
 # code then round identically, so a run gives the same bits on every x86-64 (and a build with
-# -march=native keeps the references). sqrt without errno lets it stay one instruction.
-target_compile_options(sph_solver PRIVATE -ffp-contract=off -fno-math-errno)
+# -march=native keeps the references). sqrt without errno lets it stay one instruction. Without
+# trapping math the compiler may compute both sides of a select (the kernel's r > 0 guard, the
+# viscosity's approach test), which lets it vectorise the fluid pair terms; no value changes.
+target_compile_options(sph_solver PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 
 namespace sph {
@@ -35,10 +36,16 @@ template <class F> void forChunks(std::size_t n, F&& f) {
     }
 }
 
+/// Neighbours per block of the fluid pair loop (see fluidRange).
+constexpr std::size_t kPairBlock = 64;
+
 /// Fluid-fluid pair sums for particle i, gathered over its neighbours: the pair terms of
 /// physics.hpp (continuity eq. 1, momentum eq. 2/8 with artificial viscosity, density
 /// diffusion, energy eq. 3, XSPH), then the factors every pair shares. Template flags compile
-/// switched-off terms away entirely.
+/// switched-off terms away entirely. The list is walked in blocks of kPairBlock neighbours, each
+/// in three passes: the neighbours within the kernel's support, in list order; their pair terms
+/// into arrays (no dependence from one pair to the next, so the compiler vectorises it); the
+/// sums, in list order. The result is that of adding the pairs one by one.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
 SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const ParticleSet& s,
                                const SolverConfig& cfg, const Kernel& kernel,
@@ -50,47 +57,87 @@ SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const Particl
     const double support2 = kernel.support() * kernel.support();
     const double diffusion_coef = ph.delta * h * ph.c0;
     const double hydro_grad = hydrostaticDensityGradient(ph);
+    const double* __restrict x = s.x.data();
+    const double* __restrict y = s.y.data();
+    const double* __restrict u = s.u.data();
+    const double* __restrict v = s.v.data();
+    const double* __restrict rho = s.rho.data();
+    const double* __restrict por2 = p_over_rho2.data();
+    const double* __restrict irho = inv_rho.data();
+    // One block's pairs within the support, and their pair terms (the optional ones are left
+    // unused when their term is off).
+    std::int32_t b_j[kPairBlock];
+    double b_dx[kPairBlock], b_dy[kPairBlock], b_r2[kPairBlock];
+    double t_ax[kPairBlock], t_ay[kPairBlock], t_div[kPairBlock], t_diff[kPairBlock];
+    double t_heat[kPairBlock], t_xu[kPairBlock], t_xv[kPairBlock];
     for (std::size_t i = begin; i < end; ++i) {
         if (s.lost[i])
             continue;
-        const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i];
-        const double rhoi = s.rho[i];
-        const double pi_over = p_over_rho2[i];
+        const double xi = x[i], yi = y[i], ui = u[i], vi = v[i];
+        const double rhoi = rho[i];
+        const double pi_over = por2[i];
         double ax = 0, ay = 0, div = 0, diff = 0, visc_heat = 0, xs_u = 0, xs_v = 0;
-        nbrs.forEach(i, [&](std::size_t j) {
-            const double dx = xi - s.x[j], dy = yi - s.y[j];
-            const double r2 = dx * dx + dy * dy;
-            if (r2 >= support2)
-                return;
-            const double r = std::sqrt(r2);
-            const FluidPair pair{.dx = dx,
-                                 .dy = dy,
-                                 .r2 = r2,
-                                 .F = kernelGradientFactor(kernel, r),
-                                 .du = ui - s.u[j],
-                                 .dv = vi - s.v[j],
-                                 .rho_i = rhoi,
-                                 .rho_j = s.rho[j],
-                                 .inv_rho_j = inv_rho[j]};
-            div += continuityPair(pair);
-            double coef = pressurePair(pi_over, p_over_rho2[j]);
-            if constexpr (kViscosity) {
-                const double pij = artificialViscosity(pair, h, ph.c0, ph.alpha, ph.beta);
-                coef += pij;
-                if constexpr (kEnergy)
-                    visc_heat += energyPair(pair, pij);
+        const std::uint32_t* list = nbrs.list(i);
+        const std::size_t count = nbrs.count(i);
+        for (std::size_t b0 = 0; b0 < count; b0 += kPairBlock) {
+            const std::uint32_t* blk = list + b0;
+            const std::size_t len = std::min(kPairBlock, count - b0);
+            std::size_t n = 0; // pairs of the block within the support
+            for (std::size_t k = 0; k < len; ++k) {
+                const std::uint32_t j = blk[k];
+                const double dx = xi - x[j], dy = yi - y[j];
+                const double r2 = dx * dx + dy * dy;
+                b_j[n] = static_cast<std::int32_t>(j);
+                b_dx[n] = dx;
+                b_dy[n] = dy;
+                b_r2[n] = r2;
+                n += r2 < support2;
             }
-            const Eigen::Vector2d a = momentumPair(pair, coef);
-            ax += a.x();
-            ay += a.y();
-            if constexpr (kXsph) {
-                const Eigen::Vector2d c = xsphPair(pair, kernel.W(r));
-                xs_u += c.x();
-                xs_v += c.y();
+            for (std::size_t k = 0; k < n; ++k) {
+                const std::int32_t j = b_j[k];
+                const double r = std::sqrt(b_r2[k]);
+                const FluidPair pair{.dx = b_dx[k],
+                                     .dy = b_dy[k],
+                                     .r2 = b_r2[k],
+                                     .F = kernelGradientFactor(kernel, r),
+                                     .du = ui - u[j],
+                                     .dv = vi - v[j],
+                                     .rho_i = rhoi,
+                                     .rho_j = rho[j],
+                                     .inv_rho_j = irho[j]};
+                t_div[k] = continuityPair(pair);
+                double coef = pressurePair(pi_over, por2[j]);
+                if constexpr (kViscosity) {
+                    const double pij = artificialViscosity(pair, h, ph.c0, ph.alpha, ph.beta);
+                    coef += pij;
+                    if constexpr (kEnergy)
+                        t_heat[k] = energyPair(pair, pij);
+                }
+                const Eigen::Vector2d a = momentumPair(pair, coef);
+                t_ax[k] = a.x();
+                t_ay[k] = a.y();
+                if constexpr (kXsph) {
+                    const Eigen::Vector2d c = xsphPair(pair, kernel.W(r));
+                    t_xu[k] = c.x();
+                    t_xv[k] = c.y();
+                }
+                if constexpr (kDiffusion)
+                    t_diff[k] = densityDiffusionPair(pair, hydro_grad);
             }
-            if constexpr (kDiffusion)
-                diff += densityDiffusionPair(pair, hydro_grad);
-        });
+            for (std::size_t k = 0; k < n; ++k) {
+                div += t_div[k];
+                ax += t_ax[k];
+                ay += t_ay[k];
+                if constexpr (kViscosity && kEnergy)
+                    visc_heat += t_heat[k];
+                if constexpr (kXsph) {
+                    xs_u += t_xu[k];
+                    xs_v += t_xv[k];
+                }
+                if constexpr (kDiffusion)
+                    diff += t_diff[k];
+            }
+        }
         out.ax[i] = m * ax;
         out.ay[i] = m * ay - ph.gravity;
         double drho = rhoi * m * div;

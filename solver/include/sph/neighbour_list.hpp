@@ -32,6 +32,9 @@ public:
         for (std::uint32_t k = 0; k < count_[i]; ++k)
             f(static_cast<std::size_t>(list[k]));
     }
+    /// Particle i's neighbours, in the order forEach visits them: list(i)[0 .. count(i)).
+    const std::uint32_t* list(std::size_t i) const { return first_[i]; }
+    std::size_t count(std::size_t i) const { return count_[i]; }
 
     /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
     /// radius up to radius + skin / 2 around current positions while the list is valid.
