@@ -78,6 +78,7 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             visit(i, [&](std::size_t j) { part.push_back(static_cast<std::uint32_t>(j)); });
             count_[i] = static_cast<std::uint32_t>(part.size()) - offset_[i];
         }
+        part.insert(part.end(), kListPadding, 0); // see list()
         for (std::size_t i = begin; i < end; ++i) // the buffer no longer moves
             first_[i] = part.data() + offset_[i];
     }

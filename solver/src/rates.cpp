@@ -36,16 +36,20 @@ template <class F> void forChunks(std::size_t n, F&& f) {
     }
 }
 
-/// Neighbours per block of the fluid pair loop (see fluidRange).
-constexpr std::size_t kPairBlock = 64;
+/// Neighbours per block of the fluid pair loop (see fluidRange), and the multiple of neighbours
+/// its vector pass runs over (the widest vector of list indices, 8 x 32 bits with AVX2).
+constexpr std::size_t kPairBlock = 64, kPairVector = 8;
+static_assert(kPairBlock % kPairVector == 0 && kPairVector <= NeighbourList::kListPadding);
 
 /// Fluid-fluid pair sums for particle i, gathered over its neighbours: the pair terms of
 /// physics.hpp (continuity eq. 1, momentum eq. 2/8 with artificial viscosity, density
 /// diffusion, energy eq. 3, XSPH), then the factors every pair shares. Template flags compile
 /// switched-off terms away entirely. The list is walked in blocks of kPairBlock neighbours, each
-/// in three passes: the neighbours within the kernel's support, in list order; their pair terms
-/// into arrays (no dependence from one pair to the next, so the compiler vectorises it); the
-/// sums, in list order. The result is that of adding the pairs one by one.
+/// in two passes: every pair's terms into arrays (no dependence from one pair to the next, so
+/// the compiler vectorises it; the pass runs on to a whole number of vectors, into the next
+/// list), then the sums in list order, where a pair beyond the kernel's support adds -0, the
+/// identity of floating-point addition. The result is that of adding the pairs within the
+/// support one by one.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
 SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const ParticleSet& s,
                                const SolverConfig& cfg, const Kernel& kernel,
@@ -64,12 +68,9 @@ SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const Particl
     const double* __restrict rho = s.rho.data();
     const double* __restrict por2 = p_over_rho2.data();
     const double* __restrict irho = inv_rho.data();
-    // One block's pairs within the support, and their pair terms (the optional ones are left
-    // unused when their term is off).
-    std::int32_t b_j[kPairBlock];
-    double b_dx[kPairBlock], b_dy[kPairBlock], b_r2[kPairBlock];
-    double t_ax[kPairBlock], t_ay[kPairBlock], t_div[kPairBlock], t_diff[kPairBlock];
-    double t_heat[kPairBlock], t_xu[kPairBlock], t_xv[kPairBlock];
+    // One block's pair terms (the optional ones are left unused when their term is off).
+    double t_r2[kPairBlock], t_ax[kPairBlock], t_ay[kPairBlock], t_div[kPairBlock];
+    double t_diff[kPairBlock], t_heat[kPairBlock], t_xu[kPairBlock], t_xv[kPairBlock];
     for (std::size_t i = begin; i < end; ++i) {
         if (s.lost[i])
             continue;
@@ -82,29 +83,22 @@ SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const Particl
         for (std::size_t b0 = 0; b0 < count; b0 += kPairBlock) {
             const std::uint32_t* blk = list + b0;
             const std::size_t len = std::min(kPairBlock, count - b0);
-            std::size_t n = 0; // pairs of the block within the support
-            for (std::size_t k = 0; k < len; ++k) {
+            const std::size_t len_vec = (len + kPairVector - 1) / kPairVector * kPairVector;
+            for (std::size_t k = 0; k < len_vec; ++k) {
                 const std::uint32_t j = blk[k];
                 const double dx = xi - x[j], dy = yi - y[j];
                 const double r2 = dx * dx + dy * dy;
-                b_j[n] = static_cast<std::int32_t>(j);
-                b_dx[n] = dx;
-                b_dy[n] = dy;
-                b_r2[n] = r2;
-                n += r2 < support2;
-            }
-            for (std::size_t k = 0; k < n; ++k) {
-                const std::int32_t j = b_j[k];
-                const double r = std::sqrt(b_r2[k]);
-                const FluidPair pair{.dx = b_dx[k],
-                                     .dy = b_dy[k],
-                                     .r2 = b_r2[k],
+                const double r = std::sqrt(r2);
+                const FluidPair pair{.dx = dx,
+                                     .dy = dy,
+                                     .r2 = r2,
                                      .F = kernelGradientFactor(kernel, r),
                                      .du = ui - u[j],
                                      .dv = vi - v[j],
                                      .rho_i = rhoi,
                                      .rho_j = rho[j],
                                      .inv_rho_j = irho[j]};
+                t_r2[k] = r2;
                 t_div[k] = continuityPair(pair);
                 double coef = pressurePair(pi_over, por2[j]);
                 if constexpr (kViscosity) {
@@ -124,18 +118,19 @@ SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const Particl
                 if constexpr (kDiffusion)
                     t_diff[k] = densityDiffusionPair(pair, hydro_grad);
             }
-            for (std::size_t k = 0; k < n; ++k) {
-                div += t_div[k];
-                ax += t_ax[k];
-                ay += t_ay[k];
+            for (std::size_t k = 0; k < len; ++k) {
+                const bool inside = t_r2[k] < support2;
+                div += inside ? t_div[k] : -0.0;
+                ax += inside ? t_ax[k] : -0.0;
+                ay += inside ? t_ay[k] : -0.0;
                 if constexpr (kViscosity && kEnergy)
-                    visc_heat += t_heat[k];
+                    visc_heat += inside ? t_heat[k] : -0.0;
                 if constexpr (kXsph) {
-                    xs_u += t_xu[k];
-                    xs_v += t_xv[k];
+                    xs_u += inside ? t_xu[k] : -0.0;
+                    xs_v += inside ? t_xv[k] : -0.0;
                 }
                 if constexpr (kDiffusion)
-                    diff += t_diff[k];
+                    diff += inside ? t_diff[k] : -0.0;
             }
         }
         out.ax[i] = m * ax;

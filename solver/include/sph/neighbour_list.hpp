@@ -32,6 +32,10 @@ public:
         for (std::uint32_t k = 0; k < count_[i]; ++k)
             f(static_cast<std::size_t>(list[k]));
     }
+    /// Entries past the end of a list that may be read: list(i)[count(i) .. count(i) +
+    /// kListPadding) are valid particle indices (the next particle's list, or particle 0), so a
+    /// vector loop may run a whole vector past the end and ignore what it read there.
+    static constexpr std::size_t kListPadding = 16;
     /// Particle i's neighbours, in the order forEach visits them: list(i)[0 .. count(i)).
     const std::uint32_t* list(std::size_t i) const { return first_[i]; }
     std::size_t count(std::size_t i) const { return count_[i]; }
