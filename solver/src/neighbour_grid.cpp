@@ -33,6 +33,7 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     ny_ = static_cast<int>(cy);
     const std::size_t ncells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
 
+    occupied_.clear();
     start_.assign(ncells + 1, 0);
     cell_of_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -54,6 +55,21 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
             continue;
         sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
     }
+}
+
+void NeighbourGrid::markOccupied() {
+    occupied_.assign(start_.size() - 1, 0);
+    for (int cy = 0; cy < ny_; ++cy)
+        for (int cx = 0; cx < nx_; ++cx) {
+            // The block forEachCandidate walks around cell (cx, cy), clamped to the grid.
+            const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
+            bool any = false;
+            for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy) {
+                const std::size_t row = static_cast<std::size_t>(yy) * nx_;
+                any = any || start_[row + x_hi + 1] > start_[row + x_lo];
+            }
+            occupied_[static_cast<std::size_t>(cy) * nx_ + cx] = any;
+        }
 }
 
 } // namespace sph

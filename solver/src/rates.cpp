@@ -170,17 +170,18 @@ SPH_ISA_CLONES void boundaryRange(std::size_t begin, std::size_t end, const Part
         if (!s.lost[i]) {
             const double xi = s.x[i], yi = s.y[i];
             Eigen::Vector2d f = Eigen::Vector2d::Zero();
-            grid.forEachCandidate(xi, yi, [&](std::size_t j) {
-                const Eigen::Vector2d d(xi - s.x[j], yi - s.y[j]);
-                const double r2 = d.squaredNorm();
-                if (r2 >= r02)
-                    return;
-                dmin2 = std::min(dmin2, r2);
-                if constexpr (kModel == BoundaryModel::TangMao)
-                    f += tangMaoBoundaryForce(d, ph.A, ph.n, r0);
-                else
-                    f += lennardJonesBoundaryForce(d, ph.D, ph.n1, ph.n2, r0);
-            });
+            if (grid.hasCandidates(xi, yi)) // most fluid particles are far from any wall
+                grid.forEachCandidate(xi, yi, [&](std::size_t j) {
+                    const Eigen::Vector2d d(xi - s.x[j], yi - s.y[j]);
+                    const double r2 = d.squaredNorm();
+                    if (r2 >= r02)
+                        return;
+                    dmin2 = std::min(dmin2, r2);
+                    if constexpr (kModel == BoundaryModel::TangMao)
+                        f += tangMaoBoundaryForce(d, ph.A, ph.n, r0);
+                    else
+                        f += lennardJonesBoundaryForce(d, ph.D, ph.n1, ph.n2, r0);
+                });
             out.ax[i] += f.x();
             out.ay[i] += f.y();
         }
@@ -336,6 +337,7 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
         skip[i] = i < s.n_fluid || s.lost[i];
     const double cell = std::max(cfg_.physics.r0, 1e-12);
     boundary_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), cell, box_);
+    boundary_grid_.markOccupied();
     if (terms_.wall_pressure) {
         wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * cfg_.h(), box_);
         if (cfg_.physics.kernel == KernelType::CubicSpline)

@@ -59,6 +59,30 @@ TEST(NeighbourGrid, ParticlesOnCellEdgesAndOutsideTheBox) {
         ASSERT_EQ(grid(g, x, y, i, cell), brute(x, y, i, cell)) << "particle " << i;
 }
 
+TEST(NeighbourGrid, OccupiedCellsAnswerWhetherTheSearchFindsAnyCandidate) {
+    // A few particles along a wall: probes everywhere in (and around) the box, hasCandidates
+    // must say exactly whether forEachCandidate visits anyone, before and after markOccupied.
+    std::vector<double> x, y;
+    for (int i = 0; i < 20; ++i) {
+        x.push_back(0.005 * i);
+        y.push_back(0.0);
+    }
+    sph::NeighbourGrid g;
+    g.build(x.data(), y.data(), x.size(), nullptr, 0.01, {0, 0, 0.5, 0.2});
+    EXPECT_TRUE(g.hasCandidates(0.4, 0.15)); // not marked: always true
+    g.markOccupied();
+    int with = 0, without = 0;
+    for (double py = -0.02; py < 0.23; py += 0.0037)
+        for (double px = -0.02; px < 0.53; px += 0.0041) {
+            bool any = false;
+            g.forEachCandidate(px, py, [&](std::size_t) { any = true; });
+            ASSERT_EQ(g.hasCandidates(px, py), any) << px << ", " << py;
+            (any ? with : without) += 1;
+        }
+    EXPECT_GT(with, 0);
+    EXPECT_GT(without, with);
+}
+
 TEST(NeighbourGrid, SkippedParticlesAreNotFound) {
     std::vector<double> x{0.1, 0.105, 0.11}, y{0.1, 0.1, 0.1};
     std::vector<std::uint8_t> skip{0, 1, 0};

@@ -27,6 +27,15 @@ public:
     /// int cell indices could not hold), so callers can refuse a geometry before building.
     static double cellCount(const Bounds& box, double cell);
 
+    /// Marks the cells whose 3x3 block holds a particle (a byte a cell), for a grid searched much
+    /// more often than it is built, most often where it is empty (the boundary particles' grid).
+    void markOccupied();
+    /// False when forEachCandidate(px, py, f) would call f for no particle: after
+    /// markOccupied() one lookup, before it always true.
+    bool hasCandidates(double px, double py) const {
+        return occupied_.empty() ||
+               occupied_[static_cast<std::size_t>(cellY(py)) * nx_ + cellX(px)] != 0;
+    }
     /// Calls f(j) for every particle j in the 3x3 cells around (px, py), including the particle
     /// itself if it is in the grid. The caller does the distance test.
     template <class F> void forEachCandidate(double px, double py, F&& f) const {
@@ -61,6 +70,7 @@ private:
     std::vector<std::uint32_t> start_;  ///< nx*ny + 1 offsets into sorted_
     std::vector<std::uint32_t> sorted_; ///< particle indices grouped by cell
     std::vector<std::uint32_t> cell_of_;
+    std::vector<std::uint8_t> occupied_; ///< see markOccupied (empty: not marked)
 };
 
 } // namespace sph
