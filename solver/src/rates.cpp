@@ -26,14 +26,26 @@ namespace {
 constexpr std::size_t kChunk = 128;
 
 /// Runs f(begin, end) over [0, n) in chunks of kChunk, each chunk given to the next free thread
-/// (particles near the free surface have fewer neighbours, so equal shares would not balance).
-template <class F> void forChunks(std::size_t n, F&& f) {
+/// (particles near the free surface have fewer neighbours, so equal shares would not balance),
+/// and returns the smallest value f returned (infinity for none): a minimum, the same whatever
+/// the threads' shares.
+template <class F> double minOverChunks(std::size_t n, F&& f) {
     const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
-#pragma omp parallel for schedule(dynamic)
+    double lowest = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(dynamic) reduction(min : lowest)
     for (std::ptrdiff_t c = 0; c < chunks; ++c) {
         const auto begin = static_cast<std::size_t>(c) * kChunk;
-        f(begin, std::min(n, begin + kChunk));
+        lowest = std::min(lowest, f(begin, std::min(n, begin + kChunk)));
     }
+    return lowest;
+}
+
+/// The same for an f that returns nothing.
+template <class F> void forChunks(std::size_t n, F&& f) {
+    minOverChunks(n, [&](std::size_t begin, std::size_t end) {
+        f(begin, end);
+        return std::numeric_limits<double>::infinity();
+    });
 }
 
 /// Neighbours per block of the fluid pair loop (see fluidRange), and the multiple of neighbours
@@ -159,14 +171,16 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
     });
 }
 
-/// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0.
+/// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0. Returns
+/// the smallest squared distance of a fluid-boundary pair within r0 in the range (infinity if
+/// none).
 template <BoundaryModel kModel>
-SPH_ISA_CLONES void boundaryRange(std::size_t begin, std::size_t end, const ParticleSet& s,
-                                  const PhysicsParams& ph, const NeighbourGrid& grid, Rates& out,
-                                  std::vector<double>& min_dist) {
+SPH_ISA_CLONES double boundaryRange(std::size_t begin, std::size_t end, const ParticleSet& s,
+                                    const PhysicsParams& ph, const NeighbourGrid& grid,
+                                    Rates& out) {
     const double r0 = ph.r0, r02 = r0 * r0;
+    double dmin2 = std::numeric_limits<double>::infinity();
     for (std::size_t i = begin; i < end; ++i) {
-        double dmin2 = std::numeric_limits<double>::infinity();
         if (!s.lost[i]) {
             const double xi = s.x[i], yi = s.y[i];
             Eigen::Vector2d f = Eigen::Vector2d::Zero();
@@ -185,15 +199,17 @@ SPH_ISA_CLONES void boundaryRange(std::size_t begin, std::size_t end, const Part
             out.ax[i] += f.x();
             out.ay[i] += f.y();
         }
-        min_dist[i] = dmin2;
     }
+    return dmin2;
 }
 
+/// The boundary forces on every fluid particle; returns the closest fluid-boundary distance
+/// within r0 (infinity if none): a minimum, the same whatever the threads' shares.
 template <BoundaryModel kModel>
-void boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const NeighbourGrid& grid,
-                    Rates& out, std::vector<double>& min_dist) {
-    forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        boundaryRange<kModel>(begin, end, s, ph, grid, out, min_dist);
+double boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const NeighbourGrid& grid,
+                      Rates& out) {
+    return minOverChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
+        return boundaryRange<kModel>(begin, end, s, ph, grid, out);
     });
 }
 
@@ -397,12 +413,12 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     }
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);
-        min_dist_.resize(nf);
+        double dmin2 = 0;
         if (cfg_.physics.boundary == BoundaryModel::TangMao)
-            boundaryForces<BoundaryModel::TangMao>(s, cfg_.physics, boundary_grid_, out, min_dist_);
+            dmin2 = boundaryForces<BoundaryModel::TangMao>(s, cfg_.physics, boundary_grid_, out);
         else
-            boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_, out,
-                                                        min_dist_);
+            dmin2 =
+                boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_, out);
         if (terms_.wall_pressure) {
             if (cfg_.physics.kernel == KernelType::CubicSpline)
                 wallInteractions<CubicSplineKernel>(s, cfg_, wall_grid_, p_over_rho2_, wall_volume_,
@@ -411,9 +427,6 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
                 wallInteractions<WendlandC2Kernel>(s, cfg_, wall_grid_, p_over_rho2_, wall_volume_,
                                                    wall_rho_, wall_p_over_rho2_, out);
         }
-        double dmin2 = std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < nf; ++i)
-            dmin2 = std::min(dmin2, min_dist_[i]);
         out.min_boundary_distance = std::sqrt(dmin2);
     }
 }

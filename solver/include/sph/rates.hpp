@@ -59,7 +59,6 @@ private:
     std::vector<double> pressure_;
     std::vector<double> p_over_rho2_; ///< P/rho^2 of every fluid particle (m^5/(kg s^2))
     std::vector<double> inv_rho_;     ///< 1 / rho of every fluid particle (m^3/kg)
-    std::vector<double> min_dist_;
     std::vector<double> scratch_;
     // physics.wall_model = "adami" only (empty otherwise), indexed by boundary particle - n_fluid:
     NeighbourGrid wall_grid_;              ///< active boundary particles, cell = kernel support
