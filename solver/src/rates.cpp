@@ -288,27 +288,28 @@ void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const Neigh
             continue;
         const double xi = s.x[i], yi = s.y[i], rhoi = s.rho[i];
         double ax = 0, ay = 0, div = 0;
-        wall_grid.forEachCandidate(xi, yi, [&](std::size_t w) {
-            const double dx = xi - s.x[w], dy = yi - s.y[w], r2 = dx * dx + dy * dy;
-            if (r2 >= support2)
-                return;
-            const std::size_t b = w - s.n_fluid;
-            const double mw = rho_w[b] * volume[b];
-            const FluidPair pair{.dx = dx,
-                                 .dy = dy,
-                                 .r2 = r2,
-                                 .F = kernelGradientFactor(k, std::sqrt(r2)),
-                                 .du = s.u[i],
-                                 .dv = s.v[i],
-                                 .rho_i = rhoi,
-                                 .rho_j = rho_w[b],
-                                 .inv_rho_j = 1.0 / rho_w[b]};
-            const Eigen::Vector2d a =
-                momentumPair(pair, pressurePair(p_over_rho2[i], p_over_rho2_w[b]));
-            ax += mw * a.x();
-            ay += mw * a.y();
-            div += mw * continuityPair(pair);
-        });
+        if (wall_grid.hasCandidates(xi, yi)) // most fluid particles are far from any wall
+            wall_grid.forEachCandidate(xi, yi, [&](std::size_t w) {
+                const double dx = xi - s.x[w], dy = yi - s.y[w], r2 = dx * dx + dy * dy;
+                if (r2 >= support2)
+                    return;
+                const std::size_t b = w - s.n_fluid;
+                const double mw = rho_w[b] * volume[b];
+                const FluidPair pair{.dx = dx,
+                                     .dy = dy,
+                                     .r2 = r2,
+                                     .F = kernelGradientFactor(k, std::sqrt(r2)),
+                                     .du = s.u[i],
+                                     .dv = s.v[i],
+                                     .rho_i = rhoi,
+                                     .rho_j = rho_w[b],
+                                     .inv_rho_j = 1.0 / rho_w[b]};
+                const Eigen::Vector2d a =
+                    momentumPair(pair, pressurePair(p_over_rho2[i], p_over_rho2_w[b]));
+                ax += mw * a.x();
+                ay += mw * a.y();
+                div += mw * continuityPair(pair);
+            });
         out.ax[i] += ax;
         out.ay[i] += ay;
         out.drho[i] += rhoi * div;
@@ -356,6 +357,7 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
     boundary_grid_.markOccupied();
     if (terms_.wall_pressure) {
         wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * cfg_.h(), box_);
+        wall_grid_.markOccupied();
         if (cfg_.physics.kernel == KernelType::CubicSpline)
             wallVolumes<CubicSplineKernel>(s, cfg_, wall_grid_, wall_volume_);
         else
