@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 
 namespace sph {
@@ -25,20 +26,42 @@ namespace {
 constexpr std::size_t kChunk = 128;
 
 /// Runs f(begin, end) over [0, n) in chunks of kChunk, each chunk given to the next free thread
-/// (particles near the free surface have fewer neighbours, so equal shares would not balance).
-template <class F> void forChunks(std::size_t n, F&& f) {
+/// (particles near the free surface have fewer neighbours, so equal shares would not balance),
+/// and returns the smallest value f returned (infinity for none): a minimum, the same whatever
+/// the threads' shares.
+template <class F> double minOverChunks(std::size_t n, F&& f) {
     const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
-#pragma omp parallel for schedule(dynamic)
+    double lowest = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(dynamic) reduction(min : lowest)
     for (std::ptrdiff_t c = 0; c < chunks; ++c) {
         const auto begin = static_cast<std::size_t>(c) * kChunk;
-        f(begin, std::min(n, begin + kChunk));
+        lowest = std::min(lowest, f(begin, std::min(n, begin + kChunk)));
     }
+    return lowest;
 }
+
+/// The same for an f that returns nothing.
+template <class F> void forChunks(std::size_t n, F&& f) {
+    minOverChunks(n, [&](std::size_t begin, std::size_t end) {
+        f(begin, end);
+        return std::numeric_limits<double>::infinity();
+    });
+}
+
+/// Neighbours per block of the fluid pair loop (see fluidRange), and the multiple of neighbours
+/// its vector pass runs over (the widest vector of list indices, 8 x 32 bits with AVX2).
+constexpr std::size_t kPairBlock = 64, kPairVector = 8;
+static_assert(kPairBlock % kPairVector == 0 && kPairVector <= NeighbourList::kListPadding);
 
 /// Fluid-fluid pair sums for particle i, gathered over its neighbours: the pair terms of
 /// physics.hpp (continuity eq. 1, momentum eq. 2/8 with artificial viscosity, density
 /// diffusion, energy eq. 3, XSPH), then the factors every pair shares. Template flags compile
-/// switched-off terms away entirely.
+/// switched-off terms away entirely. The list is walked in blocks of kPairBlock neighbours, each
+/// in two passes: every pair's terms into arrays (no dependence from one pair to the next, so
+/// the compiler vectorises it; the pass runs on to a whole number of vectors, into the next
+/// list), then the sums in list order, where a pair beyond the kernel's support adds -0, the
+/// identity of floating-point addition. The result is that of adding the pairs within the
+/// support one by one.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
 SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const ParticleSet& s,
                                const SolverConfig& cfg, const Kernel& kernel,
@@ -50,47 +73,78 @@ SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const Particl
     const double support2 = kernel.support() * kernel.support();
     const double diffusion_coef = ph.delta * h * ph.c0;
     const double hydro_grad = hydrostaticDensityGradient(ph);
+    const double* __restrict x = s.x.data();
+    const double* __restrict y = s.y.data();
+    const double* __restrict u = s.u.data();
+    const double* __restrict v = s.v.data();
+    const double* __restrict rho = s.rho.data();
+    const double* __restrict por2 = p_over_rho2.data();
+    const double* __restrict irho = inv_rho.data();
+    // One block's pair terms (the optional ones are left unused when their term is off).
+    double t_r2[kPairBlock], t_ax[kPairBlock], t_ay[kPairBlock], t_div[kPairBlock];
+    double t_diff[kPairBlock], t_heat[kPairBlock], t_xu[kPairBlock], t_xv[kPairBlock];
     for (std::size_t i = begin; i < end; ++i) {
         if (s.lost[i])
             continue;
-        const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i];
-        const double rhoi = s.rho[i];
-        const double pi_over = p_over_rho2[i];
+        const double xi = x[i], yi = y[i], ui = u[i], vi = v[i];
+        const double rhoi = rho[i];
+        const double pi_over = por2[i];
         double ax = 0, ay = 0, div = 0, diff = 0, visc_heat = 0, xs_u = 0, xs_v = 0;
-        nbrs.forEach(i, [&](std::size_t j) {
-            const double dx = xi - s.x[j], dy = yi - s.y[j];
-            const double r2 = dx * dx + dy * dy;
-            if (r2 >= support2)
-                return;
-            const double r = std::sqrt(r2);
-            const FluidPair pair{.dx = dx,
-                                 .dy = dy,
-                                 .r2 = r2,
-                                 .F = kernelGradientFactor(kernel, r),
-                                 .du = ui - s.u[j],
-                                 .dv = vi - s.v[j],
-                                 .rho_i = rhoi,
-                                 .rho_j = s.rho[j],
-                                 .inv_rho_j = inv_rho[j]};
-            div += continuityPair(pair);
-            double coef = pressurePair(pi_over, p_over_rho2[j]);
-            if constexpr (kViscosity) {
-                const double pij = artificialViscosity(pair, h, ph.c0, ph.alpha, ph.beta);
-                coef += pij;
-                if constexpr (kEnergy)
-                    visc_heat += energyPair(pair, pij);
+        const std::uint32_t* list = nbrs.list(i);
+        const std::size_t count = nbrs.count(i);
+        for (std::size_t b0 = 0; b0 < count; b0 += kPairBlock) {
+            const std::uint32_t* blk = list + b0;
+            const std::size_t len = std::min(kPairBlock, count - b0);
+            const std::size_t len_vec = (len + kPairVector - 1) / kPairVector * kPairVector;
+            for (std::size_t k = 0; k < len_vec; ++k) {
+                const std::uint32_t j = blk[k];
+                const double dx = xi - x[j], dy = yi - y[j];
+                const double r2 = dx * dx + dy * dy;
+                const double r = std::sqrt(r2);
+                const FluidPair pair{.dx = dx,
+                                     .dy = dy,
+                                     .r2 = r2,
+                                     .F = kernelGradientFactor(kernel, r),
+                                     .du = ui - u[j],
+                                     .dv = vi - v[j],
+                                     .rho_i = rhoi,
+                                     .rho_j = rho[j],
+                                     .inv_rho_j = irho[j]};
+                t_r2[k] = r2;
+                t_div[k] = continuityPair(pair);
+                double coef = pressurePair(pi_over, por2[j]);
+                if constexpr (kViscosity) {
+                    const double pij = artificialViscosity(pair, h, ph.c0, ph.alpha, ph.beta);
+                    coef += pij;
+                    if constexpr (kEnergy)
+                        t_heat[k] = energyPair(pair, pij);
+                }
+                const Eigen::Vector2d a = momentumPair(pair, coef);
+                t_ax[k] = a.x();
+                t_ay[k] = a.y();
+                if constexpr (kXsph) {
+                    const Eigen::Vector2d c = xsphPair(pair, kernel.W(r));
+                    t_xu[k] = c.x();
+                    t_xv[k] = c.y();
+                }
+                if constexpr (kDiffusion)
+                    t_diff[k] = densityDiffusionPair(pair, hydro_grad);
             }
-            const Eigen::Vector2d a = momentumPair(pair, coef);
-            ax += a.x();
-            ay += a.y();
-            if constexpr (kXsph) {
-                const Eigen::Vector2d c = xsphPair(pair, kernel.W(r));
-                xs_u += c.x();
-                xs_v += c.y();
+            for (std::size_t k = 0; k < len; ++k) {
+                const bool inside = t_r2[k] < support2;
+                div += inside ? t_div[k] : -0.0;
+                ax += inside ? t_ax[k] : -0.0;
+                ay += inside ? t_ay[k] : -0.0;
+                if constexpr (kViscosity && kEnergy)
+                    visc_heat += inside ? t_heat[k] : -0.0;
+                if constexpr (kXsph) {
+                    xs_u += inside ? t_xu[k] : -0.0;
+                    xs_v += inside ? t_xv[k] : -0.0;
+                }
+                if constexpr (kDiffusion)
+                    diff += inside ? t_diff[k] : -0.0;
             }
-            if constexpr (kDiffusion)
-                diff += densityDiffusionPair(pair, hydro_grad);
-        });
+        }
         out.ax[i] = m * ax;
         out.ay[i] = m * ay - ph.gravity;
         double drho = rhoi * m * div;
@@ -117,40 +171,45 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
     });
 }
 
-/// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0.
+/// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0. Returns
+/// the smallest squared distance of a fluid-boundary pair within r0 in the range (infinity if
+/// none).
 template <BoundaryModel kModel>
-SPH_ISA_CLONES void boundaryRange(std::size_t begin, std::size_t end, const ParticleSet& s,
-                                  const PhysicsParams& ph, const NeighbourGrid& grid, Rates& out,
-                                  std::vector<double>& min_dist) {
+SPH_ISA_CLONES double boundaryRange(std::size_t begin, std::size_t end, const ParticleSet& s,
+                                    const PhysicsParams& ph, const NeighbourGrid& grid,
+                                    Rates& out) {
     const double r0 = ph.r0, r02 = r0 * r0;
+    double dmin2 = std::numeric_limits<double>::infinity();
     for (std::size_t i = begin; i < end; ++i) {
-        double dmin2 = std::numeric_limits<double>::infinity();
         if (!s.lost[i]) {
             const double xi = s.x[i], yi = s.y[i];
             Eigen::Vector2d f = Eigen::Vector2d::Zero();
-            grid.forEachCandidate(xi, yi, [&](std::size_t j) {
-                const Eigen::Vector2d d(xi - s.x[j], yi - s.y[j]);
-                const double r2 = d.squaredNorm();
-                if (r2 >= r02)
-                    return;
-                dmin2 = std::min(dmin2, r2);
-                if constexpr (kModel == BoundaryModel::TangMao)
-                    f += tangMaoBoundaryForce(d, ph.A, ph.n, r0);
-                else
-                    f += lennardJonesBoundaryForce(d, ph.D, ph.n1, ph.n2, r0);
-            });
+            if (grid.hasCandidates(xi, yi)) // most fluid particles are far from any wall
+                grid.forEachCandidate(xi, yi, [&](std::size_t j) {
+                    const Eigen::Vector2d d(xi - s.x[j], yi - s.y[j]);
+                    const double r2 = d.squaredNorm();
+                    if (r2 >= r02)
+                        return;
+                    dmin2 = std::min(dmin2, r2);
+                    if constexpr (kModel == BoundaryModel::TangMao)
+                        f += tangMaoBoundaryForce(d, ph.A, ph.n, r0);
+                    else
+                        f += lennardJonesBoundaryForce(d, ph.D, ph.n1, ph.n2, r0);
+                });
             out.ax[i] += f.x();
             out.ay[i] += f.y();
         }
-        min_dist[i] = dmin2;
     }
+    return dmin2;
 }
 
+/// The boundary forces on every fluid particle; returns the closest fluid-boundary distance
+/// within r0 (infinity if none): a minimum, the same whatever the threads' shares.
 template <BoundaryModel kModel>
-void boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const NeighbourGrid& grid,
-                    Rates& out, std::vector<double>& min_dist) {
-    forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        boundaryRange<kModel>(begin, end, s, ph, grid, out, min_dist);
+double boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const NeighbourGrid& grid,
+                      Rates& out) {
+    return minOverChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
+        return boundaryRange<kModel>(begin, end, s, ph, grid, out);
     });
 }
 
@@ -229,27 +288,28 @@ void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const Neigh
             continue;
         const double xi = s.x[i], yi = s.y[i], rhoi = s.rho[i];
         double ax = 0, ay = 0, div = 0;
-        wall_grid.forEachCandidate(xi, yi, [&](std::size_t w) {
-            const double dx = xi - s.x[w], dy = yi - s.y[w], r2 = dx * dx + dy * dy;
-            if (r2 >= support2)
-                return;
-            const std::size_t b = w - s.n_fluid;
-            const double mw = rho_w[b] * volume[b];
-            const FluidPair pair{.dx = dx,
-                                 .dy = dy,
-                                 .r2 = r2,
-                                 .F = kernelGradientFactor(k, std::sqrt(r2)),
-                                 .du = s.u[i],
-                                 .dv = s.v[i],
-                                 .rho_i = rhoi,
-                                 .rho_j = rho_w[b],
-                                 .inv_rho_j = 1.0 / rho_w[b]};
-            const Eigen::Vector2d a =
-                momentumPair(pair, pressurePair(p_over_rho2[i], p_over_rho2_w[b]));
-            ax += mw * a.x();
-            ay += mw * a.y();
-            div += mw * continuityPair(pair);
-        });
+        if (wall_grid.hasCandidates(xi, yi)) // most fluid particles are far from any wall
+            wall_grid.forEachCandidate(xi, yi, [&](std::size_t w) {
+                const double dx = xi - s.x[w], dy = yi - s.y[w], r2 = dx * dx + dy * dy;
+                if (r2 >= support2)
+                    return;
+                const std::size_t b = w - s.n_fluid;
+                const double mw = rho_w[b] * volume[b];
+                const FluidPair pair{.dx = dx,
+                                     .dy = dy,
+                                     .r2 = r2,
+                                     .F = kernelGradientFactor(k, std::sqrt(r2)),
+                                     .du = s.u[i],
+                                     .dv = s.v[i],
+                                     .rho_i = rhoi,
+                                     .rho_j = rho_w[b],
+                                     .inv_rho_j = 1.0 / rho_w[b]};
+                const Eigen::Vector2d a =
+                    momentumPair(pair, pressurePair(p_over_rho2[i], p_over_rho2_w[b]));
+                ax += mw * a.x();
+                ay += mw * a.y();
+                div += mw * continuityPair(pair);
+            });
         out.ax[i] += ax;
         out.ay[i] += ay;
         out.drho[i] += rhoi * div;
@@ -294,8 +354,10 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
         skip[i] = i < s.n_fluid || s.lost[i];
     const double cell = std::max(cfg_.physics.r0, 1e-12);
     boundary_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), cell, box_);
+    boundary_grid_.markOccupied();
     if (terms_.wall_pressure || terms_.shifting) {
         wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * cfg_.h(), box_);
+        wall_grid_.markOccupied();
         if (cfg_.physics.kernel == KernelType::CubicSpline)
             wallVolumes<CubicSplineKernel>(s, cfg_, wall_grid_, wall_volume_);
         else
@@ -353,12 +415,12 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     }
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);
-        min_dist_.resize(nf);
+        double dmin2 = 0;
         if (cfg_.physics.boundary == BoundaryModel::TangMao)
-            boundaryForces<BoundaryModel::TangMao>(s, cfg_.physics, boundary_grid_, out, min_dist_);
+            dmin2 = boundaryForces<BoundaryModel::TangMao>(s, cfg_.physics, boundary_grid_, out);
         else
-            boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_, out,
-                                                        min_dist_);
+            dmin2 =
+                boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_, out);
         if (terms_.wall_pressure) {
             if (cfg_.physics.kernel == KernelType::CubicSpline)
                 wallInteractions<CubicSplineKernel>(s, cfg_, wall_grid_, p_over_rho2_, wall_volume_,
@@ -367,9 +429,6 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
                 wallInteractions<WendlandC2Kernel>(s, cfg_, wall_grid_, p_over_rho2_, wall_volume_,
                                                    wall_rho_, wall_p_over_rho2_, out);
         }
-        double dmin2 = std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < nf; ++i)
-            dmin2 = std::min(dmin2, min_dist_[i]);
         out.min_boundary_distance = std::sqrt(dmin2);
     }
 }
