@@ -413,6 +413,10 @@ int main(int argc, char** argv) {
         ->required();
     plot_cmd->add_option("-o,--out", plt.out,
                          "output file(s), .png or .pdf (default RUN_DIR/metrics.png and .pdf)");
+    plot_cmd->add_flag("--bore-profile", plt.bore_profile,
+                       "a bore run: its surface h(x) against Stoker's profile at the early "
+                       "snapshots and its intermediate depth against Stoker's h2 (default "
+                       "RUN_DIR/bore_profile.png and .pdf)");
 
     auto* keys_cmd = app.add_subcommand("keys", "print every case-file key with its default");
 

@@ -158,9 +158,13 @@ int sweepCommand(const SweepOptions& opt) {
 int plotCommand(const PlotOptions& opt) {
     run::requireRunDirectory(opt.run_dir);
     std::vector<fs::path> out = opt.out;
+    const std::string stem = opt.bore_profile ? "bore_profile" : "metrics";
     if (out.empty())
-        out = {opt.run_dir / "metrics.png", opt.run_dir / "metrics.pdf"};
-    std::vector<std::string> args = {"run", "-q", opt.run_dir.string(), "--data", SPH_DATA_DIR};
+        out = {opt.run_dir / (stem + ".png"), opt.run_dir / (stem + ".pdf")};
+    std::vector<std::string> args =
+        opt.bore_profile
+            ? std::vector<std::string>{"bore-profile", "-q", opt.run_dir.string()}
+            : std::vector<std::string>{"run", "-q", opt.run_dir.string(), "--data", SPH_DATA_DIR};
     for (const auto& o : out) {
         args.push_back("--out");
         args.push_back(o.string());

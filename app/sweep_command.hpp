@@ -26,6 +26,9 @@ int sweepCommand(const SweepOptions& opt);
 struct PlotOptions {
     std::filesystem::path run_dir;
     std::vector<std::filesystem::path> out; ///< default RUN_DIR/metrics.png and .pdf
+    /// A bore run's surface against Stoker's profile instead (default RUN_DIR/bore_profile.png
+    /// and .pdf).
+    bool bore_profile = false;
 };
 
 /// `sphmovie plot`: a run's metrics against its references (Martin & Moyce, Stoker).

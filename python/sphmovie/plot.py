@@ -692,6 +692,9 @@ def bore_figure(run: Run, title: str | None = None) -> Figure:
 
 def stoker_of(run: Run) -> Stoker:
     """Stoker's solution for a bore run, from run.json's "reference"."""
+    if run.kind != "bore":
+        raise ValueError(f"{run.dir} is a {run.kind} run: the profile compares a bore (metrics.kind "
+                         "= \"bore\") with Stoker's solution")
     need = {k: run.reference(k) for k in ("pond_depth", "stoker_h2", "stoker_bore_speed",
                                           "gate_x")}
     missing = [k for k, v in need.items() if v is None]

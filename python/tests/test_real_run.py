@@ -121,3 +121,27 @@ def test_real_run_h5part_matches_sphsnap(real_run, tmp_path):
                         timeout=60)
     assert rd.returncode == 4, rd.stdout + rd.stderr
     assert "claims 100000000 values" in rd.stderr, rd.stderr
+
+
+def test_bore_profile_of_a_real_bore_run(tmp_path):
+    keys = subprocess.run([BIN, "keys"], capture_output=True, text=True, check=True).stdout
+    if "`metrics.kind`" not in keys:
+        pytest.skip("this sphmovie has no metrics.kind")
+    out = tmp_path / "bore"
+    sets = ["particles.dx=0.05", "time.end=0.3", "time.relax=0", "output.times=[0,0.2,0.3]",
+            "output.movie=false", "output.vtk=false", "output.figure=false"]
+    r = subprocess.run([BIN, "run", str(REPO / "cases" / "bore.toml"), "-o", str(out),
+                        *[a for s in sets for a in ("--set", s)]],
+                       capture_output=True, text=True, cwd=REPO, timeout=240)
+    assert r.returncode == 0, r.stdout + r.stderr
+    png = tmp_path / "profile.png"
+    r = subprocess.run([BIN, "plot", str(out), "--bore-profile", "-o", str(png)],
+                       capture_output=True, text=True, timeout=240)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert png.stat().st_size > 10_000
+
+
+def test_bore_profile_refuses_a_dam_break(real_run, tmp_path, capsys):
+    assert main(["bore-profile", "-q", str(real_run.dir), "--out", str(tmp_path / "x.png")]) == 2
+    assert "is a dam_break run" in capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()
