@@ -158,6 +158,7 @@ nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::stri
     for (int p = 0; p < PhaseTimes::Count; ++p)
         phases[std::string(PhaseTimes::names[p])] = sim.phaseTimes().seconds[p];
     j["solver_seconds"] = phases;
+    j["neighbour_builds"] = sim.neighbourBuilds();
     nlohmann::json errors = nlohmann::json::object(), meaning = nlohmann::json::object();
     for (const ErrorMetric& e : errorMetrics(sc, rows)) {
         errors[e.name] = std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json();

@@ -42,6 +42,9 @@ public:
 
     double time() const { return time_; }
     std::int64_t steps() const { return steps_; }
+    /// Verlet-list builds of the fluid neighbours in this process (the rest of the rate
+    /// evaluations reuse the list).
+    std::size_t neighbourBuilds() const { return evaluator_.fluidNeighbours().builds(); }
     double lastDt() const { return last_dt_; }
     StepLimit lastLimit() const { return last_limit_; }
     /// Steps limited by each criterion so far (indexed by StepLimit).
