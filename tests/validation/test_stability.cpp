@@ -1,4 +1,4 @@
-// Numerical stability at the extremes (issue "speed/accuracy trade", item 6). Each test runs a
+// Numerical stability at the extremes. Each test runs a
 // small case through the run driver and states its expected outcome, measured on this code and
 // written down before the assertion. Mostly the dam break at dx = 0.02 m (625 fluid particles),
 // relaxed 0.1 s and run to 0.4 s (past the front's arrival at the obstacle), so that the suite

@@ -1,5 +1,5 @@
-// Diagnosis of the fluid layer that stands on the dam break's left wall (issue 12) and of the
-// hydrostatic tank's high bottom pressure: the forces per unit mass on the particles next to a
+// Diagnosis of the fluid layer that stands on the dam break's left wall with eq. (7) walls and of
+// the hydrostatic tank's high bottom pressure: the forces per unit mass on the particles next to a
 // wall, by term, from the pair terms of physics.hpp summed over every neighbour, and the kernel
 // truncation there. Prints tables (docs/WALLS.md quotes them) and asserts that the terms add up to
 // the solver's own rates (so the decomposition is the model's), plus the properties of the
