@@ -433,12 +433,17 @@ private:
 constexpr double kMaxParticles = 2e7;
 constexpr double kMaxEvents = 1e6;
 
-/// Hydrostatic density of row j of a block whose rows stand at heights `rows` (the surface half
-/// a row spacing above the top row).
-double rowDensity(const std::vector<double>& rows, std::size_t j, double dx,
-                  const PhysicsParams& ph) {
+/// Hydrostatic densities of a block's rows standing at heights `rows` (the surface half a row
+/// spacing above the top row).
+std::vector<double> rowDensities(const std::vector<double>& rows, double dx,
+                                 const PhysicsParams& ph) {
+    std::vector<double> rho(rows.size());
+    if (rows.empty())
+        return rho;
     const double surface = rows.back() + 0.5 * dx;
-    return densityFromPressure(ph.rho0 * ph.gravity * (surface - rows[j]), ph);
+    for (std::size_t j = 0; j < rows.size(); ++j)
+        rho[j] = densityFromPressure(ph.rho0 * ph.gravity * (surface - rows[j]), ph);
+    return rho;
 }
 
 /// Heights of a block's rows, compressed to their hydrostatic density: with every particle's
@@ -456,14 +461,9 @@ std::vector<double> compressedRows(double y0, std::size_t ny, double dx, const P
     if (ny == 0 || !(ph.gravity > 0))
         return rows;
     for (int pass = 0; pass < 3; ++pass) { // the densities depend on the compressed surface
-        std::vector<double> next(ny);
-        next[0] = rows[0];
-        for (std::size_t j = 1; j < ny; ++j) {
-            const double below = ph.rho0 / rowDensity(rows, j - 1, dx, ph);
-            const double here = ph.rho0 / rowDensity(rows, j, dx, ph);
-            next[j] = next[j - 1] + 0.5 * dx * (below + here);
-        }
-        rows = std::move(next);
+        const std::vector<double> rho = rowDensities(rows, dx, ph);
+        for (std::size_t j = 1; j < ny; ++j)
+            rows[j] = rows[j - 1] + 0.5 * dx * (ph.rho0 / rho[j - 1] + ph.rho0 / rho[j]);
     }
     return rows;
 }
@@ -818,11 +818,12 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     std::vector<std::uint8_t> fluid_edge; // on its block's outermost row or column
     for (const Block& b : blocks) {
         const std::vector<double> rows = compressedRows(b.y0, b.ny, cfg.dx, ph);
+        const std::vector<double> rho = rowDensities(rows, cfg.dx, ph);
         for (std::size_t j = 0; j < b.ny; ++j)
             for (std::size_t i = 0; i < b.nx; ++i) {
                 const double x = b.x0 + (double(i) + 0.5) * cfg.dx;
                 fluid_pts.push_back({x, rows[j]});
-                fluid_rho.push_back(rowDensity(rows, j, cfg.dx, ph));
+                fluid_rho.push_back(rho[j]);
                 fluid_edge.push_back(i == 0 || j == 0 || i + 1 == b.nx || j + 1 == b.ny);
             }
         sc.fluid_blocks.push_back({b.x0, b.y0, b.x1, b.y1, b.nx, b.ny});
