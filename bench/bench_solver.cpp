@@ -3,6 +3,8 @@
 // Eigen::Vector2d) on the same neighbour loop.
 #include "sph/kernel.hpp"
 #include "sph/neighbour_grid.hpp"
+#include "sph/neighbour_list.hpp"
+#include "sph/rates.hpp"
 #include "sph/run/driver.hpp"
 
 #include <Eigen/Core>
@@ -47,6 +49,15 @@ void BM_Step(benchmark::State& state, const std::string& name) {
 BENCHMARK_CAPTURE(BM_Step, dam_break, std::string("dam_break"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Step, bore, std::string("bore"))->Unit(benchmark::kMillisecond);
 
+/// The shipped dam break at particle spacing `dx` (m), with no relaxation (the gate goes at
+/// t = 0) and no outputs.
+sph::Scene damBreakAt(double dx) {
+    return sph::loadScene(kCases + "dam_break.toml",
+                          {sph::parseOverride("particles.dx=" + std::to_string(dx)),
+                           sph::parseOverride("time.relax=0"),
+                           sph::parseOverride("output.times=[]")});
+}
+
 /// Throughput on the dam break at a chosen dx (range(0), in micrometres) and thread count
 /// (range(1)): the shipped case with no relaxation (the gate goes at t = 0), timed over its
 /// first 40 steps (10 at 1 M particles), so every resolution is measured in the same physical
@@ -56,12 +67,8 @@ BENCHMARK_CAPTURE(BM_Step, bore, std::string("bore"))->Unit(benchmark::kMillisec
 /// the process's resident memory per particle. The 1 M-particle point is dx = 500 um
 /// (1000 x 1000 fluid particles in the 0.5 m column).
 void BM_DamBreak(benchmark::State& state) {
-    const double dx = double(state.range(0)) * 1e-6;
     omp_set_num_threads(int(state.range(1)));
-    const sph::Scene scene =
-        sph::loadScene(kCases + "dam_break.toml",
-                       {sph::parseOverride("particles.dx=" + std::to_string(dx)),
-                        sph::parseOverride("time.relax=0"), sph::parseOverride("output.times=[]")});
+    const sph::Scene scene = damBreakAt(double(state.range(0)) * 1e-6);
     sph::run::Driver driver(scene);
     sph::Simulation& sim = driver.simulation();
     sim.step(); // the first step builds the neighbour list from scratch
@@ -102,6 +109,34 @@ BENCHMARK(BM_DamBreak)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(10);
+
+/// The fluid neighbour list's build alone (the grid's counting sort, then every particle's
+/// search), on the dam break at dx = range(0) um at t = 0 (the lattice: the same candidates per
+/// particle as a moving flow) and range(1) threads. A run rebuilds the list every few steps
+/// (run.json's neighbour_builds): at dx = 0.01 m, 1 332 times in 5 915 steps.
+void BM_NeighbourBuild(benchmark::State& state) {
+    omp_set_num_threads(int(state.range(1)));
+    const sph::Scene scene = damBreakAt(double(state.range(0)) * 1e-6);
+    sph::run::Driver driver(scene);
+    const sph::Simulation& sim = driver.simulation();
+    const sph::ParticleSet& s = sim.particles();
+    const double h = sim.config().h();
+    sph::NeighbourList list;
+    for (auto _ : state) {
+        list.build(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
+                   sph::kNeighbourSkin * h, sim.domain());
+        benchmark::ClobberMemory();
+    }
+    state.counters["particles"] = double(s.n_fluid);
+    state.counters["particles/s"] = benchmark::Counter(
+        double(s.n_fluid) * double(state.iterations()), benchmark::Counter::kIsRate);
+    omp_set_num_threads(omp_get_num_procs());
+}
+BENCHMARK(BM_NeighbourBuild)
+    ->ArgsProduct({{10000, 5000, 500}, {1, 2}})
+    ->ArgNames({"dx_um", "threads"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 // Layout comparison on the continuity sum of the dam at t = 0.1 s: identical arithmetic, only
 // the memory layout of positions and velocities differs.

@@ -57,9 +57,12 @@ public:
     /// Rebuilds from `st` (radius, skin and box as update() takes them).
     void restore(const State& st, double radius, double skin, const Bounds& box);
 
-private:
+    /// Builds the list from scratch for these positions (update() calls it when the list is
+    /// out of date); the arguments are update()'s.
     void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                std::size_t skipped, double radius, double skin, const Bounds& box);
+
+private:
     NeighbourGrid grid_;
     /// The lists live in one buffer per building thread (each holds a contiguous range of
     /// particles); particle i's are first_[i][0 .. count_[i]). No copy into one array: the
