@@ -1,6 +1,10 @@
 #include "sph/integrator.hpp"
 
+#include "sph/parallel.hpp"
+
+#include <bit>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 // The loops are element-wise (each particle's update reads only its own values), so sharing
@@ -23,7 +27,7 @@ void save(IntegratorScratch& o, const ParticleSet& s, bool energy) {
 /// Runs f(i) for every fluid particle still in the flow, shared among the threads.
 template <class F> void forActiveFluid(const ParticleSet& s, F&& f) {
     const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         if (!s.lost[i])
@@ -64,45 +68,104 @@ void correctorFullStep(ParticleSet& s, const Rates& r, double dt, const ActiveTe
     });
 }
 
+namespace {
+
+/// `frozen ? old_value : new_value`, as a bit mask rather than a branch: the compiler turns a
+/// select whose one side is the stored value back into a conditional store, which it cannot
+/// vectorise.
+inline double unlessFrozen(std::uint8_t frozen, double old_value, double new_value) {
+    const std::uint64_t keep = 0 - static_cast<std::uint64_t>(frozen != 0);
+    return std::bit_cast<double>((std::bit_cast<std::uint64_t>(new_value) & ~keep) |
+                                 (std::bit_cast<std::uint64_t>(old_value) & keep));
+}
+
+// Leapfrog's updates as loops over [begin, end) of one quantity each, on arrays passed as
+// restrict parameters (the compiler vectorises them only then); every particle is computed and
+// the lost ones (`lost` != 0) keep their values. The arithmetic is that of one particle at a
+// time.
+
+/// out = a + c b, every particle (the half-step values; a lost particle's are not read).
+SPH_ISA_CLONES void scaledSum(std::size_t begin, std::size_t end, double* __restrict out,
+                              const double* __restrict a, double c, const double* __restrict b) {
+    for (std::size_t i = begin; i < end; ++i)
+        out[i] = a[i] + c * b[i];
+}
+
+/// out = a + c b where not lost.
+SPH_ISA_CLONES void scaledSumUnlessLost(std::size_t begin, std::size_t end,
+                                        const std::uint8_t* __restrict lost, double* __restrict out,
+                                        const double* __restrict a, double c,
+                                        const double* __restrict b) {
+    for (std::size_t i = begin; i < end; ++i)
+        out[i] = unlessFrozen(lost[i], out[i], a[i] + c * b[i]);
+}
+
+/// q += c b where not lost.
+SPH_ISA_CLONES void addScaledUnlessLost(std::size_t begin, std::size_t end,
+                                        const std::uint8_t* __restrict lost, double* __restrict q,
+                                        double c, const double* __restrict b) {
+    for (std::size_t i = begin; i < end; ++i)
+        q[i] = unlessFrozen(lost[i], q[i], q[i] + c * b[i]);
+}
+
+/// The drift, x += dt (u_half + XSPH correction) where not lost; without XSPH (`corr` null) the
+/// correction is +0.0, as the expression with the term off adds.
+template <bool kXsph>
+SPH_ISA_CLONES void driftUnlessLost(std::size_t begin, std::size_t end,
+                                    const std::uint8_t* __restrict lost, double* __restrict x,
+                                    double dt, const double* __restrict u_half,
+                                    const double* __restrict corr) {
+    for (std::size_t i = begin; i < end; ++i)
+        x[i] = unlessFrozen(lost[i], x[i], x[i] + dt * (u_half[i] + (kXsph ? corr[i] : 0.0)));
+}
+
+} // namespace
+
 void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
                        IntegratorScratch& half) {
     const std::size_t n = s.n_fluid;
     const bool energy = terms.energy, xsph = terms.xsph;
-    // The half-step velocity, density and energy, written below for every particle the kick
-    // reads back (positions are not kept: leapfrog needs no copy of them).
+    // The half-step velocity, density and energy (positions are not kept: leapfrog needs no
+    // copy of them).
     half.u.resize(n);
     half.v.resize(n);
     half.rho.resize(n);
     if (energy)
         half.e.resize(n);
     const double hdt = 0.5 * dt;
-    forActiveFluid(s, [&](std::size_t i) {
-        half.u[i] = s.u[i] + hdt * r.ax[i];
-        half.v[i] = s.v[i] + hdt * r.ay[i];
-        half.rho[i] = s.rho[i] + hdt * r.drho[i];
+    const std::uint8_t* lost = s.lost.data();
+    forRanges(n, [&](std::size_t b, std::size_t e) {
+        scaledSum(b, e, half.u.data(), s.u.data(), hdt, r.ax.data());
+        scaledSum(b, e, half.v.data(), s.v.data(), hdt, r.ay.data());
+        scaledSum(b, e, half.rho.data(), s.rho.data(), hdt, r.drho.data());
         if (energy)
-            half.e[i] = s.e[i] + hdt * r.de[i];
-        s.x[i] += dt * (half.u[i] + (xsph ? r.xu[i] : 0.0));
-        s.y[i] += dt * (half.v[i] + (xsph ? r.xv[i] : 0.0));
+            scaledSum(b, e, half.e.data(), s.e.data(), hdt, r.de.data());
+        if (xsph) {
+            driftUnlessLost<true>(b, e, lost, s.x.data(), dt, half.u.data(), r.xu.data());
+            driftUnlessLost<true>(b, e, lost, s.y.data(), dt, half.v.data(), r.xv.data());
+        } else {
+            driftUnlessLost<false>(b, e, lost, s.x.data(), dt, half.u.data(), nullptr);
+            driftUnlessLost<false>(b, e, lost, s.y.data(), dt, half.v.data(), nullptr);
+        }
         // Predicted end-of-step values for the rate evaluation.
-        s.u[i] += dt * r.ax[i];
-        s.v[i] += dt * r.ay[i];
-        s.rho[i] += dt * r.drho[i];
+        addScaledUnlessLost(b, e, lost, s.u.data(), dt, r.ax.data());
+        addScaledUnlessLost(b, e, lost, s.v.data(), dt, r.ay.data());
+        addScaledUnlessLost(b, e, lost, s.rho.data(), dt, r.drho.data());
         if (energy)
-            s.e[i] += dt * r.de[i];
+            addScaledUnlessLost(b, e, lost, s.e.data(), dt, r.de.data());
     });
 }
 
 void leapfrogKick(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
                   const IntegratorScratch& half) {
-    const bool energy = terms.energy;
     const double hdt = 0.5 * dt;
-    forActiveFluid(s, [&](std::size_t i) {
-        s.u[i] = half.u[i] + hdt * r.ax[i];
-        s.v[i] = half.v[i] + hdt * r.ay[i];
-        s.rho[i] = half.rho[i] + hdt * r.drho[i];
-        if (energy)
-            s.e[i] = half.e[i] + hdt * r.de[i];
+    const std::uint8_t* lost = s.lost.data();
+    forRanges(s.n_fluid, [&](std::size_t b, std::size_t e) {
+        scaledSumUnlessLost(b, e, lost, s.u.data(), half.u.data(), hdt, r.ax.data());
+        scaledSumUnlessLost(b, e, lost, s.v.data(), half.v.data(), hdt, r.ay.data());
+        scaledSumUnlessLost(b, e, lost, s.rho.data(), half.rho.data(), hdt, r.drho.data());
+        if (terms.energy)
+            scaledSumUnlessLost(b, e, lost, s.e.data(), half.e.data(), hdt, r.de.data());
     });
 }
 

@@ -1,5 +1,7 @@
 #include "sph/neighbour_list.hpp"
 
+#include "sph/parallel.hpp"
+
 #include <algorithm>
 #include <omp.h>
 
@@ -11,7 +13,9 @@ bool NeighbourList::update(const double* x, const double* y, std::size_t n,
     if (valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_) {
         const double limit2 = 0.25 * skin * skin;
         double moved2 = 0; // a maximum: the same whatever the threads' shares
-#pragma omp parallel for schedule(static) reduction(max : moved2)
+#pragma omp parallel for schedule(static)                                                          \
+    reduction(max                                                                                  \
+              : moved2) if (static_cast <std::ptrdiff_t>(n) >= kParallelMinParticles)
         for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
             const auto i = static_cast<std::size_t>(ii);
             if (skip && skip[i])

@@ -1,5 +1,6 @@
 #include "sph/rates.hpp"
 
+#include "sph/parallel.hpp"
 #include "sph/physics.hpp"
 
 #include <algorithm>
@@ -10,16 +11,8 @@
 namespace sph {
 namespace {
 
-// The pair loops' bodies are compiled twice on x86-64 with GCC: for any x86-64 and for AVX2
-// (chosen at run time by the CPU, through an ifunc). Floating-point contraction is off for the
-// whole library (solver/CMakeLists.txt), so AVX2 only changes the encoding (three-operand VEX
-// instructions, no FMA): both give the same bits, on every CPU. Measured on the dam break:
-// bench/README.md.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SPH_NO_ISA_CLONES)
-#define SPH_ISA_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define SPH_ISA_CLONES
-#endif
+// The pair loops' bodies are compiled for any x86-64 and for AVX2 (SPH_ISA_CLONES,
+// parallel.hpp); bench/run.sh measures them.
 
 /// Particles per chunk of a parallel pair loop. Which thread runs a chunk changes no result:
 /// every particle's sums are its own, in the order of its neighbour list.
@@ -244,46 +237,42 @@ void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const Neighbou
     const Kernel k(cfg.h());
     const PhysicsParams& ph = cfg.physics;
     const double support2 = k.support() * k.support();
-    const auto nb = static_cast<std::ptrdiff_t>(s.nBoundary());
     rho_w.assign(s.nBoundary(), ph.rho0);
     p_over_rho2_w.assign(s.nBoundary(), 0.0);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t bb = 0; bb < nb; ++bb) {
-        const auto b = static_cast<std::size_t>(bb);
-        const std::size_t w = s.n_fluid + b;
-        if (s.lost[w])
-            continue;
-        double num = 0, den = 0;
-        fluid_grid.forEachCandidate(s.x[w], s.y[w], [&](std::size_t f) {
-            if (s.lost[f])
-                return;
-            const double dx = s.x[w] - s.x[f], dy = s.y[w] - s.y[f], r2 = dx * dx + dy * dy;
-            if (r2 >= support2)
-                return;
-            const double W = k.W(std::sqrt(r2));
-            num += wallPressureSummand(pressure[f], s.rho[f], ph.gravity, dy, W);
-            den += W;
-        });
-        const double p = wallPressure(num, den);
-        rho_w[b] = densityFromPressure(p, ph);
-        p_over_rho2_w[b] = pressureOverDensity2(p, rho_w[b]);
-    }
+    // In chunks: the wall particles away from the water have no work.
+    forChunks(s.nBoundary(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t b = begin; b < end; ++b) {
+            const std::size_t w = s.n_fluid + b;
+            if (s.lost[w])
+                continue;
+            double num = 0, den = 0;
+            fluid_grid.forEachCandidate(s.x[w], s.y[w], [&](std::size_t f) {
+                if (s.lost[f])
+                    return;
+                const double dx = s.x[w] - s.x[f], dy = s.y[w] - s.y[f], r2 = dx * dx + dy * dy;
+                if (r2 >= support2)
+                    return;
+                const double W = k.W(std::sqrt(r2));
+                num += wallPressureSummand(pressure[f], s.rho[f], ph.gravity, dy, W);
+                den += W;
+            });
+            const double p = wallPressure(num, den);
+            rho_w[b] = densityFromPressure(p, ph);
+            p_over_rho2_w[b] = pressureOverDensity2(p, rho_w[b]);
+        }
+    });
 }
 
 /// The wall particles' share of each fluid particle's pressure and continuity sums: the same
 /// pair terms as between fluid particles (momentumPair with pressurePair, continuityPair), with
-/// the wall's mass rho_w V_w, at rest. Added to `out`.
+/// the wall's mass rho_w V_w, at rest. Added to `out`; wallRange does particles [begin, end).
 template <class Kernel>
-void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& wall_grid,
-                      const std::vector<double>& p_over_rho2, const std::vector<double>& volume,
-                      const std::vector<double>& rho_w, const std::vector<double>& p_over_rho2_w,
-                      Rates& out) {
-    const Kernel k(cfg.h());
-    const double support2 = k.support() * k.support();
-    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
+SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const ParticleSet& s,
+                              const Kernel& k, double support2, const NeighbourGrid& wall_grid,
+                              const std::vector<double>& p_over_rho2,
+                              const std::vector<double>& volume, const std::vector<double>& rho_w,
+                              const std::vector<double>& p_over_rho2_w, Rates& out) {
+    for (std::size_t i = begin; i < end; ++i) {
         if (s.lost[i])
             continue;
         const double xi = s.x[i], yi = s.y[i], rhoi = s.rho[i];
@@ -314,6 +303,20 @@ void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const Neigh
         out.ay[i] += ay;
         out.drho[i] += rhoi * div;
     }
+}
+
+template <class Kernel>
+void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& wall_grid,
+                      const std::vector<double>& p_over_rho2, const std::vector<double>& volume,
+                      const std::vector<double>& rho_w, const std::vector<double>& p_over_rho2_w,
+                      Rates& out) {
+    const Kernel k(cfg.h());
+    const double support2 = k.support() * k.support();
+    // In chunks, like the fluid pairs: only the particles near a wall have work here.
+    forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
+        wallRange(begin, end, s, k, support2, wall_grid, p_over_rho2, volume, rho_w, p_over_rho2_w,
+                  out);
+    });
 }
 
 /// Calls f.template operator()<b1, b2, ...>() with the runtime flags turned into template ones.
@@ -375,10 +378,11 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     const std::size_t nf = s.n_fluid;
     {
         PhaseTimer t(times, PhaseTimes::Neighbours);
-        std::size_t lost = 0;
-#pragma omp parallel for schedule(static) reduction(+ : lost)
-        for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(nf); ++i)
-            lost += s.lost[static_cast<std::size_t>(i)];
+        // One byte a particle, summed by vector instructions: cheaper than a parallel loop's
+        // start and join even at a million particles.
+        const auto lost = static_cast<std::size_t>(
+            std::count_if(s.lost.begin(), s.lost.begin() + static_cast<std::ptrdiff_t>(nf),
+                          [](std::uint8_t l) { return l != 0; }));
         fluid_list_.update(s.x.data(), s.y.data(), nf, s.lost.data(), lost, 2.0 * cfg_.h(),
                            kNeighbourSkin * cfg_.h(), box_);
     }
@@ -387,7 +391,8 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         pressure_.resize(nf);
         p_over_rho2_.resize(nf);
         inv_rho_.resize(nf);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (static_cast <std::ptrdiff_t>(nf) >=                  \
+                                              kParallelMinParticles)
         for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(nf); ++ii) {
             const auto i = static_cast<std::size_t>(ii);
             pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);

@@ -1,6 +1,7 @@
 #include "sph/shifting.hpp"
 
 #include "sph/kernel.hpp"
+#include "sph/parallel.hpp"
 #include "sph/physics.hpp"
 
 #include <algorithm>
@@ -133,7 +134,7 @@ void Shifter::apply(ParticleSet& s, double dt, const NeighbourList& nbrs,
         v->resize(nf);
     const double m = cfg_.mass();
     const auto n = static_cast<std::ptrdiff_t>(nf);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::ptrdiff_t ii = 0; ii < n; ++ii)
         volume_[static_cast<std::size_t>(ii)] = m / s.rho[static_cast<std::size_t>(ii)];
     if (cfg_.physics.kernel == KernelType::CubicSpline) {
@@ -148,7 +149,7 @@ void Shifter::apply(ParticleSet& s, double dt, const NeighbourList& nbrs,
                                                 linv_, gx_, gy_, dx_, dy_);
     }
     // The move, after every shift is known (the sums read the neighbours' old positions).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         s.x[i] += dx_[i];

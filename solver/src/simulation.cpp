@@ -2,6 +2,7 @@
 
 #include "sph/error.hpp"
 #include "sph/integrator.hpp"
+#include "sph/parallel.hpp"
 #include "sph/physics.hpp"
 
 #include <cmath>
@@ -43,7 +44,9 @@ double Simulation::allowedDt(StepLimit* limit) const {
     const double h = cfg_.h();
     double umax2 = 0, amax2 = 0; // maxima: the same whatever the threads' shares
     const auto n = static_cast<std::ptrdiff_t>(state_.n_fluid);
-#pragma omp parallel for schedule(static) reduction(max : umax2, amax2)
+#pragma omp parallel for schedule(static)                                                          \
+    reduction(max                                                                                  \
+              : umax2, amax2) if (n >= kParallelMinParticles)
     for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         if (state_.lost[i])
@@ -184,7 +187,7 @@ void Simulation::checkGuards() {
     // from particle 0. (The minimum index is the same whatever the threads' shares.)
     std::size_t first = n;
     const auto nn = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) reduction(min : first)
+#pragma omp parallel for schedule(static) reduction(min : first) if (nn >= kParallelMinParticles)
     for (std::ptrdiff_t ii = 0; ii < nn; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         if (!state_.lost[i] &&

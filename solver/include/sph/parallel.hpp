@@ -1,0 +1,41 @@
+#pragma once
+// When a loop over the particles is worth a team of threads, and the vector instructions its
+// body may be compiled for.
+#include <cstddef>
+#include <omp.h>
+
+namespace sph {
+
+/// Element-wise loops (each particle's update reads only its own values: the integrator's
+/// stages, the pressures, the step size's maxima, the guards' scan, the Verlet list's check)
+/// run on one thread below this many particles, with `#pragma omp parallel for if (n >=
+/// kParallelMinParticles)` or forRanges. Such a loop costs a few ns a particle, so below it a
+/// loop takes about as long as starting and joining a team of threads, and every team is a
+/// barrier that a thread preempted by another process holds up (a loaded 2-core machine ran the
+/// dam break 100 times slower with every loop shared). The pair loops (100 ns and more a
+/// particle) always share their work. Which loops run on one thread changes no result: the loops
+/// are element-wise and their reductions are maxima, minima and counts.
+inline constexpr std::ptrdiff_t kParallelMinParticles = 20000;
+
+/// Runs f(begin, end) over [0, n), one contiguous range per thread (all of it on the calling
+/// thread below kParallelMinParticles), for element-wise loop bodies.
+template <class F> void forRanges(std::size_t n, F&& f) {
+#pragma omp parallel if (static_cast <std::ptrdiff_t>(n) >= kParallelMinParticles)
+    {
+        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        f(n * t / nt, n * (t + 1) / nt);
+    }
+}
+
+} // namespace sph
+
+// Loop bodies compiled twice on x86-64 with GCC: for any x86-64 and for AVX2 (chosen at run time
+// by the CPU, through an ifunc). Floating-point contraction is off for the whole library
+// (solver/CMakeLists.txt), so AVX2 only changes the encoding (three-operand VEX instructions,
+// wider vectors, no FMA): both give the same bits, on every CPU.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SPH_NO_ISA_CLONES)
+#define SPH_ISA_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SPH_ISA_CLONES
+#endif
