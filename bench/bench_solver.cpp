@@ -20,18 +20,21 @@ namespace {
 
 const std::string kCases = std::string(SPH_SOURCE_DIR) + "/cases/";
 
-/// A case relaxed briefly and run to t = 0.1 s by the run driver, so the step is measured on a
-/// moving flow.
+/// A case relaxed briefly and run to t = `t_end` s (0.1 s unless given) by the run driver, so
+/// the step is measured on a moving flow; `extra` are further --set overrides.
 struct MovingCase {
     std::unique_ptr<sph::Scene> scene; // the driver keeps a reference: it must not move
     std::unique_ptr<sph::run::Driver> driver;
     sph::Simulation* operator->() { return &driver->simulation(); }
 };
-MovingCase movingCase(const std::string& name) {
-    MovingCase c{std::make_unique<sph::Scene>(sph::loadScene(
-                     kCases + name + ".toml",
-                     {sph::parseOverride("time.relax=0.05"), sph::parseOverride("time.end=0.1"),
-                      sph::parseOverride("output.times=[]")})),
+MovingCase movingCase(const std::string& name, double t_end = 0.1,
+                      const std::vector<std::string>& extra = {}) {
+    std::vector<sph::Override> overrides = {sph::parseOverride("time.relax=0.05"),
+                                            sph::parseOverride("time.end=" + std::to_string(t_end)),
+                                            sph::parseOverride("output.times=[]")};
+    for (const auto& e : extra)
+        overrides.push_back(sph::parseOverride(e));
+    MovingCase c{std::make_unique<sph::Scene>(sph::loadScene(kCases + name + ".toml", overrides)),
                  nullptr};
     c.driver = std::make_unique<sph::run::Driver>(*c.scene);
     c.driver->run();
@@ -111,20 +114,28 @@ BENCHMARK(BM_DamBreak)
     ->Iterations(10);
 
 /// The fluid neighbour list's build alone (the grid's counting sort, then every particle's
-/// search), on the dam break at dx = range(0) um at t = 0 (the lattice: the same candidates per
-/// particle as a moving flow) and range(1) threads. A run rebuilds the list every few steps
-/// (run.json's neighbour_builds): at dx = 0.01 m, 1 332 times in 5 915 steps.
+/// search), on the dam break at dx = range(0) um and range(1) threads, at t = range(2) ms: a
+/// moving flow (run there first, after a 0.05 s relaxation), or at t = 0 the loaded lattice, whose
+/// regular pattern of neighbours within reach a branch predictor learns (a moving flow's it
+/// does not). A run rebuilds the list every few steps (run.json's neighbour_builds): at dx =
+/// 0.01 m, 1 332 times in 5 915 steps.
 void BM_NeighbourBuild(benchmark::State& state) {
     omp_set_num_threads(int(state.range(1)));
-    const sph::Scene scene = damBreakAt(double(state.range(0)) * 1e-6);
-    sph::run::Driver driver(scene);
-    const sph::Simulation& sim = driver.simulation();
-    const sph::ParticleSet& s = sim.particles();
-    const double h = sim.config().h();
+    const double dx = double(state.range(0)) * 1e-6;
+    MovingCase c;
+    if (state.range(2) > 0) {
+        c = movingCase("dam_break", double(state.range(2)) * 1e-3,
+                       {"particles.dx=" + std::to_string(dx)});
+    } else {
+        c.scene = std::make_unique<sph::Scene>(damBreakAt(dx));
+        c.driver = std::make_unique<sph::run::Driver>(*c.scene);
+    }
+    const sph::ParticleSet& s = c->particles();
+    const double h = c->config().h();
     sph::NeighbourList list;
     for (auto _ : state) {
         list.build(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
-                   sph::kNeighbourSkin * h, sim.domain());
+                   sph::kNeighbourSkin * h, c->domain());
         benchmark::ClobberMemory();
     }
     state.counters["particles"] = double(s.n_fluid);
@@ -133,8 +144,13 @@ void BM_NeighbourBuild(benchmark::State& state) {
     omp_set_num_threads(omp_get_num_procs());
 }
 BENCHMARK(BM_NeighbourBuild)
-    ->ArgsProduct({{10000, 5000, 500}, {1, 2}})
-    ->ArgNames({"dx_um", "threads"})
+    ->ArgsProduct({{10000, 5000}, {1, 2}, {0, 300}})
+    ->ArgNames({"dx_um", "threads", "t_ms"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK(BM_NeighbourBuild)
+    ->ArgsProduct({{500}, {1, 2}, {0}})
+    ->ArgNames({"dx_um", "threads", "t_ms"})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 

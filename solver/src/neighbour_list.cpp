@@ -12,15 +12,16 @@ bool NeighbourList::update(const double* x, const double* y, std::size_t n,
                            double skin, const Bounds& box) {
     if (valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_) {
         const double limit2 = 0.25 * skin * skin;
+        const std::uint32_t* sorted = grid_.sorted().data();
+        const auto m = static_cast<std::ptrdiff_t>(xs_.size());
         double moved2 = 0; // a maximum: the same whatever the threads' shares
-#pragma omp parallel for schedule(static)                                                          \
-    reduction(max                                                                                  \
-              : moved2) if (static_cast <std::ptrdiff_t>(n) >= kParallelMinParticles)
-        for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (m >= kParallelMinParticles)
+        for (std::ptrdiff_t kk = 0; kk < m; ++kk) {
+            const auto k = static_cast<std::size_t>(kk);
+            const std::size_t i = sorted[k];
             if (skip && skip[i])
                 continue;
-            const double dx = x[i] - x0_[i], dy = y[i] - y0_[i];
+            const double dx = x[i] - xs_[k], dy = y[i] - ys_[k];
             moved2 = std::max(moved2, dx * dx + dy * dy);
         }
         if (moved2 <= limit2)
@@ -28,6 +29,21 @@ bool NeighbourList::update(const double* x, const double* y, std::size_t n,
     }
     build(x, y, n, skip, skipped, radius, skin, box);
     return true;
+}
+
+NeighbourList::State NeighbourList::state() const {
+    State st{{}, {}, skip0_, skipped_, valid_};
+    if (!valid_)
+        return st;
+    // Back to particle order; a skipped particle's entry is 0 (a build never reads it).
+    st.x0.assign(n_, 0.0);
+    st.y0.assign(n_, 0.0);
+    const std::vector<std::uint32_t>& sorted = grid_.sorted();
+    for (std::size_t k = 0; k < sorted.size(); ++k) {
+        st.x0[sorted[k]] = xs_[k];
+        st.y0[sorted[k]] = ys_[k];
+    }
+    return st;
 }
 
 void NeighbourList::restore(const State& st, double radius, double skin, const Bounds& box) {
@@ -43,51 +59,76 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
                           std::size_t skipped, double radius, double skin, const Bounds& box) {
     const double reach = radius + skin, reach2 = reach * reach;
     grid_.build(x, y, n, skip, reach, box);
+    const std::uint32_t* sorted = grid_.sorted().data();
+    const auto m = static_cast<std::ptrdiff_t>(grid_.sorted().size());
+    xs_.resize(grid_.sorted().size());
+    ys_.resize(grid_.sorted().size());
     count_.assign(n, 0);
-    auto visit = [&](std::size_t i, auto&& emit) {
-        if (skip && skip[i])
-            return;
-        const double xi = x[i], yi = y[i];
-        grid_.forEachCandidate(xi, yi, [&](std::size_t j) {
-            const double dx = xi - x[j], dy = yi - y[j];
-            if (j != i && dx * dx + dy * dy < reach2)
-                emit(j);
-        });
-    };
+    offset_.resize(n);
+    first_.resize(n);
+    double* __restrict xs = xs_.data();
+    double* __restrict ys = ys_.data();
     // One search per particle: each thread appends the lists of its own contiguous range of
     // particles to its own buffer, which then stays the storage of those lists. A particle's
     // list is in grid order whatever the thread count, so the sums over it are too.
-    offset_.resize(n);
-    first_.resize(n);
 #pragma omp parallel
     {
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t kk = 0; kk < m; ++kk) {
+            const auto k = static_cast<std::size_t>(kk);
+            xs[k] = x[sorted[k]];
+            ys[k] = y[sorted[k]];
+        }
         const auto nt = static_cast<std::size_t>(omp_get_num_threads());
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
         parts_.resize(nt);
         std::vector<std::uint32_t>& part = parts_[t];
-        // Grown by push_back, a buffer can hold up to twice its list: from the second build
-        // on it is sized to the last list plus 10 % instead (lists change little between
-        // builds), which keeps the list's memory near 4 bytes per entry.
+        // The buffer is written through a pointer, with room made for a particle's candidates
+        // before its search. From the second build on it starts at the last list plus 10 %
+        // (lists change little between builds), which keeps the list's memory near 4 bytes per
+        // entry; a buffer that had grown to more than 1.25 times its list is given back.
         const std::size_t last = part.size();
         if (last > 0 && part.capacity() > last + last / 4) {
             part.clear();
             part.shrink_to_fit();
-            part.reserve(last + last / 10);
         }
-        part.clear();
         const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+        part.resize(std::max(last + last / 10, (end - begin) * 8 + kListPadding));
+        std::size_t used = 0;
         for (std::size_t i = begin; i < end; ++i) {
-            offset_[i] = static_cast<std::uint32_t>(part.size());
-            visit(i, [&](std::size_t j) { part.push_back(static_cast<std::uint32_t>(j)); });
-            count_[i] = static_cast<std::uint32_t>(part.size()) - offset_[i];
+            offset_[i] = static_cast<std::uint32_t>(used);
+            if (skip && skip[i])
+                continue;
+            const double xi = x[i], yi = y[i];
+            std::size_t candidates = 0;
+            grid_.forEachCandidateRun(
+                xi, yi, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+            if (used + candidates > part.size())
+                part.resize(std::max(part.size() + part.size() / 2, used + candidates));
+            std::uint32_t* out = part.data() + used;
+            std::size_t c = 0;
+            // Branch-free: every candidate is written, and the next one overwrites it unless
+            // it is within reach (the same test, on the same values, as a search through x, y).
+            // In a moving flow which candidates are within reach follows no pattern, and a
+            // branch on it was mispredicted often enough to make a build 3 times slower than on
+            // the lattice (BM_NeighbourBuild).
+            grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
+                for (std::uint32_t k = b; k < e; ++k) {
+                    const double dx = xi - xs[k], dy = yi - ys[k];
+                    const std::uint32_t j = sorted[k];
+                    out[c] = j;
+                    c += static_cast<std::size_t>((dx * dx + dy * dy < reach2) & (j != i));
+                }
+            });
+            count_[i] = static_cast<std::uint32_t>(c);
+            used += c;
         }
+        part.resize(used);
         part.insert(part.end(), kListPadding, 0); // see list()
         for (std::size_t i = begin; i < end; ++i) // the buffer no longer moves
             first_[i] = part.data() + offset_[i];
     }
-    x0_.assign(x, x + n);
-    y0_.assign(y, y + n);
     if (skip)
         skip0_.assign(skip, skip + n);
     else

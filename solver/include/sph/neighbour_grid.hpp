@@ -39,15 +39,24 @@ public:
     /// Calls f(j) for every particle j in the 3x3 cells around (px, py), including the particle
     /// itself if it is in the grid. The caller does the distance test.
     template <class F> void forEachCandidate(double px, double py, F&& f) const {
+        forEachCandidateRun(px, py, [&](std::uint32_t begin, std::uint32_t end) {
+            for (std::uint32_t k = begin; k < end; ++k)
+                f(static_cast<std::size_t>(sorted_[k]));
+        });
+    }
+    /// The same candidates as runs of the grid order: f(begin, end) for each row of the 3x3
+    /// block, whose particles are sorted()[begin .. end), in the order forEachCandidate visits
+    /// them. For loops over copies of the particles' data kept in grid order.
+    template <class F> void forEachCandidateRun(double px, double py, F&& f) const {
         const int cx = cellX(px), cy = cellY(py);
         const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
         for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy) {
-            const std::uint32_t begin = start_[static_cast<std::size_t>(yy) * nx_ + x_lo];
-            const std::uint32_t end = start_[static_cast<std::size_t>(yy) * nx_ + x_hi + 1];
-            for (std::uint32_t k = begin; k < end; ++k)
-                f(static_cast<std::size_t>(sorted_[k]));
+            const std::size_t row = static_cast<std::size_t>(yy) * nx_;
+            f(start_[row + x_lo], start_[row + x_hi + 1]);
         }
     }
+    /// The particles in the grid, grouped by cell (row by row), in index order within a cell.
+    const std::vector<std::uint32_t>& sorted() const { return sorted_; }
 
 private:
     int cellX(double px) const {

@@ -53,7 +53,7 @@ public:
         std::size_t skipped = 0;
         bool valid = false;
     };
-    State state() const { return {x0_, y0_, skip0_, skipped_, valid_}; }
+    State state() const;
     /// Rebuilds from `st` (radius, skin and box as update() takes them).
     void restore(const State& st, double radius, double skin, const Bounds& box);
 
@@ -70,7 +70,10 @@ private:
     std::vector<std::vector<std::uint32_t>> parts_;
     std::vector<const std::uint32_t*> first_;
     std::vector<std::uint32_t> count_, offset_;
-    std::vector<double> x0_, y0_;
+    /// The positions at the last build, in grid order (xs_[k] = x[grid_.sorted()[k]]): the
+    /// build's searches read them as runs of consecutive values, and update() compares them
+    /// with the current positions.
+    std::vector<double> xs_, ys_;
     std::vector<std::uint8_t> skip0_;
     std::size_t n_ = 0, skipped_ = 0, builds_ = 0;
     double radius_ = 0, skin_ = 0;
