@@ -24,14 +24,14 @@ namespace fs = std::filesystem;
 namespace sph::regress {
 
 // Both runs share these overrides: a 0.02 m lattice (a quarter of the particles of the cases'
-// 0.01 m) and a 0.1 s relaxation instead of 0.3 s keep each run around a second; 400x300
-// frames keep the references small. Everything else (physics, colour map, ranges) is the case
+// 0.01 m) and, for the bore, a 0.1 s relaxation instead of 0.3 s keep each run around a second
+// (the dam break has none, as its case file); 400x300 frames keep the references small. Everything else (physics, colour map, ranges) is the case
 // file's, so a change of the defaults shows up here -- and the update mode follows it.
 const RunSpec& damBreak() {
     static const RunSpec s{
         "dam_break",
         "cases/dam_break.toml",
-        {"particles.dx=0.02", "time.relax=0.1", "output.width=400", "output.height=300"},
+        {"particles.dx=0.02", "output.width=400", "output.height=300"},
         {0.0, 0.1, 0.29, 0.3},
         {0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3}};
     return s;
@@ -72,7 +72,7 @@ RunResult runCase(const RunSpec& spec, const std::vector<std::string>& extra_set
 
     // The run is the CLI's: the same driver, with the frame times as the plan's figure panels
     // and the last time as its end, so e.g.
-    //   sphmovie run cases/dam_break.toml --set particles.dx=0.02 --set time.relax=0.1
+    //   sphmovie run cases/dam_break.toml --set particles.dx=0.02
     //     --set output.width=400 --set output.height=300 --set time.end=0.3
     //     --set 'output.times=[0, 0.1, 0.29, 0.3]'      (one command line)
     // writes the rows of dam_break_metrics.csv (among its others) into its metrics.csv.

@@ -29,8 +29,8 @@ void checkFrame(const RunSpec& spec, double t) {
 
 } // namespace
 
-// Initial state after the relaxation (t = 0, gate just removed): the geometry, the particle
-// lattice, the hydrostatic pressure colours, colour bar and time label.
+// Initial state (t = 0, gate just removed; the dam break has no relaxation): the geometry, the
+// particle lattice, the hydrostatic pressure colours, colour bar and time label.
 TEST(ReferenceImages, DamBreakInitial) {
     checkFrame(damBreak(), 0.0);
 }

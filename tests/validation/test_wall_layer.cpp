@@ -351,15 +351,22 @@ void printRestPressure(const std::string& what, const RestPressure& r) {
 }
 
 TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
-    // The first figure panel (t = 0, after the relaxation) colours the column at rest by
-    // pressure. Reference: hydrostatics, p = rho0 g (surface - y), surface = the top row's top
-    // edge. Target (accuracy near walls): no fluid particle more than 10 % of rho0 g H off it,
-    // at dx = 0.01. Asserted for the case's walls (physics.wall_model = "adami"; measured 2.6 %,
-    // RMS 0.5 %); eq. (7) alone is printed, not asserted: its bottom rows are speckled (measured
-    // 29 %, RMS 3.6 % after a 0.3 s relaxation).
+    // The first figure panel (t = 0) colours the column at rest by pressure. Reference:
+    // hydrostatics, p = rho0 g (surface - y), surface = the top row's top edge. Target (accuracy
+    // near walls): no fluid particle more than 10 % of rho0 g H off it, at dx = 0.01.
+    // - The case as shipped starts from the loader's compressed hydrostatic lattice, with no
+    //   relaxation: that start is asserted (measured 0.0 %, RMS 0.0 %; a density set by the wrong
+    //   depth or EOS shows here).
+    // - The column the walls hold at rest, after a 0.1 s settling: asserted for the case's walls
+    //   (physics.wall_model = "adami"; measured 2.6 %, RMS 0.5 %); eq. (7) alone is printed, not
+    //   asserted: its bottom rows are speckled (measured 29 %, RMS 3.6 % after a 0.3 s
+    //   relaxation).
+    const RestPressure start = pressureAtRest({});
+    printRestPressure("the case's start (no relaxation)", start);
+    EXPECT_LE(start.worst, 0.10);
     for (const std::string model : {"force_only", "adami"}) {
-        const RestPressure r = pressureAtRest({"physics.wall_model=" + model});
-        printRestPressure(model + " wall", r);
+        const RestPressure r = pressureAtRest({"physics.wall_model=" + model, "time.relax=0.1"});
+        printRestPressure(model + " wall, settled 0.1 s", r);
         if (model == "adami") {
             EXPECT_LE(r.worst, 0.10);
         }
@@ -375,8 +382,8 @@ TEST(WallLayer, PressureAtRestWithShifting) {
     // force-only wall: shifting does not cure its speckle (measured 76 %, RMS 5.6 %, against 29
     // %, 3.6 % without).
     for (const std::string model : {"force_only", "adami"}) {
-        const RestPressure r =
-            pressureAtRest({"physics.wall_model=" + model, "physics.shifting=delta_plus"});
+        const RestPressure r = pressureAtRest(
+            {"physics.wall_model=" + model, "physics.shifting=delta_plus", "time.relax=0.1"});
         printRestPressure(model + " wall, delta_plus shifting", r);
         if (model == "adami") {
             EXPECT_LE(r.worst, 0.10);
