@@ -266,8 +266,8 @@ TEST(WallLayer, NoFluidStandsOnTheWalls) {
     // the far wall (front_x within 4 dx of x = 1.5 m); after that the water running up that wall
     // is a thin jet, which the metric measures too, and which is physical (printed, not
     // asserted). Asserted: the case's walls (physics.wall_model = "adami") stay within one
-    // spacing (measured 0.1 dx worst); and the control -- eq. (7) alone holds the known layer
-    // (about 5 particles high), so the metric must see more than 3 spacings there.
+    // spacing (measured 0.15 dx worst); and the control -- eq. (7) alone holds the known layer
+    // (measured 3.5 dx at t = 0.36 s), so the metric must see more than 3 spacings there.
     const double dx = 0.01, far_wall = 1.5;
     for (const std::string model : {"adami", "force_only"}) {
         const auto run = sph::testing::runCase(
@@ -359,8 +359,8 @@ TEST(WallLayer, PressureAtRestBeforeTheDamBreaks) {
     //   depth or EOS shows here).
     // - The column the walls hold at rest, after a 0.1 s settling: asserted for the case's walls
     //   (physics.wall_model = "adami"; measured 2.6 %, RMS 0.5 %); eq. (7) alone is printed, not
-    //   asserted: its bottom rows are speckled (measured 29 %, RMS 3.6 % after a 0.3 s
-    //   relaxation).
+    //   asserted: its bottom rows are speckled (measured 94 %, RMS 6.0 %; 29 %, RMS 3.6 % after
+    //   0.3 s).
     const RestPressure start = pressureAtRest({});
     printRestPressure("the case's start (no relaxation)", start);
     EXPECT_LE(start.worst, 0.10);
