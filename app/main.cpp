@@ -320,7 +320,30 @@ CLI::Validator threadCount() {
 
 } // namespace
 
+namespace {
+
+/// How long an OpenMP thread that waits at a barrier spins before it sleeps, unless the user
+/// chose (GOMP_SPINCOUNT or OMP_WAIT_POLICY set). libgomp's default spins up to 300 000 times,
+/// which keeps a core busy for as long as a preempted thread is away: with one other busy
+/// process on a 2-core machine the default dam break ran 100 times slower (over 200 s instead of
+/// 2 s; every step has a handful of barriers). Spinning 5 000 times costs nothing measurable on a
+/// quiet machine (1.96-2.40 s against 2.14-2.29 s) and ran the loaded case in 7-10 s.
+/// (OMP_WAIT_POLICY=passive: 3 s loaded, but 3.8-4.0 s quiet.) libgomp reads the variable when it
+/// is loaded, before main, so the process sets it and runs itself again, once.
+constexpr const char* kSpinCount = "5000";
+
+void runWithBoundedSpinning(char** argv) {
+    if (std::getenv("GOMP_SPINCOUNT") || std::getenv("OMP_WAIT_POLICY"))
+        return;
+    if (setenv("GOMP_SPINCOUNT", kSpinCount, 0) != 0)
+        return;
+    execv("/proc/self/exe", argv); // returns only on failure: then run as we are
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
+    runWithBoundedSpinning(argv);
     on_exit(exitGuard, nullptr);
     CLI::App app{"sphmovie: 2D free-surface SPH (Tang & Mao boundary force) rendered headless "
                  "into figures, PNG sequences and movies",
