@@ -206,45 +206,50 @@ double boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const Neigh
     });
 }
 
-/// Wall particles' volumes (wallVolume), from the boundary particles around each one.
+/// Wall particles' volumes (wallVolume), from the boundary particles around each one, and
+/// their positions, in the wall grid's order.
 template <class Kernel>
 void wallVolumes(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& wall_grid,
-                 std::vector<double>& volume) {
+                 RateEvaluator::WallArrays& walls) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
-    const std::size_t nb = s.nBoundary();
-    volume.assign(nb, 0.0);
-    for (std::size_t b = 0; b < nb; ++b) {
-        const std::size_t w = s.n_fluid + b;
-        if (s.lost[w])
-            continue;
+    const std::vector<std::uint32_t>& order = wall_grid.sorted();
+    walls.x.resize(order.size());
+    walls.y.resize(order.size());
+    walls.volume.resize(order.size());
+    for (std::size_t q = 0; q < order.size(); ++q) {
+        const std::size_t w = order[q];
         double sum = 0;
         wall_grid.forEachCandidate(s.x[w], s.y[w], [&](std::size_t j) {
             const double dx = s.x[w] - s.x[j], dy = s.y[w] - s.y[j], r2 = dx * dx + dy * dy;
             if (r2 < support2)
                 sum += k.W(std::sqrt(r2));
         });
-        volume[b] = wallVolume(cfg.dx, cfg.boundary_spacing, sum);
+        walls.x[q] = s.x[w];
+        walls.y[q] = s.y[w];
+        walls.volume[q] = wallVolume(cfg.dx, cfg.boundary_spacing, sum);
     }
 }
 
-/// Wall pressures extrapolated from the fluid (wallPressureSummand, wallPressure) and their
-/// densities (EOS), for every active boundary particle.
+/// Wall pressures extrapolated from the fluid (wallPressureSummand, wallPressure), their
+/// densities (EOS) and what the wall-pair loop takes from them, for every active boundary
+/// particle, in the wall grid's order. (Walked like wallRange, in blocks with the terms of every
+/// candidate, it was slower: most candidates in the fluid grid's 3x3 cells are beyond the
+/// support, and the kernel is the costly part.)
 template <class Kernel>
 void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& fluid_grid,
-                   const std::vector<double>& pressure, std::vector<double>& rho_w,
-                   std::vector<double>& p_over_rho2_w) {
+                   const NeighbourGrid& wall_grid, const std::vector<double>& pressure,
+                   RateEvaluator::WallArrays& walls) {
     const Kernel k(cfg.h());
     const PhysicsParams& ph = cfg.physics;
     const double support2 = k.support() * k.support();
-    rho_w.assign(s.nBoundary(), ph.rho0);
-    p_over_rho2_w.assign(s.nBoundary(), 0.0);
+    const std::vector<std::uint32_t>& order = wall_grid.sorted();
+    for (auto* v : {&walls.rho, &walls.inv_rho, &walls.mass, &walls.p_over_rho2})
+        v->resize(order.size());
     // In chunks: the wall particles away from the water have no work.
-    forChunks(s.nBoundary(), [&](std::size_t begin, std::size_t end) {
-        for (std::size_t b = begin; b < end; ++b) {
-            const std::size_t w = s.n_fluid + b;
-            if (s.lost[w])
-                continue;
+    forChunks(order.size(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t q = begin; q < end; ++q) {
+            const std::size_t w = order[q];
             double num = 0, den = 0;
             fluid_grid.forEachCandidate(s.x[w], s.y[w], [&](std::size_t f) {
                 if (s.lost[f])
@@ -257,8 +262,11 @@ void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const Neighbou
                 den += W;
             });
             const double p = wallPressure(num, den);
-            rho_w[b] = densityFromPressure(p, ph);
-            p_over_rho2_w[b] = pressureOverDensity2(p, rho_w[b]);
+            const double rho = densityFromPressure(p, ph);
+            walls.rho[q] = rho;
+            walls.inv_rho[q] = 1.0 / rho;
+            walls.mass[q] = rho * walls.volume[q];
+            walls.p_over_rho2[q] = pressureOverDensity2(p, rho);
         }
     });
 }
@@ -266,39 +274,60 @@ void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const Neighbou
 /// The wall particles' share of each fluid particle's pressure and continuity sums: the same
 /// pair terms as between fluid particles (momentumPair with pressurePair, continuityPair), with
 /// the wall's mass rho_w V_w, at rest. Added to `out`; wallRange does particles [begin, end).
+/// Each run of a particle's candidates in the wall grid is walked like a block of fluidRange:
+/// the terms of every candidate into arrays (vectorised), then the sums in the grid's order,
+/// where a candidate beyond the support adds -0: the result of adding those within it one by
+/// one.
 template <class Kernel>
 SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const ParticleSet& s,
                               const Kernel& k, double support2, const NeighbourGrid& wall_grid,
                               const std::vector<double>& p_over_rho2,
-                              const std::vector<double>& volume, const std::vector<double>& rho_w,
-                              const std::vector<double>& p_over_rho2_w, Rates& out) {
+                              const RateEvaluator::WallArrays& walls, Rates& out) {
+    const double* __restrict wx = walls.x.data();
+    const double* __restrict wy = walls.y.data();
+    const double* __restrict wrho = walls.rho.data();
+    const double* __restrict winv = walls.inv_rho.data();
+    const double* __restrict wmass = walls.mass.data();
+    const double* __restrict wpor2 = walls.p_over_rho2.data();
+    double t_r2[kPairBlock], t_ax[kPairBlock], t_ay[kPairBlock], t_div[kPairBlock];
     for (std::size_t i = begin; i < end; ++i) {
         if (s.lost[i])
             continue;
-        const double xi = s.x[i], yi = s.y[i], rhoi = s.rho[i];
+        const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i], rhoi = s.rho[i];
+        const double pi_over = p_over_rho2[i];
         double ax = 0, ay = 0, div = 0;
         if (wall_grid.hasCandidates(xi, yi)) // most fluid particles are far from any wall
-            wall_grid.forEachCandidate(xi, yi, [&](std::size_t w) {
-                const double dx = xi - s.x[w], dy = yi - s.y[w], r2 = dx * dx + dy * dy;
-                if (r2 >= support2)
-                    return;
-                const std::size_t b = w - s.n_fluid;
-                const double mw = rho_w[b] * volume[b];
-                const FluidPair pair{.dx = dx,
-                                     .dy = dy,
-                                     .r2 = r2,
-                                     .F = kernelGradientFactor(k, std::sqrt(r2)),
-                                     .du = s.u[i],
-                                     .dv = s.v[i],
-                                     .rho_i = rhoi,
-                                     .rho_j = rho_w[b],
-                                     .inv_rho_j = 1.0 / rho_w[b]};
-                const Eigen::Vector2d a =
-                    momentumPair(pair, pressurePair(p_over_rho2[i], p_over_rho2_w[b]));
-                ax += mw * a.x();
-                ay += mw * a.y();
-                div += mw * continuityPair(pair);
-            });
+            wall_grid.forEachCandidateRun(
+                xi, yi, [&](std::uint32_t run_begin, std::uint32_t run_end) {
+                    for (std::uint32_t b0 = run_begin; b0 < run_end; b0 += kPairBlock) {
+                        const std::size_t len = std::min<std::size_t>(kPairBlock, run_end - b0);
+                        for (std::size_t c = 0; c < len; ++c) {
+                            const std::size_t q = b0 + c;
+                            const double dx = xi - wx[q], dy = yi - wy[q], r2 = dx * dx + dy * dy;
+                            const FluidPair pair{.dx = dx,
+                                                 .dy = dy,
+                                                 .r2 = r2,
+                                                 .F = kernelGradientFactor(k, std::sqrt(r2)),
+                                                 .du = ui,
+                                                 .dv = vi,
+                                                 .rho_i = rhoi,
+                                                 .rho_j = wrho[q],
+                                                 .inv_rho_j = winv[q]};
+                            const Eigen::Vector2d a =
+                                momentumPair(pair, pressurePair(pi_over, wpor2[q]));
+                            t_r2[c] = r2;
+                            t_ax[c] = wmass[q] * a.x();
+                            t_ay[c] = wmass[q] * a.y();
+                            t_div[c] = wmass[q] * continuityPair(pair);
+                        }
+                        for (std::size_t c = 0; c < len; ++c) {
+                            const bool inside = t_r2[c] < support2;
+                            ax += inside ? t_ax[c] : -0.0;
+                            ay += inside ? t_ay[c] : -0.0;
+                            div += inside ? t_div[c] : -0.0;
+                        }
+                    }
+                });
         out.ax[i] += ax;
         out.ay[i] += ay;
         out.drho[i] += rhoi * div;
@@ -307,15 +336,13 @@ SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const Particle
 
 template <class Kernel>
 void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& wall_grid,
-                      const std::vector<double>& p_over_rho2, const std::vector<double>& volume,
-                      const std::vector<double>& rho_w, const std::vector<double>& p_over_rho2_w,
-                      Rates& out) {
+                      const std::vector<double>& p_over_rho2,
+                      const RateEvaluator::WallArrays& walls, Rates& out) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
     // In chunks, like the fluid pairs: only the particles near a wall have work here.
     forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        wallRange(begin, end, s, k, support2, wall_grid, p_over_rho2, volume, rho_w, p_over_rho2_w,
-                  out);
+        wallRange(begin, end, s, k, support2, wall_grid, p_over_rho2, walls, out);
     });
 }
 
@@ -362,9 +389,9 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
         wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * cfg_.h(), box_);
         wall_grid_.markOccupied();
         if (cfg_.physics.kernel == KernelType::CubicSpline)
-            wallVolumes<CubicSplineKernel>(s, cfg_, wall_grid_, wall_volume_);
+            wallVolumes<CubicSplineKernel>(s, cfg_, wall_grid_, walls_);
         else
-            wallVolumes<WendlandC2Kernel>(s, cfg_, wall_grid_, wall_volume_);
+            wallVolumes<WendlandC2Kernel>(s, cfg_, wall_grid_, walls_);
     }
 }
 
@@ -401,11 +428,11 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         }
         if (terms_.wall_pressure) {
             if (cfg_.physics.kernel == KernelType::CubicSpline)
-                wallPressures<CubicSplineKernel>(s, cfg_, fluid_list_.grid(), pressure_, wall_rho_,
-                                                 wall_p_over_rho2_);
+                wallPressures<CubicSplineKernel>(s, cfg_, fluid_list_.grid(), wall_grid_, pressure_,
+                                                 walls_);
             else
-                wallPressures<WendlandC2Kernel>(s, cfg_, fluid_list_.grid(), pressure_, wall_rho_,
-                                                wall_p_over_rho2_);
+                wallPressures<WendlandC2Kernel>(s, cfg_, fluid_list_.grid(), wall_grid_, pressure_,
+                                                walls_);
         }
     }
     {
@@ -428,11 +455,9 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
                 boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_, out);
         if (terms_.wall_pressure) {
             if (cfg_.physics.kernel == KernelType::CubicSpline)
-                wallInteractions<CubicSplineKernel>(s, cfg_, wall_grid_, p_over_rho2_, wall_volume_,
-                                                    wall_rho_, wall_p_over_rho2_, out);
+                wallInteractions<CubicSplineKernel>(s, cfg_, wall_grid_, p_over_rho2_, walls_, out);
             else
-                wallInteractions<WendlandC2Kernel>(s, cfg_, wall_grid_, p_over_rho2_, wall_volume_,
-                                                   wall_rho_, wall_p_over_rho2_, out);
+                wallInteractions<WendlandC2Kernel>(s, cfg_, wall_grid_, p_over_rho2_, walls_, out);
         }
         out.min_boundary_distance = std::sqrt(dmin2);
     }

@@ -25,15 +25,15 @@ namespace sph::regress {
 
 // Both runs share these overrides: a 0.02 m lattice (a quarter of the particles of the cases'
 // 0.01 m) and, for the bore, a 0.1 s relaxation instead of 0.3 s keep each run around a second
-// (the dam break has none, as its case file); 400x300 frames keep the references small. Everything else (physics, colour map, ranges) is the case
-// file's, so a change of the defaults shows up here -- and the update mode follows it.
+// (the dam break has none, as its case file); 400x300 frames keep the references small. Everything
+// else (physics, colour map, ranges) is the case file's, so a change of the defaults shows up here
+// -- and the update mode follows it.
 const RunSpec& damBreak() {
-    static const RunSpec s{
-        "dam_break",
-        "cases/dam_break.toml",
-        {"particles.dx=0.02", "output.width=400", "output.height=300"},
-        {0.0, 0.1, 0.29, 0.3},
-        {0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3}};
+    static const RunSpec s{"dam_break",
+                           "cases/dam_break.toml",
+                           {"particles.dx=0.02", "output.width=400", "output.height=300"},
+                           {0.0, 0.1, 0.29, 0.3},
+                           {0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3}};
     return s;
 }
 

@@ -55,6 +55,17 @@ public:
     /// Restores `st` for the particles `s` (whose gate flags and losses it must match).
     void restore(const State& st, const ParticleSet& s);
 
+    /// The wall grid's particles in its order (wall_grid_.sorted()), so that the wall-pair loop
+    /// reads each run of a particle's candidates as consecutive values.
+    struct WallArrays {
+        std::vector<double> x, y;   ///< m, fixed from one rebuildBoundaryGrid to the next
+        std::vector<double> volume; ///< m^2 (wallVolume), the same
+        std::vector<double> rho; ///< kg/m^3, from the extrapolated pressure (EOS); each evaluate()
+        std::vector<double> inv_rho;     ///< 1 / rho (m^3/kg)
+        std::vector<double> mass;        ///< rho V (kg/m)
+        std::vector<double> p_over_rho2; ///< P_w/rho_w^2 (m^5/(kg s^2))
+    };
+
 private:
     SolverConfig cfg_;
     ActiveTerms terms_;
@@ -67,10 +78,7 @@ private:
     std::vector<double> scratch_;
     /// Active boundary particles, cell = kernel support (adami or shifting; empty otherwise).
     NeighbourGrid wall_grid_;
-    // physics.wall_model = "adami" only (empty otherwise), indexed by boundary particle - n_fluid:
-    std::vector<double> wall_volume_;      ///< m^2 (wallVolume)
-    std::vector<double> wall_rho_;         ///< kg/m^3, from the extrapolated pressure (EOS)
-    std::vector<double> wall_p_over_rho2_; ///< P_w/rho_w^2 (m^5/(kg s^2))
+    WallArrays walls_; ///< physics.wall_model = "adami" only (empty otherwise)
 };
 
 } // namespace sph
