@@ -126,6 +126,8 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
         }
         part.resize(used);
         part.insert(part.end(), kListPadding, 0); // see list()
+        if (last == 0) // the first build grew the buffer by half at a time: give back the rest
+            part.shrink_to_fit();
         for (std::size_t i = begin; i < end; ++i) // the buffer no longer moves
             first_[i] = part.data() + offset_[i];
     }
