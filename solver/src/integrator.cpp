@@ -2,6 +2,7 @@
 
 #include "sph/parallel.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -119,6 +120,17 @@ SPH_ISA_CLONES void driftUnlessLost(std::size_t begin, std::size_t end,
         x[i] = unlessFrozen(lost[i], x[i], x[i] + dt * (u_half[i] + (kXsph ? corr[i] : 0.0)));
 }
 
+/// forRanges in tiles of 2 048 particles: the one-quantity loops of a stage run tile by tile,
+/// so a tile's arrays are still in cache for the next loop (at a million particles the stage
+/// would otherwise stream every array from memory once per loop).
+template <class F> void forTiles(std::size_t n, F&& f) {
+    constexpr std::size_t kTile = 2048;
+    forRanges(n, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; t += kTile)
+            f(t, std::min(end, t + kTile));
+    });
+}
+
 } // namespace
 
 void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
@@ -134,7 +146,7 @@ void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTe
         half.e.resize(n);
     const double hdt = 0.5 * dt;
     const std::uint8_t* lost = s.lost.data();
-    forRanges(n, [&](std::size_t b, std::size_t e) {
+    forTiles(n, [&](std::size_t b, std::size_t e) {
         scaledSum(b, e, half.u.data(), s.u.data(), hdt, r.ax.data());
         scaledSum(b, e, half.v.data(), s.v.data(), hdt, r.ay.data());
         scaledSum(b, e, half.rho.data(), s.rho.data(), hdt, r.drho.data());
@@ -160,7 +172,7 @@ void leapfrogKick(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& 
                   const IntegratorScratch& half) {
     const double hdt = 0.5 * dt;
     const std::uint8_t* lost = s.lost.data();
-    forRanges(s.n_fluid, [&](std::size_t b, std::size_t e) {
+    forTiles(s.n_fluid, [&](std::size_t b, std::size_t e) {
         scaledSumUnlessLost(b, e, lost, s.u.data(), half.u.data(), hdt, r.ax.data());
         scaledSumUnlessLost(b, e, lost, s.v.data(), half.v.data(), hdt, r.ay.data());
         scaledSumUnlessLost(b, e, lost, s.rho.data(), half.rho.data(), hdt, r.drho.data());
