@@ -54,6 +54,12 @@ struct VideoWriter::Impl : detail::AvOutput {
         if (global_header) {
             c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
         }
+        // One encoding thread, the caller's: x264's frame threads and lookahead thread would
+        // otherwise keep encoding after avcodec_send_frame returns, on the cores the solver's
+        // OpenMP threads step on (each preemption stalls them at a barrier), and the movie's
+        // bytes would depend on the machine's core count (x264 with frame threads encodes
+        // differently). With one thread the same frames give the same file on every machine.
+        c->thread_count = 1;
         AVDictionary* opts = nullptr;
         if (codec->id == AV_CODEC_ID_H264) {
             av_dict_set(&opts, "crf", std::to_string(crf).c_str(), 0);
