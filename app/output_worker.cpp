@@ -64,6 +64,13 @@ void OutputWorker::drain() {
     rethrowLocked();
 }
 
+bool OutputWorker::idle() {
+    if (!threaded_)
+        return true;
+    std::lock_guard lock(m_);
+    return jobs_.empty() && !busy_;
+}
+
 void OutputWorker::loop() {
     std::unique_lock lock(m_);
     for (;;) {

@@ -16,9 +16,10 @@ namespace sph::app {
 class OutputWorker {
 public:
     /// `capacity`: jobs waiting at most (each holds a snapshot copy). `threaded = false` runs
-    /// every job at once on the posting thread (no output thread), for machines without a core
-    /// to spare: on 2 cores busy with the solver's OpenMP threads, an output thread preempts
-    /// them and they wait for each other at every loop's barrier.
+    /// every job at once on the posting thread (no output thread), for a solver on one thread
+    /// and one core. On a machine whose cores all run the solver's OpenMP threads, an output
+    /// thread beside them preempts one and the others wait for it at every loop's barrier: the
+    /// caller then lends it one of the solver's threads while it is not idle() (run_command.cpp).
     explicit OutputWorker(std::size_t capacity = 8, bool threaded = true);
     ~OutputWorker(); ///< finishes the queued jobs (their errors are dropped: call drain() first)
     OutputWorker(const OutputWorker&) = delete;
@@ -29,6 +30,8 @@ public:
     void post(std::function<void()> job);
     /// Waits until every posted job has run; rethrows a failed job's exception.
     void drain();
+    /// True when no job is queued or running (always true without a thread).
+    bool idle();
     /// Wall seconds the posting thread spent waiting for room or for a drain.
     double waitedSeconds() const { return waited_s_; }
     bool threaded() const { return threaded_; }

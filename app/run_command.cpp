@@ -180,19 +180,55 @@ private:
     }, old_term_{};
 };
 
+/// How the outputs share the cores with the solver's `solver_threads` OpenMP threads. With a core
+/// to spare, the output thread runs on it. Without one, an output thread beside the full team
+/// would preempt one of its threads and the others would wait for it at every barrier; so it
+/// borrows a thread instead: while output jobs are queued or running, the solver steps with one
+/// thread fewer (its results are bitwise the same for any thread count), and with all of them
+/// again once the output thread is idle. One thread alone: no output thread.
+enum class OutputThread { None, SpareCore, Borrowed };
+
+OutputThread outputThreadFor(int solver_threads) {
+    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+    if (solver_threads < cores)
+        return OutputThread::SpareCore;
+    return solver_threads > 1 ? OutputThread::Borrowed : OutputThread::None;
+}
+
 /// A run's outputs on a thread of their own: the snapshot and VTK files and the pictures. The
 /// output sink is made, fed and finished on that thread (it owns the GL context).
 struct Outputs {
     std::unique_ptr<OutputSink> media; // declared first: the worker stops before it goes
+    const int solver_threads;
+    const OutputThread mode;
+    int team; ///< the solver's threads now (solver_threads - 1 while a borrowed one is busy)
     OutputWorker worker;
-    /// An output thread only when the solver leaves a core free (see OutputWorker).
     Outputs(const std::filesystem::path& dir, const Scene& sc)
-        : worker(8, omp_get_max_threads() < int(std::thread::hardware_concurrency())) {
+        : solver_threads(omp_get_max_threads()), mode(outputThreadFor(solver_threads)),
+          team(solver_threads), worker(8, mode != OutputThread::None) {
         worker.post([this, dir, &sc] {
             media = std::make_unique<OutputSink>(dir, sc.output, sc.render, sc.title);
         });
     }
+    /// With a borrowed thread: the solver's team for its next step, one thread fewer while the
+    /// output thread has work.
+    void balance() {
+        if (mode != OutputThread::Borrowed)
+            return;
+        const int want = worker.idle() ? solver_threads : solver_threads - 1;
+        if (want != team) {
+            omp_set_num_threads(want);
+            team = want;
+        }
+    }
+    /// The solver's whole team back (the run's output is finished or abandoned).
+    void restoreTeam() {
+        if (team != solver_threads)
+            omp_set_num_threads(solver_threads);
+        team = solver_threads;
+    }
     ~Outputs() {
+        restoreTeam();
         try {
             worker.post([this] { media.reset(); });
             worker.drain();
@@ -218,7 +254,10 @@ public:
             const Scene& sc, std::vector<Metrics> rows = {})
         : files_(files), out_(out), progress_(progress), quiet_(quiet), sc_(sc),
           rows_(std::move(rows)) {}
-    void step(const Simulation& s) override { progress_.update(s); }
+    void step(const Simulation& s) override {
+        out_.balance();
+        progress_.update(s);
+    }
     void relaxed(const Simulation& sim) override {
         progress_.done();
         say(quiet_,
@@ -243,16 +282,19 @@ public:
             if (panel)
                 out_.media->panel(*snap);
         });
+        out_.balance();
     }
-    void checkpoint(const Simulation& sim) override {
-        out_.worker.drain(); // a checkpoint must not get ahead of the snapshots before it
-        writeCheckpoint(sim);
-    }
+    void checkpoint(const Simulation& sim) override { writeCheckpoint(sim); }
     bool stopRequested() override { return g_stop_signal != 0; }
 
+    /// Queued behind the snapshots before it (a checkpoint must not get ahead of them on disk),
+    /// so the solver steps on while they are written.
     void writeCheckpoint(const Simulation& sim) {
-        run::writeCheckpoint(run::RunFiles{files_.dir()}.checkpoint(),
-                             {run::sha256Hex(sc_.effective_toml), sim.state()});
+        auto ck = std::make_shared<const run::Checkpoint>(
+            run::Checkpoint{run::sha256Hex(sc_.effective_toml), sim.state()});
+        out_.worker.post(
+            [this, ck] { run::writeCheckpoint(run::RunFiles{files_.dir()}.checkpoint(), *ck); });
+        out_.balance();
     }
     const std::vector<Metrics>& rows() const { return rows_; }
 
@@ -336,13 +378,14 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
         written = out.finish(); // an interrupted run's movie plays, up to where it stopped
     else
         out.worker.drain(); // the snapshots up to the failure
+    out.restoreTeam();
     const OutputSink& media = *out.media;
     const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
 
     nlohmann::json j = run::runRecord(sc, sim, status, error, sink.rows());
     j.update(base);
     j["wall_s"] = wall;
-    j["threads"] = omp_get_max_threads();
+    j["threads"] = out.solver_threads;
     const SinkTimes& mt = media.times();
     j["media_seconds"] = {{"draw", mt.draw},
                           {"png", mt.png},
@@ -352,6 +395,7 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
                           {"solver_waited", out.worker.waitedSeconds()}};
     j["media_fraction"] = (mt.draw + mt.png + mt.encode + mt.figure) / std::max(wall, 1e-9);
     j["output_thread"] = out.worker.threaded();
+    j["output_thread_borrowed"] = out.mode == OutputThread::Borrowed;
     if (!media.videoCodec().empty())
         j["video_codec"] = media.videoCodec();
     if (const render::GlContext* gl = media.glContext()) {
