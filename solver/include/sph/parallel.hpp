@@ -11,11 +11,14 @@ namespace sph {
 /// run on one thread below this many particles, with `#pragma omp parallel for if (n >=
 /// kParallelMinParticles)` or forRanges. Such a loop costs a few ns a particle, so below it a
 /// loop takes about as long as starting and joining a team of threads, and every team is a
-/// barrier that a thread preempted by another process holds up (a loaded 2-core machine ran the
-/// dam break 100 times slower with every loop shared). The pair loops (100 ns and more a
-/// particle) always share their work. Which loops run on one thread changes no result: the loops
-/// are element-wise and their reductions are maxima, minima and counts.
-inline constexpr std::ptrdiff_t kParallelMinParticles = 20000;
+/// barrier that a thread preempted by another process holds up. Measured (bench_solver
+/// BM_DamBreak, 2 threads): at 20 000 the dam break at dx = 0.005 (11 634 particles) spent 10 %
+/// of its step in the integrator on one thread and ran 13.0 M particle-steps/s, at 4 096 14.3 M;
+/// at dx = 0.01 (2 500 fluid particles) one thread is as fast and keeps a run out of 5 900 x 5
+/// barriers. The pair loops (100 ns and more a particle) always share their work. Which loops
+/// run on one thread changes no result: the loops are element-wise and their reductions are
+/// maxima, minima and counts.
+inline constexpr std::ptrdiff_t kParallelMinParticles = 4096;
 
 /// Runs f(begin, end) over [0, n), one contiguous range per thread (all of it on the calling
 /// thread below kParallelMinParticles), for element-wise loop bodies.
