@@ -3,6 +3,7 @@
 #include "sph/neighbour_list.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <gtest/gtest.h>
 #include <random>
 #include <set>
@@ -131,6 +132,51 @@ TEST(NeighbourList, CoversEveryPairWhileValid) {
     x[0] += skin; // more than skin/2: must rebuild
     EXPECT_TRUE(list.update(x.data(), y.data(), n, nullptr, 0, radius, skin, box));
     EXPECT_EQ(list.builds(), 2u);
+}
+
+// The sums over a list are taken in its order, so the order is part of the results' bits: a
+// particle's list must be its grid candidates within reach, in the grid's order (reference: the
+// grid walked one candidate at a time with the same test, dx^2 + dy^2 < (radius + skin)^2),
+// whatever the thread count and with skipped particles; and a list restored from state() must
+// be the same list.
+TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> ux(0.0, 1.0), uy(0.0, 0.5);
+    const std::size_t n = 3000;
+    std::vector<double> x(n), y(n);
+    std::vector<std::uint8_t> skip(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = ux(rng);
+        y[i] = uy(rng);
+        skip[i] = i % 17 == 3;
+    }
+    const std::size_t skipped = std::count(skip.begin(), skip.end(), 1);
+    const double radius = 0.026, skin = 0.005, reach2 = (radius + skin) * (radius + skin);
+    const sph::Bounds box{0, 0, 1, 0.5};
+    sph::NeighbourList list;
+    list.build(x.data(), y.data(), n, skip.data(), skipped, radius, skin, box);
+    std::size_t entries = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        std::vector<std::size_t> expected, got;
+        if (!skip[i])
+            list.grid().forEachCandidate(x[i], y[i], [&](std::size_t j) {
+                const double dx = x[i] - x[j], dy = y[i] - y[j];
+                if (j != i && dx * dx + dy * dy < reach2)
+                    expected.push_back(j);
+            });
+        list.forEach(i, [&](std::size_t j) { got.push_back(j); });
+        ASSERT_EQ(got, expected) << "particle " << i;
+        entries += got.size();
+    }
+    EXPECT_GT(entries, 10 * n); // about 18 within reach per particle: the test is not empty
+
+    sph::NeighbourList restored;
+    restored.restore(list.state(), radius, skin, box);
+    for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(restored.count(i), list.count(i)) << "particle " << i;
+        for (std::size_t k = 0; k < list.count(i); ++k)
+            ASSERT_EQ(restored.list(i)[k], list.list(i)[k]) << "particle " << i << ", entry " << k;
+    }
 }
 
 TEST(NeighbourList, DroppingAParticleRebuilds) {
