@@ -25,8 +25,9 @@ OutputSink::OutputSink(std::filesystem::path dir, const OutputPlan& plan,
         renderer_ = std::make_unique<render::Renderer>(
             settings_.width, settings_.height, render::createHeadlessContext(settings_.backend));
     if (plan_.frame_interval > 0 && plan_.movie) {
-        video_ = std::make_unique<media::VideoWriter>(
-            (dir_ / "movie.mp4").string(), settings_.width, settings_.height, plan_.fps, plan_.crf);
+        video_ = std::make_unique<media::VideoWriter>((dir_ / "movie.mp4").string(),
+                                                      settings_.width, settings_.height, plan_.fps,
+                                                      plan_.crf, plan_.preset);
         codec_ = video_->codecName();
     }
     if (plan_.frame_interval > 0 && plan_.gif) {

@@ -741,6 +741,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     }
     op.figure_formats = s.strings("output", "figure_format");
     op.crf = s.integer("output", "crf");
+    op.preset = s.str("output", "preset");
 
     RenderSettings& rs = sc.render;
     rs.width = s.integer("output", "width");

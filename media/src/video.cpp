@@ -25,6 +25,7 @@ using detail::avErr;
 struct VideoWriter::Impl : detail::AvOutput {
     std::string codec_name;
     int width = 0, height = 0, fps = 0;
+    std::string preset = "veryfast"; ///< x264 preset (output.preset)
     bool fallback = false;
     SwsContext* sws = nullptr;
     int sws_src_channels = 0;
@@ -63,10 +64,10 @@ struct VideoWriter::Impl : detail::AvOutput {
         AVDictionary* opts = nullptr;
         if (codec->id == AV_CODEC_ID_H264) {
             av_dict_set(&opts, "crf", std::to_string(crf).c_str(), 0);
-            // "veryfast": particle frames are flat colour regions that compress well anyway; at
-            // 1280x720 it encodes ~3x faster than "medium" for a file ~1.3x larger, which keeps
-            // encoding a small share of a run next to the solver.
-            av_dict_set(&opts, "preset", "veryfast", 0);
+            // output.preset, "veryfast" by default: particle frames are flat colour regions
+            // that compress well anyway; at 1280x720 it encodes ~3x faster than "medium" for a
+            // file ~1.3x larger, which keeps encoding a small share of a run next to the solver.
+            av_dict_set(&opts, "preset", preset.c_str(), 0);
         } else {
             // MPEG-4 part 2 has no CRF: map it onto a fixed quantiser (crf 20 -> q 3).
             const int q = std::clamp(1 + (crf - 14) / 3, 1, 31);
@@ -113,10 +114,12 @@ struct VideoWriter::Impl : detail::AvOutput {
     }
 };
 
-VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps, int crf)
+VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps, int crf,
+                         const std::string& preset)
     : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.path = path;
+    m.preset = preset;
     m.width = width;
     m.height = height;
     m.fps = fps;

@@ -159,6 +159,26 @@ TEST(Video, Mp4HasCodecSizeAndFrameCount) {
     EXPECT_NEAR(info.duration_s, frames / 24.0, 0.05);
 }
 
+// output.preset reaches the encoder: the same frames at the same crf, encoded with x264's
+// fastest preset, give a larger file than with the default (ultrafast drops CABAC and the
+// slower searches; on the dam break's frames 3.6 MB against 1.6 MB). Skipped on the MPEG-4
+// fallback, which has no presets.
+TEST(Video, PresetTradesEncodingTimeForSize) {
+    std::uintmax_t size[2] = {0, 0};
+    const char* presets[2] = {"veryfast", "ultrafast"};
+    for (int p = 0; p < 2; ++p) {
+        const auto path = scratch(std::string("preset_") + presets[p] + ".mp4").string();
+        VideoWriter w(path, 320, 240, 24, 23, presets[p]);
+        if (w.isFallback())
+            GTEST_SKIP() << "no H.264 encoder";
+        for (int i = 0; i < 12; ++i)
+            w.addFrame(gradient(320, 240, 3, i));
+        w.finish();
+        size[p] = fs::file_size(path);
+    }
+    EXPECT_GT(size[1], size[0]) << "ultrafast " << size[1] << " B, veryfast " << size[0] << " B";
+}
+
 TEST(Video, RgbaFramesAccepted) {
     const auto path = scratch("rgba.mp4").string();
     VideoWriter w(path, 64, 48, 10);

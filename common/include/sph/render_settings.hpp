@@ -66,7 +66,8 @@ struct OutputPlan {
     /// Figure files written: "png" (figure.png), "pdf", "svg" (figure.pdf, figure.svg: vector,
     /// the same layout).
     std::vector<std::string> figure_formats{"png"};
-    int crf = 20; ///< H.264 constant rate factor
+    int crf = 20;                    ///< H.264 constant rate factor
+    std::string preset = "veryfast"; ///< H.264 encoder preset (x264's names)
 };
 
 } // namespace sph

@@ -20,8 +20,11 @@ namespace sph::media {
 class VideoWriter {
 public:
     /// `width` and `height` must be even (yuv420p halves the chroma planes). `crf` is the H.264
-    /// constant rate factor (0..51, lower = better; 18-23 is visually clean for renderings).
-    VideoWriter(const std::string& path, int width, int height, int fps, int crf = 20);
+    /// constant rate factor (0..51, lower = better; 18-23 is visually clean for renderings);
+    /// `preset` x264's speed preset (ultrafast ... slow: faster encoding, larger files at the
+    /// same quality), ignored by the MPEG-4 fallback.
+    VideoWriter(const std::string& path, int width, int height, int fps, int crf = 20,
+                const std::string& preset = "veryfast");
     ~VideoWriter();
     VideoWriter(const VideoWriter&) = delete;
     VideoWriter& operator=(const VideoWriter&) = delete;
