@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Solver throughput on this machine, as one table: the dam break at dx = 0.02 ... 0.00125 m on 1
-# and 2 threads and at about 1 M particles on 2 threads (bench_solver's BM_DamBreak), with each
-# phase's share of a step and the resident memory per particle (meaningful where the particles
-# dominate the process: the 1 M-particle point). Timings are noisy on a shared
+# Solver throughput on this machine: the dam break at dx = 0.02 ... 0.00125 m on 1 and 2 threads
+# and at about 1 M particles on 2 threads (bench_solver's BM_DamBreak), with each phase's share
+# of a step and the resident memory per particle (meaningful where the particles dominate the
+# process: the 1 M-particle point); then the neighbour list's build alone (BM_NeighbourBuild),
+# which those cold-start steps hardly exercise and a real run does every few steps. Timings are
+# noisy on a shared
 # machine: run it on a quiet one; --benchmark_repetitions=N (passed through) reports medians.
 # Usage: bench/run.sh [BUILD_DIR] [extra bench_solver arguments]
 set -euo pipefail
@@ -12,7 +14,7 @@ shift $(( $# > 0 ? 1 : 0 ))
 [ -x "$BUILD/bench/bench_solver" ] || cmake --build "$BUILD" --target bench_solver -j "$(nproc)"
 json=$(mktemp)
 trap 'rm -f "$json"' EXIT
-"$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak' --benchmark_format=json \
+"$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak|BM_NeighbourBuild' --benchmark_format=json \
     --benchmark_out="$json" --benchmark_out_format=json "$@" > /dev/null
 PY=python3
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
@@ -26,6 +28,8 @@ print()
 print("| dx (m) | threads | particles | ms/step | M particle-steps/s | fluid pairs | boundary | neighbours | integrate | RSS (B/particle) |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 rows = [b for b in doc["benchmarks"] if b.get("run_type") == "iteration" or b.get("aggregate_name") == "median"]
+builds = [b for b in rows if b["run_name"].startswith("BM_NeighbourBuild")]
+rows = [b for b in rows if b["run_name"].startswith("BM_DamBreak")]
 for b in rows:
     if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
         continue
@@ -35,4 +39,15 @@ for b in rows:
           f"{b['particle_steps/s'] / 1e6:.2f} | {b['share_fluid_forces']:.0%} | "
           f"{b['share_boundary_force']:.0%} | {b['share_neighbours']:.0%} | {b['share_integrate']:.0%} | "
           f"{b['rss_B/particle']:.0f} |")
+print()
+print("The Verlet list's build alone (BM_NeighbourBuild): t = 0 the loaded lattice, t > 0 the moving flow")
+print()
+print("| dx (m) | threads | t (s) | fluid particles | ms per build | M particles/s |")
+print("|---|---|---|---|---|---|")
+for b in builds:
+    if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+        continue
+    parts = dict(p.split(":") for p in b["run_name"].split("/")[1:] if ":" in p)
+    print(f"| {int(parts['dx_um']) * 1e-6:g} | {parts['threads']} | {int(parts['t_ms']) * 1e-3:g} | "
+          f"{b['particles']:.0f} | {b['real_time'] / 1e3:.3g} | {b['particles/s'] / 1e6:.2f} |")
 PYEOF
