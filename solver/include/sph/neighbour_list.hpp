@@ -48,7 +48,7 @@ public:
     /// What the list was built from: with it, restore() makes the same list again (a bitwise
     /// resume from a checkpoint needs the same neighbour order, not just a valid list).
     struct State {
-        std::vector<double> x0, y0;     ///< positions at the last build
+        std::vector<double> x0, y0;     ///< positions at the last build (0 where skipped)
         std::vector<std::uint8_t> skip; ///< skip flags at the last build (empty: none)
         std::size_t skipped = 0;
         bool valid = false;
