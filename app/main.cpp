@@ -327,7 +327,7 @@ namespace {
 /// which keeps a core busy for as long as a preempted thread is away: with one other busy
 /// process on a 2-core machine the default dam break ran 100 times slower (over 200 s instead of
 /// 2 s; every step has a handful of barriers). Spinning 5 000 times costs nothing measurable on a
-/// quiet machine (1.96-2.40 s against 2.14-2.29 s) and ran the loaded case in 7-10 s.
+/// quiet machine (1.96-2.40 s against 2.14-2.29 s) and ran the loaded case in 7-13 s.
 /// (OMP_WAIT_POLICY=passive: 3 s loaded, but 3.8-4.0 s quiet.) libgomp reads the variable when it
 /// is loaded, before main, so the process sets it and runs itself again, once.
 constexpr const char* kSpinCount = "5000";

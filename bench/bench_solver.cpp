@@ -117,8 +117,8 @@ BENCHMARK(BM_DamBreak)
 /// search), on the dam break at dx = range(0) um and range(1) threads, at t = range(2) ms: a
 /// moving flow (run there first, after a 0.05 s relaxation), or at t = 0 the loaded lattice, whose
 /// regular pattern of neighbours within reach a branch predictor learns (a moving flow's it
-/// does not). A run rebuilds the list every few steps (run.json's neighbour_builds): at dx =
-/// 0.01 m, 1 332 times in 5 915 steps.
+/// does not). A run rebuilds the list every few steps (run.json's neighbour_builds): the
+/// default dam break (dx = 0.01 m), 1 306 times in 5 889 steps.
 void BM_NeighbourBuild(benchmark::State& state) {
     omp_set_num_threads(int(state.range(1)));
     const double dx = double(state.range(0)) * 1e-6;

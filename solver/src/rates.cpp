@@ -388,6 +388,9 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
     if (terms_.wall_pressure || terms_.shifting) {
         wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * cfg_.h(), box_);
         wall_grid_.markOccupied();
+    }
+    // The wall particles' own arrays serve the wall pressure only (shifting reads the grid).
+    if (terms_.wall_pressure) {
         if (cfg_.physics.kernel == KernelType::CubicSpline)
             wallVolumes<CubicSplineKernel>(s, cfg_, wall_grid_, walls_);
         else
