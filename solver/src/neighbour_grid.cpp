@@ -35,26 +35,23 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
 
     occupied_.clear();
     start_.assign(ncells + 1, 0);
-    cell_of_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        if (skip && skip[i]) {
-            cell_of_[i] = UINT32_MAX;
-            continue;
-        }
-        const auto c =
-            static_cast<std::uint32_t>(static_cast<std::size_t>(cellY(y[i])) * nx_ + cellX(x[i]));
-        cell_of_[i] = c;
-        ++start_[c + 1];
-    }
+    // A counting sort in two passes over the positions: each particle's cell is computed twice
+    // rather than kept (4 bytes a particle of every grid, for every particle of the set: the
+    // boundary grids see the fluid too, as skipped).
+    auto cellOf = [&](std::size_t i) {
+        return static_cast<std::size_t>(cellY(y[i])) * static_cast<std::size_t>(nx_) +
+               static_cast<std::size_t>(cellX(x[i]));
+    };
+    for (std::size_t i = 0; i < n; ++i)
+        if (!(skip && skip[i]))
+            ++start_[cellOf(i) + 1];
     for (std::size_t c = 0; c < ncells; ++c)
         start_[c + 1] += start_[c];
     sorted_.resize(start_[ncells]);
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-        if (cell_of_[i] == UINT32_MAX)
-            continue;
-        sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    }
+    for (std::size_t i = 0; i < n; ++i)
+        if (!(skip && skip[i]))
+            sorted_[fill[cellOf(i)]++] = static_cast<std::uint32_t>(i);
 }
 
 void NeighbourGrid::markOccupied() {

@@ -29,6 +29,19 @@ std::set<std::size_t> grid(const sph::NeighbourGrid& g, const std::vector<double
     return out;
 }
 
+/// The grid's candidates of particle i within reach (squared: reach2), in the grid's order: what
+/// its neighbour list must be.
+std::vector<std::size_t> gridWithin(const sph::NeighbourGrid& g, const std::vector<double>& x,
+                                    const std::vector<double>& y, std::size_t i, double reach2) {
+    std::vector<std::size_t> out;
+    g.forEachCandidate(x[i], y[i], [&](std::size_t j) {
+        const double dx = x[i] - x[j], dy = y[i] - y[j];
+        if (j != i && dx * dx + dy * dy < reach2)
+            out.push_back(j);
+    });
+    return out;
+}
+
 TEST(NeighbourGrid, MatchesBruteForceRandom) {
     std::mt19937 rng(42);
     std::uniform_real_distribution<double> ux(0.0, 1.0), uy(0.0, 0.6);
@@ -157,15 +170,11 @@ TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
     list.build(x.data(), y.data(), n, skip.data(), skipped, radius, skin, box);
     std::size_t entries = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        std::vector<std::size_t> expected, got;
-        if (!skip[i])
-            list.grid().forEachCandidate(x[i], y[i], [&](std::size_t j) {
-                const double dx = x[i] - x[j], dy = y[i] - y[j];
-                if (j != i && dx * dx + dy * dy < reach2)
-                    expected.push_back(j);
-            });
+        std::vector<std::size_t> got;
         list.forEach(i, [&](std::size_t j) { got.push_back(j); });
-        ASSERT_EQ(got, expected) << "particle " << i;
+        ASSERT_EQ(got,
+                  skip[i] ? std::vector<std::size_t>{} : gridWithin(list.grid(), x, y, i, reach2))
+            << "particle " << i;
         entries += got.size();
     }
     EXPECT_GT(entries, 10 * n); // about 18 within reach per particle: the test is not empty
@@ -177,6 +186,59 @@ TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
         for (std::size_t k = 0; k < list.count(i); ++k)
             ASSERT_EQ(restored.list(i)[k], list.list(i)[k]) << "particle " << i << ", entry " << k;
     }
+}
+
+// The list's memory (the bulk of a large run's): after the first build the buffers hold the
+// entries and no more, a later build keeps at most a quarter more than it uses, and a rebuild
+// with many more neighbours than the last (the buffer grows mid-search) still gives the exact
+// list. (What a build holds at its peak, which this cannot see, is bench_solver's
+// peak_B/particle.)
+TEST(NeighbourList, HoldsItsEntriesWithLittleSlack) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const std::size_t n = 4000;
+    std::vector<double> x(n), y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = u(rng);
+        y[i] = u(rng);
+    }
+    const double radius = 0.03, skin = 0.006, reach2 = (radius + skin) * (radius + skin);
+    const sph::Bounds box{0, 0, 1, 1};
+    auto entriesOf = [&](const sph::NeighbourList& list) {
+        std::size_t entries = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            entries += list.count(i);
+        return entries;
+    };
+    auto expectExact = [&](const sph::NeighbourList& list) {
+        for (std::size_t i = 0; i < n; ++i) {
+            std::vector<std::size_t> got;
+            list.forEach(i, [&](std::size_t j) { got.push_back(j); });
+            ASSERT_EQ(got, gridWithin(list.grid(), x, y, i, reach2)) << "particle " << i;
+        }
+    };
+    sph::NeighbourList list;
+    list.build(x.data(), y.data(), n, nullptr, 0, radius, skin, box);
+    const std::size_t first = entriesOf(list);
+    ASSERT_GT(first, 10 * n);
+    // Each building thread's buffer: its lists, one entry a search may write past them, the
+    // padding.
+    const std::size_t per_buffer = 1 + sph::NeighbourList::kListPadding;
+    EXPECT_LE(list.heldEntries(), first + 8 * per_buffer);
+    // Squeezed towards the centre: about twice the neighbours, beyond the 10 % the buffer
+    // starts the next build with.
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = 0.5 + 0.7 * (x[i] - 0.5);
+        y[i] = 0.5 + 0.7 * (y[i] - 0.5);
+    }
+    list.build(x.data(), y.data(), n, nullptr, 0, radius, skin, box);
+    const std::size_t squeezed = entriesOf(list);
+    ASSERT_GT(squeezed, first + first / 2);
+    expectExact(list);
+    // The same positions again: the buffer now fits, with at most a quarter to spare.
+    list.build(x.data(), y.data(), n, nullptr, 0, radius, skin, box);
+    expectExact(list);
+    EXPECT_LE(list.heldEntries(), squeezed + squeezed / 4 + 8 * per_buffer);
 }
 
 TEST(NeighbourList, DroppingAParticleRebuilds) {

@@ -76,9 +76,8 @@ private:
 
     double x0_ = 0, y0_ = 0, inv_cell_ = 1;
     int nx_ = 1, ny_ = 1;
-    std::vector<std::uint32_t> start_;  ///< nx*ny + 1 offsets into sorted_
-    std::vector<std::uint32_t> sorted_; ///< particle indices grouped by cell
-    std::vector<std::uint32_t> cell_of_;
+    std::vector<std::uint32_t> start_;   ///< nx*ny + 1 offsets into sorted_
+    std::vector<std::uint32_t> sorted_;  ///< particle indices grouped by cell
     std::vector<std::uint8_t> occupied_; ///< see markOccupied (empty: not marked)
 };
 

@@ -44,6 +44,14 @@ public:
     /// radius up to radius + skin / 2 around current positions while the list is valid.
     const NeighbourGrid& grid() const { return grid_; }
     std::size_t builds() const { return builds_; }
+    /// List entries the buffers hold room for (their capacity; 4 bytes each): the entries of
+    /// all lists, plus the padding, plus the slack kept for the next build.
+    std::size_t heldEntries() const {
+        std::size_t held = 0;
+        for (const auto& part : parts_)
+            held += part.capacity();
+        return held;
+    }
 
     /// What the list was built from: with it, restore() makes the same list again (a bitwise
     /// resume from a checkpoint needs the same neighbour order, not just a valid list).
@@ -69,7 +77,7 @@ private:
     /// buffers are the list, so it costs its entries once (4 bytes each) plus 12 per particle.
     std::vector<std::vector<std::uint32_t>> parts_;
     std::vector<const std::uint32_t*> first_;
-    std::vector<std::uint32_t> count_, offset_;
+    std::vector<std::uint32_t> count_;
     /// The positions at the last build, in grid order (xs_[k] = x[grid_.sorted()[k]]): the
     /// build's searches read them as runs of consecutive values, and update() compares them
     /// with the current positions.
