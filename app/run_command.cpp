@@ -441,8 +441,7 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
 }
 
 void printHeader(const RunOptions& opt, const Scene& sc, const std::string& what) {
-    const std::size_t nf = sc.particles.n_fluid,
-                      nb = sc.particles.nBoundary() - sc.n_gate_particles;
+    const std::size_t nf = sc.n_fluid_particles, nb = sc.nBoundaryParticles();
     say(opt.quiet,
         fmt::format("sphmovie {}: {} '{}' ({})", SPH_VERSION, what, sc.name, sc.source.string()));
     std::string counts = fmt::format("  particles: {} fluid + {} boundary ({} wall, {} obstacle) "
@@ -472,7 +471,7 @@ int resumeCommand(const RunOptions& opt) {
     std::ifstream in(rf.caseToml(), std::ios::binary);
     const std::string case_text((std::istreambuf_iterator<char>(in)),
                                 std::istreambuf_iterator<char>());
-    const Scene sc = loadSceneFromString(case_text, rf.caseToml().string());
+    Scene sc = loadSceneFromString(case_text, rf.caseToml().string());
     if (ck.case_sha256 != run::sha256Hex(sc.effective_toml))
         throw InputError(fmt::format("{} was written for other settings than {} holds; the run "
                                      "cannot be resumed (start it again with --force)",
@@ -491,7 +490,7 @@ int resumeCommand(const RunOptions& opt) {
             if (e.panel)
                 out.media->panel(s);
         });
-    run::Driver driver(sc);
+    run::Driver driver(sc, std::move(sc.particles));
     driver.resumeFrom(ck.state);
     std::vector<Metrics> rows = run::readMetricsRows(dir);
     nlohmann::json base = previous ? *previous : nlohmann::json::object();
@@ -512,7 +511,7 @@ int runCommand(const RunOptions& opt) {
     if (opt.case_file.empty())
         throw InputError("run needs a case file, e.g. sphmovie run cases/dam_break.toml (or "
                          "--resume RUN_DIR)");
-    const Scene sc = loadScene(opt.case_file, parseSets(opt.sets, opt.quality));
+    Scene sc = loadScene(opt.case_file, parseSets(opt.sets, opt.quality));
     if (!opt.quiet)
         printNotes(sc);
     const std::filesystem::path dir =
@@ -533,7 +532,7 @@ int runCommand(const RunOptions& opt) {
         run::writeRunJson(dir, running);
     }
     printHeader(opt, sc, "case");
-    run::Driver driver(sc);
+    run::Driver driver(sc, std::move(sc.particles)); // held once, by the simulation
     Outputs out(dir, sc);
     return execute(opt, sc, dir, files, driver, out, {}, base);
 }
@@ -544,10 +543,9 @@ int checkCommand(const std::string& case_file, const std::vector<std::string>& s
     printNotes(sc);
     std::printf("%s: ok\n  particles: %zu fluid + %zu boundary (%zu wall, %zu obstacle), %zu gate\n"
                 "  dx = %g m, h = %g m, c0 = %.3f m/s, end = %g s, relax = %g s\n",
-                case_file.c_str(), sc.particles.n_fluid,
-                sc.particles.nBoundary() - sc.n_gate_particles, sc.n_wall_particles,
-                sc.n_obstacle_particles, sc.n_gate_particles, sc.solver.dx, sc.solver.h(),
-                sc.solver.physics.c0, sc.solver.time.end, sc.solver.time.relax);
+                case_file.c_str(), sc.n_fluid_particles, sc.nBoundaryParticles(),
+                sc.n_wall_particles, sc.n_obstacle_particles, sc.n_gate_particles, sc.solver.dx,
+                sc.solver.h(), sc.solver.physics.c0, sc.solver.time.end, sc.solver.time.relax);
     return 0;
 }
 

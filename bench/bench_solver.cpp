@@ -11,10 +11,11 @@
 #include <algorithm>
 #include <benchmark/benchmark.h>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <omp.h>
 #include <string>
-#include <unistd.h>
 
 namespace {
 
@@ -61,6 +62,22 @@ sph::Scene damBreakAt(double dx) {
                            sph::parseOverride("output.times=[]")});
 }
 
+/// A "VmRSS:" or "VmHWM:" line of /proc/self/status, in bytes (0 if it cannot be read).
+long residentBytes(const char* field) {
+    long kb = 0;
+    if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
+        char line[256];
+        const std::size_t len = std::strlen(field);
+        while (std::fgets(line, sizeof line, f))
+            if (std::strncmp(line, field, len) == 0) {
+                kb = std::strtol(line + len, nullptr, 10);
+                break;
+            }
+        std::fclose(f);
+    }
+    return kb * 1024;
+}
+
 /// Throughput on the dam break at a chosen dx (range(0), in micrometres) and thread count
 /// (range(1)): the shipped case with no relaxation (the gate goes at t = 0), timed over its
 /// first 40 steps (10 at 1 M particles), so every resolution is measured in the same physical
@@ -71,8 +88,8 @@ sph::Scene damBreakAt(double dx) {
 /// (1000 x 1000 fluid particles in the 0.5 m column).
 void BM_DamBreak(benchmark::State& state) {
     omp_set_num_threads(int(state.range(1)));
-    const sph::Scene scene = damBreakAt(double(state.range(0)) * 1e-6);
-    sph::run::Driver driver(scene);
+    sph::Scene scene = damBreakAt(double(state.range(0)) * 1e-6);
+    sph::run::Driver driver(scene, std::move(scene.particles)); // as `sphmovie run` does
     sph::Simulation& sim = driver.simulation();
     sim.step(); // the first step builds the neighbour list from scratch
     const sph::PhaseTimes before = sim.phaseTimes();
@@ -89,15 +106,12 @@ void BM_DamBreak(benchmark::State& state) {
         if (p != sph::PhaseTimes::Shepard)
             state.counters["share_" + std::string(sph::PhaseTimes::names[p])] =
                 (sim.phaseTimes().seconds[p] - before.seconds[p]) / std::max(total, 1e-300);
-    // Resident memory now (the process's peak would carry an earlier, larger case's): the
-    // bytes per particle mean what they say where the particles dominate (1 M: bench/run.sh).
-    long pages = 0, resident = 0;
-    if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
-        if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2)
-            resident = 0;
-        std::fclose(f);
-    }
-    state.counters["rss_B/particle"] = double(resident) * double(sysconf(_SC_PAGESIZE)) / n;
+    // Resident memory now, and the process's peak (VmHWM: the case's loading and first
+    // neighbour build included, and any earlier benchmark's in the same process, so it means
+    // what it says for a point run alone: bench/run.sh runs the 1 M-particle point so). Bytes
+    // per particle mean what they say where the particles dominate the process (1 M).
+    state.counters["rss_B/particle"] = double(residentBytes("VmRSS:")) / n;
+    state.counters["peak_B/particle"] = double(residentBytes("VmHWM:")) / n;
     omp_set_num_threads(omp_get_num_procs());
 }
 BENCHMARK(BM_DamBreak)

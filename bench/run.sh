@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Solver throughput on this machine: the dam break at dx = 0.02 ... 0.00125 m on 1 and 2 threads
 # and at about 1 M particles on 2 threads (bench_solver's BM_DamBreak), with each phase's share
-# of a step and the resident memory per particle (meaningful where the particles dominate the
-# process: the 1 M-particle point); then the neighbour list's build alone (BM_NeighbourBuild),
+# of a step and the memory per particle, resident at the end and the process's peak (meaningful
+# where the particles dominate the process: the 1 M-particle point, which runs in a process of
+# its own so that its peak is its own); then the neighbour list's build alone (BM_NeighbourBuild),
 # which those cold-start steps hardly exercise and a real run does every few steps. Timings are
 # noisy on a shared
 # machine: run it on a quiet one; --benchmark_repetitions=N (passed through) reports medians.
@@ -13,20 +14,26 @@ BUILD=${1:-build}
 shift $(( $# > 0 ? 1 : 0 ))
 [ -x "$BUILD/bench/bench_solver" ] || cmake --build "$BUILD" --target bench_solver -j "$(nproc)"
 json=$(mktemp)
-trap 'rm -f "$json"' EXIT
-"$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak|BM_NeighbourBuild' --benchmark_format=json \
-    --benchmark_out="$json" --benchmark_out_format=json "$@" > /dev/null
+big=$(mktemp)
+trap 'rm -f "$json" "$big"' EXIT
+"$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:500/' --benchmark_format=json \
+    --benchmark_out="$big" --benchmark_out_format=json "$@" > /dev/null
+"$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:[^5]|BM_DamBreak/dx_um:5000|BM_NeighbourBuild' \
+    --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json "$@" > /dev/null
 PY=python3
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
-"$PY" - "$json" << 'PYEOF'
+"$PY" - "$json" "$big" << 'PYEOF'
 import json, sys
 doc = json.load(open(sys.argv[1]))
+big = json.load(open(sys.argv[2]))["benchmarks"]
+doc["benchmarks"] = [b for b in doc["benchmarks"] if "BM_DamBreak" in b["run_name"]] + big + \
+    [b for b in doc["benchmarks"] if "BM_DamBreak" not in b["run_name"]]
 ctx = doc["context"]
 print(f"# bench_solver BM_DamBreak, {ctx['date']}, {ctx['num_cpus']} CPUs at {ctx['mhz_per_cpu']} MHz,"
       f" load average {' '.join(f'{x:.2f}' for x in ctx.get('load_avg', []))}")
 print()
-print("| dx (m) | threads | particles | ms/step | M particle-steps/s | fluid pairs | boundary | neighbours | integrate | RSS (B/particle) |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("| dx (m) | threads | particles | ms/step | M particle-steps/s | fluid pairs | boundary | neighbours | integrate | RSS (B/particle) | peak RSS (B/particle) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 rows = [b for b in doc["benchmarks"] if b.get("run_type") == "iteration" or b.get("aggregate_name") == "median"]
 builds = [b for b in rows if b["run_name"].startswith("BM_NeighbourBuild")]
 rows = [b for b in rows if b["run_name"].startswith("BM_DamBreak")]
@@ -38,7 +45,7 @@ for b in rows:
     print(f"| {dx:g} | {parts['threads']} | {b['particles']:.0f} | {b['real_time']:.3g} | "
           f"{b['particle_steps/s'] / 1e6:.2f} | {b['share_fluid_forces']:.0%} | "
           f"{b['share_boundary_force']:.0%} | {b['share_neighbours']:.0%} | {b['share_integrate']:.0%} | "
-          f"{b['rss_B/particle']:.0f} |")
+          f"{b['rss_B/particle']:.0f} | {b['peak_B/particle']:.0f} |")
 print()
 print("The Verlet list's build alone (BM_NeighbourBuild): t = 0 the loaded lattice, t > 0 the moving flow")
 print()

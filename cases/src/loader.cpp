@@ -1053,6 +1053,7 @@ Scene build(toml::table doc, Origins& o, const std::string& default_name) {
     }
 
     ps.n_fluid = fluid_pts.size();
+    sc.n_fluid_particles = ps.n_fluid;
     ps.resize(fluid_pts.size() + bnd.size());
     Bounds box{1e300, 1e300, -1e300, -1e300};
     auto grow = [&](double x, double y) {

@@ -56,8 +56,10 @@ bool needsRelaxation(const Scene& scene) {
     return scene.solver.time.relax > 0 || scene.n_gate_particles > 0;
 }
 
-Driver::Driver(const Scene& scene)
-    : scene_(scene), sim_(scene.solver, scene.particles, scene.domain, scene.name, scene.title),
+Driver::Driver(const Scene& scene) : Driver(scene, scene.particles) {}
+
+Driver::Driver(const Scene& scene, ParticleSet initial)
+    : scene_(scene), sim_(scene.solver, std::move(initial), scene.domain, scene.name, scene.title),
       events_(schedule(scene.output, scene.solver.time.end)) {
     sim_.setViewBounds(scene.view);
     sim_.setContainment(scene.containment);

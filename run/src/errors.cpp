@@ -61,8 +61,7 @@ Stats stats(const std::vector<double>& d) {
 /// Where the open-floor front comparison ends: half a spacing before the first obstacle
 /// particle downstream of the column (the front then climbs the obstacle), or before the far
 /// end of the picture when there is no obstacle.
-double frontLimit(const Scene& sc, double column_right) {
-    const ParticleSet& p = sc.particles;
+double frontLimit(const Scene& sc, const ParticleSet& p, double column_right) {
     double xmin = sc.view.xmax;
     const std::size_t first = p.n_fluid + sc.n_wall_particles;
     for (std::size_t i = first; i < first + sc.n_obstacle_particles && i < p.size(); ++i)
@@ -71,11 +70,12 @@ double frontLimit(const Scene& sc, double column_right) {
     return xmin - 0.5 * sc.solver.dx;
 }
 
-std::vector<ErrorMetric> damBreakErrors(const Scene& sc, const std::vector<Metrics>& rows) {
+std::vector<ErrorMetric> damBreakErrors(const Scene& sc, const ParticleSet& particles,
+                                        const std::vector<Metrics>& rows) {
     const FluidBlockInfo& col = sc.fluid_blocks.front();
     const double a = col.xmax - col.xmin, g = sc.solver.physics.gravity;
     const double tscale = std::sqrt(a / g), t_end = rows.back().t;
-    const double x_stop = frontLimit(sc, col.xmax);
+    const double x_stop = frontLimit(sc, particles, col.xmax);
     auto front = [&](double T) { return interpolateRows(rows, T * tscale, &Metrics::front_x) / a; };
 
     // The experimental points on the open floor that the run covers.
@@ -223,12 +223,13 @@ double interpolateRows(const std::vector<Metrics>& rows, double t, double Metric
     return rows.back().*column;
 }
 
-std::vector<ErrorMetric> errorMetrics(const Scene& sc, const std::vector<Metrics>& rows) {
+std::vector<ErrorMetric> errorMetrics(const Scene& sc, const ParticleSet& particles,
+                                      const std::vector<Metrics>& rows) {
     if (rows.empty() || sc.fluid_blocks.empty())
         return {};
     switch (sc.metrics.kind) {
     case MetricsSpec::Kind::DamBreak:
-        return damBreakErrors(sc, rows);
+        return damBreakErrors(sc, particles, rows);
     case MetricsSpec::Kind::Bore:
         return boreErrors(sc, rows);
     case MetricsSpec::Kind::Hydrostatic:

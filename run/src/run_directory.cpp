@@ -141,8 +141,8 @@ nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::stri
     if (!error.empty())
         j["error"] = error;
     j["name"] = sc.name;
-    j["n_fluid"] = sc.particles.n_fluid;
-    j["n_boundary"] = sc.particles.nBoundary() - sc.n_gate_particles;
+    j["n_fluid"] = sc.n_fluid_particles;
+    j["n_boundary"] = sc.nBoundaryParticles();
     j["n_wall"] = sc.n_wall_particles;
     j["n_obstacle"] = sc.n_obstacle_particles;
     j["n_gate"] = sc.n_gate_particles;
@@ -160,7 +160,7 @@ nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::stri
     j["solver_seconds"] = phases;
     j["neighbour_builds"] = sim.neighbourBuilds();
     nlohmann::json errors = nlohmann::json::object(), meaning = nlohmann::json::object();
-    for (const ErrorMetric& e : errorMetrics(sc, rows)) {
+    for (const ErrorMetric& e : errorMetrics(sc, sim.particles(), rows)) {
         errors[e.name] = std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json();
         meaning[e.name] = e.meaning;
     }

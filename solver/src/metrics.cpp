@@ -77,7 +77,8 @@ Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
         const double u2 = s.u[i] * s.u[i] + s.v[i] * s.v[i];
         out.ekin += 0.5 * m * u2;
         out.epot += m * g * s.y[i];
-        out.eint += m * s.e[i];
+        if (!s.e.empty()) // empty: energy is not integrated, and stays 0
+            out.eint += m * s.e[i];
         umax2 = std::max(umax2, u2);
         out.rho_min = std::min(out.rho_min, s.rho[i]);
         out.rho_max = std::max(out.rho_max, s.rho[i]);

@@ -440,7 +440,7 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     }
     {
         PhaseTimer t(times, PhaseTimes::FluidForces);
-        out.resize(nf, terms_.xsph); // lost particles keep these zeros
+        out.resize(nf, terms_.xsph, terms_.energy); // lost particles keep these zeros
         if (cfg_.physics.kernel == KernelType::CubicSpline)
             dispatchFluid<CubicSplineKernel>(s, cfg_, terms_, fluid_list_, p_over_rho2_, inv_rho_,
                                              out);

@@ -32,6 +32,10 @@ Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bound
       view_(domain), containment_(domain), case_name_(std::move(case_name)),
       title_(std::move(title)), evaluator_(cfg_, state_, domain_), shifter_(cfg_) {
     state_.lost.resize(state_.size(), 0);
+    if (!terms_.energy) { // 8 bytes a particle for zeros
+        state_.e.clear();
+        state_.e.shrink_to_fit();
+    }
     evaluator_.evaluate(state_, rates_, &times_);
 }
 

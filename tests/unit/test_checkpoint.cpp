@@ -39,8 +39,13 @@ TEST(Checkpoint, RestoredRunContinuesBitwise) {
     EXPECT_EQ(back.case_sha256, "abc");
     EXPECT_TRUE(sameBits(back.state.particles.x, first.simulation().particles().x));
     EXPECT_TRUE(sameBits(back.state.rates.ax, first.simulation().rates().ax));
-    // A driver of the whole run, resumed from the half-way state: bitwise the whole run.
-    sph::run::Driver second(whole_sc);
+    // A driver of the whole run, resumed from the half-way state: bitwise the whole run. It is
+    // built as `sphmovie run` builds one, taking the scene's particles rather than copying
+    // them (the scene keeps its counts).
+    sph::Scene taken_sc = smallDam(0.1);
+    sph::run::Driver second(taken_sc, std::move(taken_sc.particles));
+    EXPECT_EQ(taken_sc.particles.size(), 0u);
+    EXPECT_EQ(taken_sc.n_fluid_particles, whole.simulation().particles().n_fluid);
     second.resumeFrom(back.state);
     second.run();
     const auto &a = whole.simulation().particles(), &b = second.simulation().particles();

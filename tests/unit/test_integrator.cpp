@@ -19,7 +19,7 @@ sph::ParticleSet oneParticle() {
 }
 
 void oscillator(const sph::ParticleSet& s, sph::Rates& r) {
-    r.resize(1);
+    r.resize(1, false, true);
     r.ax[0] = -s.x[0];
     r.ay[0] = -s.y[0];
     r.drho[0] = s.u[0];
@@ -78,7 +78,7 @@ TEST_P(IntegratorOrder, XsphFollowsTheFlagNotTheArrays) {
     // schemes (leapfrog drift with u½ = u; predictor-corrector dt (u + u')/2 + dt xu). The
     // correction arrays are filled either way; only ActiveTerms::xsph decides.
     const sph::RateFunction drift = [](const sph::ParticleSet&, sph::Rates& r) {
-        r.resize(1, true);
+        r.resize(1, true, false);
         r.xu[0] = 0.5;
         r.xv[0] = -0.25;
     };

@@ -22,7 +22,7 @@ TEST(Bore, HeightAndSpeedAgainstStoker) {
     // before it reaches the far wall (Stoker: t ~ 0.515 s); height: mean over 0.35..0.5 s. The
     // same numbers sphmovie writes into run.json ("errors") and sweeps tabulate.
     double err_speed = NAN, err_height = NAN;
-    for (const auto& e : sph::run::errorMetrics(run.scene, run.rows)) {
+    for (const auto& e : sph::run::errorMetrics(run.scene, run.scene.particles, run.rows)) {
         if (e.name == "err_bore_speed")
             err_speed = e.value;
         if (e.name == "err_bore_height")

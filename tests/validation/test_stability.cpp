@@ -23,7 +23,7 @@ struct Outcome {
     std::vector<std::string> notes;
     double rho_dev = 0; ///< largest |rho/rho0 - 1| over the rows
     std::optional<double> err(const sph::Scene& sc, const std::string& name) const {
-        for (const auto& e : sph::run::errorMetrics(sc, rows))
+        for (const auto& e : sph::run::errorMetrics(sc, sc.particles, rows))
             if (e.name == name && std::isfinite(e.value))
                 return e.value;
         return std::nullopt;

@@ -25,19 +25,24 @@ struct Scene {
     long reference_particles = 0; ///< its total particle count (0 = unknown)
     long reference_boundary = 0;  ///< its boundary particle count (0 = unknown)
     SolverConfig solver;
-    ParticleSet particles; ///< initial state, fluid first
-    Bounds domain;         ///< walls and fluid, with a margin (lost-particle box)
-    Bounds view;           ///< what a picture of the case shows
-    Bounds containment;    ///< fluid beyond it is lost: the walls' particle lines, else the domain
+    /// Initial state, fluid first. A run may take it (run::Driver's second constructor): then
+    /// it is empty, and the counts below still hold.
+    ParticleSet particles;
+    Bounds domain;      ///< walls and fluid, with a margin (lost-particle box)
+    Bounds view;        ///< what a picture of the case shows
+    Bounds containment; ///< fluid beyond it is lost: the walls' particle lines, else the domain
     OutputPlan output;
     RenderSettings render;
     MetricsSpec metrics;
     double water_depth = 0; ///< deepest fluid block's top (m), for the derived defaults
     std::vector<FluidBlockInfo> fluid_blocks;
+    std::size_t n_fluid_particles = 0;
     std::size_t n_wall_particles = 0, n_obstacle_particles = 0;
     std::size_t n_gate_particles = 0; ///< removed at t = 0 (not counted as boundary)
-    std::string effective_toml;       ///< every setting after defaults and overrides, as TOML
-    std::string effective_json;       ///< the same as JSON (for run.json)
+    /// The boundary particles that stay (walls and obstacles; the gates are not counted).
+    std::size_t nBoundaryParticles() const { return n_wall_particles + n_obstacle_particles; }
+    std::string effective_toml; ///< every setting after defaults and overrides, as TOML
+    std::string effective_json; ///< the same as JSON (for run.json)
     /// What the loader adjusted or warns about (a block filled to a whole number of spacings,
     /// panels dropped after time.end, settings known to be poor), one line each, for `run` and
     /// `check` to print before anything runs and run.json to keep.

@@ -14,7 +14,8 @@ struct ParticleSet {
     std::vector<double> x, y; ///< m
     std::vector<double> u, v; ///< m/s
     std::vector<double> rho;  ///< kg/m^3
-    std::vector<double> e;    ///< J/kg (only advanced when energy is on)
+    /// J/kg. Only advanced when energy is on; a Simulation without energy empties it (all 0).
+    std::vector<double> e;
     std::vector<ParticleKind> kind;
     /// 1 = inactive: a fluid particle that has left the domain (frozen), or a boundary particle
     /// of a gate that has been removed. Inactive particles take no part in any sum.
@@ -41,15 +42,16 @@ struct ParticleSet {
 struct Rates {
     std::vector<double> ax, ay; ///< m/s^2
     std::vector<double> drho;   ///< kg/m^3/s
-    std::vector<double> de;     ///< J/kg/s
+    std::vector<double> de;     ///< J/kg/s. Empty when energy is off.
     /// XSPH velocity correction (m/s): positions move with u + (xu, xv). Empty when XSPH is off.
     std::vector<double> xu, xv;
     double min_boundary_distance = 0; ///< closest fluid-boundary pair seen (m), for the step
-    void resize(std::size_t n, bool xsph = false) {
+    /// Zeroes the rates of n particles; the energy and XSPH arrays only when those terms are on.
+    void resize(std::size_t n, bool xsph, bool energy) {
         ax.assign(n, 0.0);
         ay.assign(n, 0.0);
         drho.assign(n, 0.0);
-        de.assign(n, 0.0);
+        de.assign(energy ? n : 0, 0.0);
         xu.assign(xsph ? n : 0, 0.0);
         xv.assign(xsph ? n : 0, 0.0);
     }

@@ -55,8 +55,13 @@ bool needsRelaxation(const Scene& scene);
 
 class Driver {
 public:
-    /// Builds the simulation from the scene (kept by reference: it must outlive the driver).
+    /// Builds the simulation from the scene (kept by reference: it must outlive the driver),
+    /// starting from a copy of its particles.
     explicit Driver(const Scene& scene);
+    /// The same from `initial`, the scene's particles handed over rather than copied:
+    /// `Driver(scene, std::move(scene.particles))` holds a large case's state once (the
+    /// scene's counts stay; nothing after the driver reads scene.particles).
+    Driver(const Scene& scene, ParticleSet initial);
 
     /// Relaxes by the rule above (once; later calls do nothing).
     void relax(RunSink& sink);

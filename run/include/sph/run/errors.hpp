@@ -22,8 +22,11 @@ struct ErrorMetric {
     std::string meaning; ///< one line with the unit and the window
 };
 
-/// Every error metric of the scene's kind (empty for kinds without a reference).
-std::vector<ErrorMetric> errorMetrics(const Scene& scene, const std::vector<Metrics>& rows);
+/// Every error metric of the scene's kind (empty for kinds without a reference). `particles`
+/// are the run's (or the scene's): the dam break's front is compared up to its obstacle's
+/// boundary particles, which never move.
+std::vector<ErrorMetric> errorMetrics(const Scene& scene, const ParticleSet& particles,
+                                      const std::vector<Metrics>& rows);
 
 /// Reference values the metrics were measured against, for plots and run.json ("reference").
 std::vector<std::pair<std::string, double>> referenceValues(const Scene& scene);
