@@ -35,23 +35,25 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
 
     occupied_.clear();
     start_.assign(ncells + 1, 0);
-    // A counting sort in two passes over the positions: each particle's cell is computed twice
-    // rather than kept (4 bytes a particle of every grid, for every particle of the set: the
-    // boundary grids see the fluid too, as skipped).
-    auto cellOf = [&](std::size_t i) {
-        return static_cast<std::size_t>(cellY(y[i])) * static_cast<std::size_t>(nx_) +
-               static_cast<std::size_t>(cellX(x[i]));
-    };
-    for (std::size_t i = 0; i < n; ++i)
-        if (!(skip && skip[i]))
-            ++start_[cellOf(i) + 1];
+    // The cells of the particles in the grid, in index order: a grid of a few particles among
+    // many (the boundary grids skip the fluid) keeps a few.
+    cell_of_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (skip && skip[i])
+            continue;
+        const auto c =
+            static_cast<std::uint32_t>(static_cast<std::size_t>(cellY(y[i])) * nx_ + cellX(x[i]));
+        cell_of_.push_back(c);
+        ++start_[c + 1];
+    }
     for (std::size_t c = 0; c < ncells; ++c)
         start_[c + 1] += start_[c];
     sorted_.resize(start_[ncells]);
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    std::size_t k = 0;
     for (std::size_t i = 0; i < n; ++i)
         if (!(skip && skip[i]))
-            sorted_[fill[cellOf(i)]++] = static_cast<std::uint32_t>(i);
+            sorted_[fill[cell_of_[k++]]++] = static_cast<std::uint32_t>(i);
 }
 
 void NeighbourGrid::markOccupied() {

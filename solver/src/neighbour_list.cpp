@@ -83,47 +83,32 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
 #pragma omp single
         parts_.resize(nt);
         std::vector<std::uint32_t>& part = parts_[t];
-        const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
-        // The branch-free search of particle i's candidates, in grid order: every candidate is
-        // handed to put(c, j), and the next one takes the same c unless this one is within
-        // reach (the same test, on the same values, as a search through x, y); returns how
-        // many are. In a moving flow which candidates are within reach follows no pattern, and
-        // a branch on it was mispredicted often enough to make a build 3 times slower than on
-        // the lattice (BM_NeighbourBuild).
-        auto search = [&](std::size_t i, auto&& put) {
-            const double xi = x[i], yi = y[i];
-            std::size_t c = 0;
-            grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
-                for (std::uint32_t k = b; k < e; ++k) {
-                    const double dx = xi - xs[k], dy = yi - ys[k];
-                    const std::uint32_t j = sorted[k];
-                    put(c, j);
-                    c += static_cast<std::size_t>((dx * dx + dy * dy < reach2) & (j != i));
-                }
-            });
-            return c;
-        };
         // The buffer is written through a pointer, with room made for a particle's candidates
-        // before its search. Its size is the last list plus 10 % (lists change little between
-        // builds); the first build counts its entries first. So the list's memory stays near
-        // 4 bytes per entry, and the buffer is never copied nor held twice: one that is too
-        // small, or more than 1.25 times what is wanted, is given back before the new one is
-        // taken (at a million particles the list is 100 MB).
-        const std::size_t last = part.empty() ? 0 : part.size() - kListPadding;
-        const bool counted = last == 0;
+        // before its search. From the second build on it starts at the last list plus 10 %
+        // (lists change little between builds); the first build counts its entries first. A
+        // buffer that is too small, or more than 1.25 times that, is given back before a new
+        // one is taken: the buffer is never copied nor held twice (at a million particles the
+        // list is 100 MB).
+        const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+        const std::size_t last = part.size();
         std::size_t want = last + last / 10;
-        if (counted) {
-            want = 0;
-            for (std::size_t i = begin; i < end; ++i)
-                if (!(skip && skip[i])) {
-                    count_[i] =
-                        static_cast<std::uint32_t>(search(i, [](std::size_t, std::uint32_t) {}));
-                    want += count_[i];
-                }
+        if (last == 0) {
+            for (std::size_t i = begin; i < end; ++i) {
+                if (skip && skip[i])
+                    continue;
+                const double xi = x[i], yi = y[i];
+                grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
+                    for (std::uint32_t k = b; k < e; ++k) {
+                        const double dx = xi - xs[k], dy = yi - ys[k];
+                        want += static_cast<std::size_t>((dx * dx + dy * dy < reach2) &
+                                                         (sorted[k] != i));
+                    }
+                });
+            }
+            // A search writes one entry past its list (the candidate after the last one within
+            // reach), and the lists are followed by their padding.
+            want += 1 + kListPadding;
         }
-        // A search writes one entry past its list (a candidate beyond reach after the last
-        // one within it), and the padding follows the lists.
-        want += 1 + kListPadding;
         if (part.capacity() < want || part.capacity() > want + want / 4)
             std::vector<std::uint32_t>().swap(part);
         part.resize(want);
@@ -131,20 +116,33 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
         for (std::size_t i = begin; i < end; ++i) {
             if (skip && skip[i])
                 continue;
-            // Room for what the search may write: after a count, the list and the one entry
-            // past it; otherwise every candidate.
-            std::size_t room = count_[i] + 1;
-            if (!counted) {
-                room = 0;
-                grid_.forEachCandidateRun(x[i], y[i],
-                                          [&](std::uint32_t b, std::uint32_t e) { room += e - b; });
+            const double xi = x[i], yi = y[i];
+            // Room for every candidate (the first build's count is exact: it needs no check).
+            if (last > 0) {
+                std::size_t candidates = 0;
+                grid_.forEachCandidateRun(
+                    xi, yi, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+                if (used + candidates + kListPadding > part.size())
+                    part.resize(
+                        std::max(part.size() + part.size() / 2, used + candidates + kListPadding));
             }
-            if (used + room + kListPadding > part.size())
-                part.resize(std::max(part.size() + part.size() / 2, used + room + kListPadding));
             std::uint32_t* out = part.data() + used;
-            count_[i] = static_cast<std::uint32_t>(
-                search(i, [out](std::size_t at, std::uint32_t j) { out[at] = j; }));
-            used += count_[i];
+            std::size_t c = 0;
+            // Branch-free: every candidate is written, and the next one overwrites it unless
+            // it is within reach (the same test, on the same values, as a search through x, y).
+            // In a moving flow which candidates are within reach follows no pattern, and a
+            // branch on it was mispredicted often enough to make a build 3 times slower than on
+            // the lattice (BM_NeighbourBuild).
+            grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
+                for (std::uint32_t k = b; k < e; ++k) {
+                    const double dx = xi - xs[k], dy = yi - ys[k];
+                    const std::uint32_t j = sorted[k];
+                    out[c] = j;
+                    c += static_cast<std::size_t>((dx * dx + dy * dy < reach2) & (j != i));
+                }
+            });
+            count_[i] = static_cast<std::uint32_t>(c);
+            used += c;
         }
         part.resize(used);
         part.insert(part.end(), kListPadding, 0); // see list(); within the capacity

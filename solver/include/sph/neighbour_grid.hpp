@@ -78,6 +78,7 @@ private:
     int nx_ = 1, ny_ = 1;
     std::vector<std::uint32_t> start_;   ///< nx*ny + 1 offsets into sorted_
     std::vector<std::uint32_t> sorted_;  ///< particle indices grouped by cell
+    std::vector<std::uint32_t> cell_of_; ///< build scratch: the cells of the particles in the grid
     std::vector<std::uint8_t> occupied_; ///< see markOccupied (empty: not marked)
 };
 
