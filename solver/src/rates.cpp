@@ -233,34 +233,36 @@ void wallVolumes(const ParticleSet& s, const SolverConfig& cfg, const NeighbourG
 
 /// Wall pressures extrapolated from the fluid (wallPressureSummand, wallPressure), their
 /// densities (EOS) and what the wall-pair loop takes from them, for every active boundary
-/// particle, in the wall grid's order. (Walked like wallRange, in blocks with the terms of every
-/// candidate, it was slower: most candidates in the fluid grid's 3x3 cells are beyond the
-/// support, and the kernel is the costly part.)
+/// particle, in the wall grid's order. Each wall particle's sums run over its fluid pairs
+/// (RateEvaluator::WallPairs), in the fluid grid's order, those beyond the support left out.
+/// (In blocks like wallRange, the kernel of every pair into arrays, then the sums, it was
+/// slower: 0.17 against 0.15 s in the default dam break on one thread.)
 template <class Kernel>
-void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& fluid_grid,
-                   const NeighbourGrid& wall_grid, const std::vector<double>& pressure,
+void wallPressures(const ParticleSet& s, const SolverConfig& cfg,
+                   const RateEvaluator::WallPairs& pairs, const std::vector<double>& pressure,
                    RateEvaluator::WallArrays& walls) {
     const Kernel k(cfg.h());
     const PhysicsParams& ph = cfg.physics;
     const double support2 = k.support() * k.support();
-    const std::vector<std::uint32_t>& order = wall_grid.sorted();
+    const std::size_t nq = walls.x.size();
     for (auto* v : {&walls.rho, &walls.inv_rho, &walls.mass, &walls.p_over_rho2})
-        v->resize(order.size());
+        v->resize(nq);
     // In chunks: the wall particles away from the water have no work.
-    forChunks(order.size(), [&](std::size_t begin, std::size_t end) {
+    forChunks(nq, [&](std::size_t begin, std::size_t end) {
         for (std::size_t q = begin; q < end; ++q) {
-            const std::size_t w = order[q];
+            const double xw = walls.x[q], yw = walls.y[q];
             double num = 0, den = 0;
-            fluid_grid.forEachCandidate(s.x[w], s.y[w], [&](std::size_t f) {
+            for (std::uint32_t e = pairs.wall_start[q]; e < pairs.wall_start[q + 1]; ++e) {
+                const std::size_t f = pairs.fluid_of[e];
                 if (s.lost[f])
-                    return;
-                const double dx = s.x[w] - s.x[f], dy = s.y[w] - s.y[f], r2 = dx * dx + dy * dy;
+                    continue;
+                const double dx = xw - s.x[f], dy = yw - s.y[f], r2 = dx * dx + dy * dy;
                 if (r2 >= support2)
-                    return;
+                    continue;
                 const double W = k.W(std::sqrt(r2));
                 num += wallPressureSummand(pressure[f], s.rho[f], ph.gravity, dy, W);
                 den += W;
-            });
+            }
             const double p = wallPressure(num, den);
             const double rho = densityFromPressure(p, ph);
             walls.rho[q] = rho;
@@ -274,13 +276,14 @@ void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const Neighbou
 /// The wall particles' share of each fluid particle's pressure and continuity sums: the same
 /// pair terms as between fluid particles (momentumPair with pressurePair, continuityPair), with
 /// the wall's mass rho_w V_w, at rest. Added to `out`; wallRange does particles [begin, end).
-/// Each run of a particle's candidates in the wall grid is walked like a block of fluidRange:
-/// the terms of every candidate into arrays (vectorised), then the sums in the grid's order,
-/// where a candidate beyond the support adds -0: the result of adding those within it one by
-/// one.
+/// A particle's wall pairs (RateEvaluator::WallPairs, in the wall grid's order) are walked like
+/// its list in fluidRange: in blocks, the terms of every pair into arrays (vectorised), then the
+/// sums in order, where a pair beyond the support adds -0: the result of adding those within it
+/// one by one.
 template <class Kernel>
 SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const ParticleSet& s,
-                              const Kernel& k, double support2, const NeighbourGrid& wall_grid,
+                              const Kernel& k, double support2,
+                              const RateEvaluator::WallPairs& pairs,
                               const std::vector<double>& p_over_rho2,
                               const RateEvaluator::WallArrays& walls, Rates& out) {
     const double* __restrict wx = walls.x.data();
@@ -296,38 +299,35 @@ SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const Particle
         const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i], rhoi = s.rho[i];
         const double pi_over = p_over_rho2[i];
         double ax = 0, ay = 0, div = 0;
-        if (wall_grid.hasCandidates(xi, yi)) // most fluid particles are far from any wall
-            wall_grid.forEachCandidateRun(
-                xi, yi, [&](std::uint32_t run_begin, std::uint32_t run_end) {
-                    for (std::uint32_t b0 = run_begin; b0 < run_end; b0 += kPairBlock) {
-                        const std::size_t len = std::min<std::size_t>(kPairBlock, run_end - b0);
-                        for (std::size_t c = 0; c < len; ++c) {
-                            const std::size_t q = b0 + c;
-                            const double dx = xi - wx[q], dy = yi - wy[q], r2 = dx * dx + dy * dy;
-                            const FluidPair pair{.dx = dx,
-                                                 .dy = dy,
-                                                 .r2 = r2,
-                                                 .F = kernelGradientFactor(k, std::sqrt(r2)),
-                                                 .du = ui,
-                                                 .dv = vi,
-                                                 .rho_i = rhoi,
-                                                 .rho_j = wrho[q],
-                                                 .inv_rho_j = winv[q]};
-                            const Eigen::Vector2d a =
-                                momentumPair(pair, pressurePair(pi_over, wpor2[q]));
-                            t_r2[c] = r2;
-                            t_ax[c] = wmass[q] * a.x();
-                            t_ay[c] = wmass[q] * a.y();
-                            t_div[c] = wmass[q] * continuityPair(pair);
-                        }
-                        for (std::size_t c = 0; c < len; ++c) {
-                            const bool inside = t_r2[c] < support2;
-                            ax += inside ? t_ax[c] : -0.0;
-                            ay += inside ? t_ay[c] : -0.0;
-                            div += inside ? t_div[c] : -0.0;
-                        }
-                    }
-                });
+        const std::uint32_t* walls_of_i = pairs.wall_of.data() + pairs.fluid_start[i];
+        const std::size_t count = pairs.fluid_start[i + 1] - pairs.fluid_start[i];
+        for (std::size_t b0 = 0; b0 < count; b0 += kPairBlock) {
+            const std::size_t len = std::min(kPairBlock, count - b0);
+            for (std::size_t c = 0; c < len; ++c) {
+                const std::size_t q = walls_of_i[b0 + c];
+                const double dx = xi - wx[q], dy = yi - wy[q], r2 = dx * dx + dy * dy;
+                const FluidPair pair{.dx = dx,
+                                     .dy = dy,
+                                     .r2 = r2,
+                                     .F = kernelGradientFactor(k, std::sqrt(r2)),
+                                     .du = ui,
+                                     .dv = vi,
+                                     .rho_i = rhoi,
+                                     .rho_j = wrho[q],
+                                     .inv_rho_j = winv[q]};
+                const Eigen::Vector2d a = momentumPair(pair, pressurePair(pi_over, wpor2[q]));
+                t_r2[c] = r2;
+                t_ax[c] = wmass[q] * a.x();
+                t_ay[c] = wmass[q] * a.y();
+                t_div[c] = wmass[q] * continuityPair(pair);
+            }
+            for (std::size_t c = 0; c < len; ++c) {
+                const bool inside = t_r2[c] < support2;
+                ax += inside ? t_ax[c] : -0.0;
+                ay += inside ? t_ay[c] : -0.0;
+                div += inside ? t_div[c] : -0.0;
+            }
+        }
         out.ax[i] += ax;
         out.ay[i] += ay;
         out.drho[i] += rhoi * div;
@@ -335,14 +335,14 @@ SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const Particle
 }
 
 template <class Kernel>
-void wallInteractions(const ParticleSet& s, const SolverConfig& cfg, const NeighbourGrid& wall_grid,
-                      const std::vector<double>& p_over_rho2,
+void wallInteractions(const ParticleSet& s, const SolverConfig& cfg,
+                      const RateEvaluator::WallPairs& pairs, const std::vector<double>& p_over_rho2,
                       const RateEvaluator::WallArrays& walls, Rates& out) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
     // In chunks, like the fluid pairs: only the particles near a wall have work here.
     forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        wallRange(begin, end, s, k, support2, wall_grid, p_over_rho2, walls, out);
+        wallRange(begin, end, s, k, support2, pairs, p_over_rho2, walls, out);
     });
 }
 
@@ -389,13 +389,68 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
         wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * cfg_.h(), box_);
         wall_grid_.markOccupied();
     }
-    // The wall particles' own arrays serve the wall pressure only (shifting reads the grid).
+    // The wall particles' own arrays and pairs serve the wall pressure only (shifting reads the
+    // grid).
+    wall_pairs_stale_ = true;
     if (terms_.wall_pressure) {
         if (cfg_.physics.kernel == KernelType::CubicSpline)
             wallVolumes<CubicSplineKernel>(s, cfg_, wall_grid_, walls_);
         else
             wallVolumes<WendlandC2Kernel>(s, cfg_, wall_grid_, walls_);
     }
+}
+
+void RateEvaluator::buildWallPairs(const ParticleSet& s) {
+    // Each wall particle's fluid candidates in the fluid grid (cells as wide as the list's
+    // reach, so its 3x3 cells hold every fluid particle within reach), kept when within it.
+    const NeighbourGrid& grid = fluid_list_.grid();
+    const std::uint32_t* sorted = grid.sorted().data();
+    // The list's build positions are the current ones: it has just been built.
+    const double* gx = fluid_list_.gridX().data();
+    const double* gy = fluid_list_.gridY().data();
+    const double reach = (2.0 + kNeighbourSkin) * cfg_.h(), reach2 = reach * reach;
+    WallPairs& wp = wall_pairs_;
+    const std::size_t nq = walls_.x.size(), nf = s.n_fluid;
+    wp.wall_start.assign(nq + 1, 0);
+    std::size_t used = 0;
+    for (std::size_t q = 0; q < nq; ++q) {
+        const double xw = walls_.x[q], yw = walls_.y[q];
+        std::size_t candidates = 0;
+        grid.forEachCandidateRun(xw, yw,
+                                 [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+        if (wp.fluid_of.size() < used + candidates)
+            wp.fluid_of.resize(std::max(used + candidates, 2 * wp.fluid_of.size()));
+        // Branch-free, as the fluid list's search: every candidate is written, and the next
+        // one overwrites it unless it is within reach.
+        std::uint32_t* out = wp.fluid_of.data() + used;
+        std::size_t c = 0;
+        grid.forEachCandidateRun(xw, yw, [&](std::uint32_t b, std::uint32_t e) {
+            for (std::uint32_t k = b; k < e; ++k) {
+                const double dx = xw - gx[k], dy = yw - gy[k];
+                out[c] = sorted[k];
+                c += static_cast<std::size_t>(dx * dx + dy * dy < reach2);
+            }
+        });
+        used += c;
+        wp.wall_start[q + 1] = static_cast<std::uint32_t>(used);
+    }
+    wp.fluid_of.resize(used);
+    // The same pairs by fluid particle (a counting sort by fluid index, walls taken in order,
+    // so each particle's walls are in ascending q); fluid_start is first each list's insertion
+    // point, then shifted back to its start.
+    wp.fluid_start.assign(nf + 1, 0);
+    for (const std::uint32_t f : wp.fluid_of)
+        ++wp.fluid_start[f + 1];
+    for (std::size_t f = 0; f < nf; ++f)
+        wp.fluid_start[f + 1] += wp.fluid_start[f];
+    wp.wall_of.resize(wp.fluid_of.size());
+    for (std::size_t q = 0; q < nq; ++q)
+        for (std::uint32_t e = wp.wall_start[q]; e < wp.wall_start[q + 1]; ++e)
+            wp.wall_of[wp.fluid_start[wp.fluid_of[e]]++] = static_cast<std::uint32_t>(q);
+    for (std::size_t f = nf; f > 0; --f)
+        wp.fluid_start[f] = wp.fluid_start[f - 1];
+    wp.fluid_start[0] = 0;
+    wall_pairs_stale_ = false;
 }
 
 void RateEvaluator::restore(const State& st, const ParticleSet& s) {
@@ -413,8 +468,10 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         const auto lost = static_cast<std::size_t>(
             std::count_if(s.lost.begin(), s.lost.begin() + static_cast<std::ptrdiff_t>(nf),
                           [](std::uint8_t l) { return l != 0; }));
-        fluid_list_.update(s.x.data(), s.y.data(), nf, s.lost.data(), lost, 2.0 * cfg_.h(),
-                           kNeighbourSkin * cfg_.h(), box_);
+        const bool rebuilt = fluid_list_.update(s.x.data(), s.y.data(), nf, s.lost.data(), lost,
+                                                2.0 * cfg_.h(), kNeighbourSkin * cfg_.h(), box_);
+        if (terms_.wall_pressure && (rebuilt || wall_pairs_stale_))
+            buildWallPairs(s);
     }
     {
         PhaseTimer t(times, PhaseTimes::Pressure);
@@ -431,11 +488,9 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         }
         if (terms_.wall_pressure) {
             if (cfg_.physics.kernel == KernelType::CubicSpline)
-                wallPressures<CubicSplineKernel>(s, cfg_, fluid_list_.grid(), wall_grid_, pressure_,
-                                                 walls_);
+                wallPressures<CubicSplineKernel>(s, cfg_, wall_pairs_, pressure_, walls_);
             else
-                wallPressures<WendlandC2Kernel>(s, cfg_, fluid_list_.grid(), wall_grid_, pressure_,
-                                                walls_);
+                wallPressures<WendlandC2Kernel>(s, cfg_, wall_pairs_, pressure_, walls_);
         }
     }
     {
@@ -458,9 +513,10 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
                 boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_, out);
         if (terms_.wall_pressure) {
             if (cfg_.physics.kernel == KernelType::CubicSpline)
-                wallInteractions<CubicSplineKernel>(s, cfg_, wall_grid_, p_over_rho2_, walls_, out);
+                wallInteractions<CubicSplineKernel>(s, cfg_, wall_pairs_, p_over_rho2_, walls_,
+                                                    out);
             else
-                wallInteractions<WendlandC2Kernel>(s, cfg_, wall_grid_, p_over_rho2_, walls_, out);
+                wallInteractions<WendlandC2Kernel>(s, cfg_, wall_pairs_, p_over_rho2_, walls_, out);
         }
         out.min_boundary_distance = std::sqrt(dmin2);
     }

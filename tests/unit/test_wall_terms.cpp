@@ -1,11 +1,15 @@
 // Wall terms of physics.wall_model = "adami" (Adami, Hu & Adams 2012), physics.hpp: the wall
 // pressure extrapolated from the fluid, the wall particle's volume, and the wall's share of the
-// pressure sum, by hand value and by the symmetry and completeness they exist for.
+// pressure sum, by hand value and by the symmetry and completeness they exist for; and the rate
+// evaluator's wall sums against the O(N^2) definition.
 #include "sph/kernel.hpp"
 #include "sph/physics.hpp"
+#include "sph/rates.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <random>
 
 namespace {
 
@@ -121,6 +125,122 @@ TEST(WallMomentum, ForceOnTheWallIsMinusTheForceOnTheFluid) {
     EXPECT_GT(on_i.dot(Eigen::Vector2d(iw.dx, iw.dy)), 0.0);
     // Hand value: -(pi + pw) F r_iw mw.
     EXPECT_NEAR(on_i.y(), -(pi + pw) * -1.5e6 * 0.008 * mw, 1e-12);
+}
+
+// The evaluator walks each wall particle's fluid pairs, and each fluid particle's wall pairs,
+// from lists made at the fluid neighbour list's build. Reference: every fluid-wall pair within
+// the support, summed directly from the pair terms (the wall pressure, its density and volume,
+// then momentumPair and continuityPair with the wall's mass), at the build and again after the
+// fluid has moved without a rebuild (up to a fifth of the skin: the lists must still hold every
+// pair that came within the support). The wall's share is the adami evaluator's rates minus the
+// force_only one's, whose fluid sums are the same. Tolerance 1e-9 of the largest share: only
+// the order of the additions differs.
+TEST(WallPairs, EvaluatorSumsAreTheDirectSumsAsTheFluidMoves) {
+    sph::SolverConfig cfg;
+    cfg.dx = 0.01;
+    cfg.boundary_spacing = 0.005;
+    const double h = cfg.h(), support = 2.0 * h;
+    sph::ParticleSet s;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> jitter(-0.1 * cfg.dx, 0.1 * cfg.dx);
+    std::vector<std::pair<double, double>> fluid, wall;
+    for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 20; ++i)
+            fluid.emplace_back(0.005 + 0.01 * i + jitter(rng), 0.005 + 0.01 * j + jitter(rng));
+    for (int k = 0; k < 60; ++k) // the floor, and a wall at x = 0 up to y = 0.15
+        wall.emplace_back(-0.05 + 0.005 * k, 0.0);
+    for (int k = 1; k < 30; ++k)
+        wall.emplace_back(0.0, 0.005 * k);
+    s.n_fluid = fluid.size();
+    s.resize(fluid.size() + wall.size());
+    std::uniform_real_distribution<double> drho(0.0, 2.0);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const auto& p = i < s.n_fluid ? fluid[i] : wall[i - s.n_fluid];
+        s.x[i] = p.first;
+        s.y[i] = p.second;
+        s.rho[i] = 1000.0 + (i < s.n_fluid ? drho(rng) : 0.0);
+        s.u[i] = i < s.n_fluid ? 0.1 * jitter(rng) / cfg.dx : 0.0;
+        s.kind[i] = i < s.n_fluid ? sph::ParticleKind::Fluid : sph::ParticleKind::Boundary;
+    }
+    const sph::Bounds box{-0.1, -0.1, 0.4, 0.3};
+    sph::SolverConfig force_cfg = cfg;
+    cfg.physics.wall_model = sph::WallModel::Adami;
+    sph::RateEvaluator adami(cfg, s, box), force_only(force_cfg, s, box);
+    const sph::CubicSplineKernel k(h);
+    const sph::PhysicsParams& ph = cfg.physics;
+    std::uniform_real_distribution<double> step(-0.1 * sph::kNeighbourSkin * h,
+                                                0.1 * sph::kNeighbourSkin * h);
+    for (int pass = 0; pass < 2; ++pass) {
+        if (pass == 1) // moved by at most 0.1 skin in x and y: no rebuild
+            for (std::size_t i = 0; i < s.n_fluid; ++i) {
+                s.x[i] += step(rng);
+                s.y[i] += step(rng);
+            }
+        sph::Rates with, without;
+        adami.evaluate(s, with);
+        force_only.evaluate(s, without);
+        // The direct sums.
+        const std::size_t nw = s.size() - s.n_fluid;
+        std::vector<double> p_w(nw), rho_w(nw), m_w(nw);
+        for (std::size_t w = 0; w < nw; ++w) {
+            const std::size_t iw = s.n_fluid + w;
+            double num = 0, den = 0, density = 0;
+            for (std::size_t j = 0; j < s.size(); ++j) {
+                const double dx = s.x[iw] - s.x[j], dy = s.y[iw] - s.y[j];
+                const double r = std::hypot(dx, dy);
+                if (r >= support)
+                    continue;
+                if (j < s.n_fluid) {
+                    num += sph::wallPressureSummand(sph::pressureFromDensity(s.rho[j], ph),
+                                                    s.rho[j], ph.gravity, dy, k.W(r));
+                    den += k.W(r);
+                } else {
+                    density += k.W(r);
+                }
+            }
+            p_w[w] = sph::wallPressure(num, den);
+            rho_w[w] = sph::densityFromPressure(p_w[w], ph);
+            m_w[w] = rho_w[w] * sph::wallVolume(cfg.dx, cfg.boundary_spacing, density);
+        }
+        double largest = 0, worst = 0;
+        std::size_t near_wall = 0;
+        for (std::size_t i = 0; i < s.n_fluid; ++i) {
+            const double p_i =
+                sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], ph), s.rho[i]);
+            Eigen::Vector2d a = Eigen::Vector2d::Zero();
+            double div = 0;
+            for (std::size_t w = 0; w < nw; ++w) {
+                const std::size_t iw = s.n_fluid + w;
+                const double dx = s.x[i] - s.x[iw], dy = s.y[i] - s.y[iw];
+                const double r2 = dx * dx + dy * dy;
+                if (r2 >= support * support)
+                    continue;
+                const sph::FluidPair pair{.dx = dx,
+                                          .dy = dy,
+                                          .r2 = r2,
+                                          .F = k.gradientFactor(std::sqrt(r2)),
+                                          .du = s.u[i],
+                                          .dv = s.v[i],
+                                          .rho_i = s.rho[i],
+                                          .rho_j = rho_w[w],
+                                          .inv_rho_j = 1.0 / rho_w[w]};
+                a += m_w[w] *
+                     sph::momentumPair(
+                         pair, sph::pressurePair(p_i, sph::pressureOverDensity2(p_w[w], rho_w[w])));
+                div += m_w[w] * sph::continuityPair(pair);
+            }
+            near_wall += a.squaredNorm() > 0;
+            const double got[3] = {with.ax[i] - without.ax[i], with.ay[i] - without.ay[i],
+                                   with.drho[i] - without.drho[i]};
+            const double want[3] = {a.x(), a.y(), s.rho[i] * div};
+            for (int q = 0; q < 3; ++q) {
+                largest = std::max(largest, std::abs(want[q]));
+                worst = std::max(worst, std::abs(got[q] - want[q]));
+            }
+        }
+        EXPECT_GT(near_wall, 40u) << "pass " << pass; // the wall rows: the test is not empty
+        EXPECT_LE(worst, 1e-9 * largest) << "pass " << pass;
+    }
 }
 
 } // namespace

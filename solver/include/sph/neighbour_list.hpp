@@ -43,6 +43,10 @@ public:
     /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
     /// radius up to radius + skin / 2 around current positions while the list is valid.
     const NeighbourGrid& grid() const { return grid_; }
+    /// The positions at the last build in the grid's order: gridX()[k] = x[grid().sorted()[k]]
+    /// then (searches of the grid read them as runs of consecutive values).
+    const std::vector<double>& gridX() const { return xs_; }
+    const std::vector<double>& gridY() const { return ys_; }
     std::size_t builds() const { return builds_; }
     /// List entries the buffers hold room for (their capacity; 4 bytes each): the entries of
     /// all lists, plus the padding, plus the slack kept for the next build.

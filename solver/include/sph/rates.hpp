@@ -66,7 +66,23 @@ public:
         std::vector<double> p_over_rho2; ///< P_w/rho_w^2 (m^5/(kg s^2))
     };
 
+    /// The wall-fluid pairs within the fluid list's reach at its last build, both ways: for
+    /// each wall particle (by its place q in the wall grid's order) its fluid particles in the
+    /// fluid grid's order, and for each fluid particle its wall particles by q, ascending (the
+    /// order its wall-grid candidates come in). Walls do not move, so the pairs within the
+    /// kernel's support stay among these while the list is valid; the wall loops walk them
+    /// instead of the 3x3 cells of a grid, most of whose candidates are beyond the support,
+    /// and add the same terms in the same order.
+    struct WallPairs {
+        std::vector<std::uint32_t> wall_start; ///< Q + 1 offsets into fluid_of
+        std::vector<std::uint32_t> fluid_of;
+        std::vector<std::uint32_t> fluid_start; ///< n_fluid + 1 offsets into wall_of
+        std::vector<std::uint32_t> wall_of;
+    };
+
 private:
+    void buildWallPairs(const ParticleSet& s);
+
     SolverConfig cfg_;
     ActiveTerms terms_;
     Bounds box_;
@@ -78,7 +94,9 @@ private:
     std::vector<double> scratch_;
     /// Active boundary particles, cell = kernel support (adami or shifting; empty otherwise).
     NeighbourGrid wall_grid_;
-    WallArrays walls_; ///< physics.wall_model = "adami" only (empty otherwise)
+    WallArrays walls_;     ///< physics.wall_model = "adami" only (empty otherwise)
+    WallPairs wall_pairs_; ///< the same
+    bool wall_pairs_stale_ = true;
 };
 
 } // namespace sph
