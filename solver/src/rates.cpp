@@ -400,6 +400,9 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
     }
 }
 
+/// Wall particles per chunk of the wall pairs' search.
+constexpr std::size_t kWallPairChunk = 64;
+
 void RateEvaluator::buildWallPairs(const ParticleSet& s) {
     // Each wall particle's fluid candidates in the fluid grid (cells as wide as the list's
     // reach, so its 3x3 cells hold every fluid particle within reach), kept when within it.
@@ -412,29 +415,49 @@ void RateEvaluator::buildWallPairs(const ParticleSet& s) {
     WallPairs& wp = wall_pairs_;
     const std::size_t nq = walls_.x.size(), nf = s.n_fluid;
     wp.wall_start.assign(nq + 1, 0);
-    std::size_t used = 0;
-    for (std::size_t q = 0; q < nq; ++q) {
-        const double xw = walls_.x[q], yw = walls_.y[q];
-        std::size_t candidates = 0;
-        grid.forEachCandidateRun(xw, yw,
-                                 [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
-        if (wp.fluid_of.size() < used + candidates)
-            wp.fluid_of.resize(std::max(used + candidates, 2 * wp.fluid_of.size()));
-        // Branch-free, as the fluid list's search: every candidate is written, and the next
-        // one overwrites it unless it is within reach.
-        std::uint32_t* out = wp.fluid_of.data() + used;
-        std::size_t c = 0;
-        grid.forEachCandidateRun(xw, yw, [&](std::uint32_t b, std::uint32_t e) {
-            for (std::uint32_t k = b; k < e; ++k) {
-                const double dx = xw - gx[k], dy = yw - gy[k];
-                out[c] = sorted[k];
-                c += static_cast<std::size_t>(dx * dx + dy * dy < reach2);
-            }
-        });
-        used += c;
-        wp.wall_start[q + 1] = static_cast<std::uint32_t>(used);
+    // In chunks of wall particles shared among the threads (only those near the water have
+    // work), each into its own buffer; then the counts summed into offsets and the buffers
+    // joined in order. The result is the same whatever the threads' shares.
+    const std::size_t chunks = (nq + kWallPairChunk - 1) / kWallPairChunk;
+    if (wall_pair_chunks_.size() < chunks)
+        wall_pair_chunks_.resize(chunks);
+#pragma omp parallel for schedule(dynamic)
+    for (std::ptrdiff_t cc = 0; cc < static_cast<std::ptrdiff_t>(chunks); ++cc) {
+        const auto chunk = static_cast<std::size_t>(cc);
+        std::vector<std::uint32_t>& buf = wall_pair_chunks_[chunk];
+        std::size_t used = 0;
+        for (std::size_t q = chunk * kWallPairChunk; q < std::min(nq, (chunk + 1) * kWallPairChunk);
+             ++q) {
+            const double xw = walls_.x[q], yw = walls_.y[q];
+            std::size_t candidates = 0;
+            grid.forEachCandidateRun(
+                xw, yw, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+            if (buf.size() < used + candidates)
+                buf.resize(std::max(used + candidates, 2 * buf.size()));
+            // Branch-free, as the fluid list's search: every candidate is written, and the
+            // next one overwrites it unless it is within reach.
+            std::uint32_t* out = buf.data() + used;
+            std::size_t c = 0;
+            grid.forEachCandidateRun(xw, yw, [&](std::uint32_t b, std::uint32_t e) {
+                for (std::uint32_t k = b; k < e; ++k) {
+                    const double dx = xw - gx[k], dy = yw - gy[k];
+                    out[c] = sorted[k];
+                    c += static_cast<std::size_t>(dx * dx + dy * dy < reach2);
+                }
+            });
+            used += c;
+            wp.wall_start[q + 1] = static_cast<std::uint32_t>(c);
+        }
     }
-    wp.fluid_of.resize(used);
+    for (std::size_t q = 0; q < nq; ++q)
+        wp.wall_start[q + 1] += wp.wall_start[q];
+    wp.fluid_of.resize(wp.wall_start[nq]);
+    for (std::size_t chunk = 0; chunk < chunks; ++chunk) {
+        const std::size_t first = chunk * kWallPairChunk;
+        const std::size_t last = std::min(nq, first + kWallPairChunk);
+        std::copy_n(wall_pair_chunks_[chunk].begin(), wp.wall_start[last] - wp.wall_start[first],
+                    wp.fluid_of.begin() + wp.wall_start[first]);
+    }
     // The same pairs by fluid particle (a counting sort by fluid index, walls taken in order,
     // so each particle's walls are in ascending q); fluid_start is first each list's insertion
     // point, then shifted back to its start.

@@ -96,6 +96,7 @@ private:
     NeighbourGrid wall_grid_;
     WallArrays walls_;     ///< physics.wall_model = "adami" only (empty otherwise)
     WallPairs wall_pairs_; ///< the same
+    std::vector<std::vector<std::uint32_t>> wall_pair_chunks_; ///< their search's buffers
     bool wall_pairs_stale_ = true;
 };
 
