@@ -1,15 +1,61 @@
 // OSMesa context creation: core 3.3 via OSMesaCreateContextAttribs, compat as a fallback. GL
-// entry points come from OSMesaGetProcAddress (see gl.hpp).
+// entry points come from OSMesaGetProcAddress (see gl.hpp). libOSMesa is opened when the first
+// context is made, not linked: it links libLLVM (43 MB), which a process that never draws with
+// OSMesa (a run without media, the EGL backend) then does not load and relocate at start.
 #include "sph/render/gl_context.hpp"
 
 #include "gl.hpp"
 #include <GL/osmesa.h>
 
+#include <dlfcn.h>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "sph/error.hpp"
 
 namespace sph::render {
+namespace {
+
+/// The OSMesa calls this backend makes, from libOSMesa opened at run time (once; never closed:
+/// the GL entry points it hands out must stay valid).
+struct OsmesaApi {
+    decltype(&::OSMesaCreateContextAttribs) createContextAttribs = nullptr;
+    decltype(&::OSMesaCreateContextExt) createContextExt = nullptr;
+    decltype(&::OSMesaMakeCurrent) makeCurrent = nullptr;
+    decltype(&::OSMesaGetCurrentContext) getCurrentContext = nullptr;
+    decltype(&::OSMesaDestroyContext) destroyContext = nullptr;
+    decltype(&::OSMesaGetProcAddress) getProcAddress = nullptr;
+};
+
+const OsmesaApi& osmesa() {
+    static const OsmesaApi api = [] {
+        void* lib = nullptr;
+        for (const char* name : {"libOSMesa.so.8", "libOSMesa.so"})
+            if ((lib = dlopen(name, RTLD_NOW | RTLD_LOCAL)))
+                break;
+        if (!lib)
+            throw Error(std::string("cannot load libOSMesa (") + dlerror() +
+                        "); install libosmesa6, or set render.backend = \"egl\"");
+        OsmesaApi a;
+        auto load = [&](auto& fn, const char* name) {
+            fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(lib, name));
+            if (!fn)
+                throw Error(std::string("libOSMesa has no ") + name +
+                            "; install a Mesa libosmesa6 (version 12 or later)");
+        };
+        load(a.createContextAttribs, "OSMesaCreateContextAttribs");
+        load(a.createContextExt, "OSMesaCreateContextExt");
+        load(a.makeCurrent, "OSMesaMakeCurrent");
+        load(a.getCurrentContext, "OSMesaGetCurrentContext");
+        load(a.destroyContext, "OSMesaDestroyContext");
+        load(a.getProcAddress, "OSMesaGetProcAddress");
+        return a;
+    }();
+    return api;
+}
+
+} // namespace
 
 struct OsmesaContext::Impl {
     OSMesaContext ctx = nullptr;
@@ -18,10 +64,10 @@ struct OsmesaContext::Impl {
 
     ~Impl() {
         if (ctx) {
-            if (OSMesaGetCurrentContext() == ctx) {
-                OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+            if (osmesa().getCurrentContext() == ctx) {
+                osmesa().makeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
             }
-            OSMesaDestroyContext(ctx);
+            osmesa().destroyContext(ctx);
         }
     }
 };
@@ -44,7 +90,7 @@ OSMesaContext createWithProfile(int profile, int major, int minor) {
                            OSMESA_CONTEXT_MINOR_VERSION,
                            minor,
                            0};
-    return OSMesaCreateContextAttribs(attribs, nullptr);
+    return osmesa().createContextAttribs(attribs, nullptr);
 }
 
 } // namespace
@@ -56,7 +102,7 @@ OsmesaContext::OsmesaContext() : GlContext("osmesa"), impl_(std::make_unique<Imp
         impl_->ctx = createWithProfile(OSMESA_COMPAT_PROFILE, 3, 0);
     }
     if (!impl_->ctx) {
-        impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
+        impl_->ctx = osmesa().createContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
     }
     if (!impl_->ctx) {
         throw Error("OSMesa refused to create an OpenGL context (core 3.3 and compatibility "
@@ -64,7 +110,7 @@ OsmesaContext::OsmesaContext() : GlContext("osmesa"), impl_(std::make_unique<Imp
                     "installed and that GALLIUM_DRIVER, if set, names llvmpipe or softpipe");
     }
     impl_->buffer.assign(Impl::kSize * Impl::kSize * 4, 0);
-    initialise(&OSMesaGetProcAddress, "OSMesa", core);
+    initialise(reinterpret_cast<ProcLoader>(osmesa().getProcAddress), "OSMesa", core);
 }
 
 OsmesaContext::~OsmesaContext() {
@@ -72,14 +118,14 @@ OsmesaContext::~OsmesaContext() {
 }
 
 void OsmesaContext::bind() {
-    if (!OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, Impl::kSize,
-                           Impl::kSize)) {
+    if (!osmesa().makeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, Impl::kSize,
+                              Impl::kSize)) {
         throw Error("OSMesaMakeCurrent failed: cannot bind the off-screen OpenGL context");
     }
 }
 
 void OsmesaContext::unbind() noexcept {
-    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+    osmesa().makeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
 }
 
 } // namespace sph::render
