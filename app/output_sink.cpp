@@ -49,7 +49,9 @@ void OutputSink::frame(const Snapshot& s) {
     auto t0 = Clock::now();
     RenderSettings fs = settings_;
     fs.playback = plan_.fps * plan_.frame_interval; // movie seconds per real second
-    const Image img = renderer_->draw(s, fs);
+    // The movie takes the renderer's own XRGB frame; PNG frames and the GIF an RGB copy.
+    const XrgbFrame frame = renderer_->drawFrame(s, fs);
+    const Image img = plan_.frames || gif_ ? render::rgbImage(frame) : Image();
     times_.draw += since(t0);
     if (plan_.frames) {
         t0 = Clock::now();
@@ -59,7 +61,7 @@ void OutputSink::frame(const Snapshot& s) {
     }
     t0 = Clock::now();
     if (video_)
-        video_->addFrame(img);
+        video_->addFrame(frame);
     if (gif_)
         gif_->addFrame(media::shrinkToWidth(img, plan_.gif_width));
     times_.encode += since(t0);

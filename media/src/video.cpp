@@ -28,11 +28,14 @@ struct VideoWriter::Impl : detail::AvOutput {
     std::string preset = "veryfast"; ///< x264 preset (output.preset)
     bool fallback = false;
     SwsContext* sws = nullptr;
-    int sws_src_channels = 0;
+    AVPixelFormat sws_src_format = AV_PIX_FMT_NONE;
     bool header_written = false;
 
     Impl() : AvOutput("video") {}
     ~Impl() { sws_freeContext(sws); }
+
+    /// Converts one frame of `format` pixels to YUV and encodes it.
+    void add(const std::uint8_t* pixels, int stride, AVPixelFormat format);
 
     // Tries to open `codec` with the writer's settings; returns the opened context or nullptr.
     AVCodecContext* tryOpen(const AVCodec* codec, int crf, bool global_header) {
@@ -209,27 +212,48 @@ void VideoWriter::addFrame(const Image& img) {
                          std::to_string(m.width) + "x" + std::to_string(m.height) +
                          " RGB/RGBA; render every frame at the same size");
     }
-    if (!m.sws || m.sws_src_channels != img.channels) {
-        sws_freeContext(m.sws);
-        m.sws = sws_getContext(m.width, m.height,
-                               img.channels == 4 ? AV_PIX_FMT_RGBA : AV_PIX_FMT_RGB24, m.width,
-                               m.height, AV_PIX_FMT_YUV420P, SWS_BICUBIC | SWS_ACCURATE_RND,
-                               nullptr, nullptr, nullptr);
-        if (!m.sws) {
-            throw IoError("video " + m.path + ": cannot create the RGB->YUV converter");
+    m.add(img.pixels.data(), img.width * img.channels,
+          img.channels == 4 ? AV_PIX_FMT_RGBA : AV_PIX_FMT_RGB24);
+}
+
+void VideoWriter::addFrame(const XrgbFrame& frame) {
+    Impl& m = *impl_;
+    if (m.finished) {
+        throw Error("video " + m.path + ": addFrame() after finish()");
+    }
+    if (frame.width != m.width || frame.height != m.height || !frame.data ||
+        frame.stride < 4 * frame.width) {
+        throw InputError("video " + m.path + ": frame " + std::to_string(m.frames) + " is " +
+                         std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                         " but the movie is " + std::to_string(m.width) + "x" +
+                         std::to_string(m.height) + "; render every frame at the same size");
+    }
+    // Native-endian 0xXXRRGGBB words: swscale's 0RGB32 (BGR0 on little-endian). Its YUV is
+    // byte for byte that of the same pixels as RGB24 (measured on every frame of the dam break,
+    // FFmpeg 5.1), and the conversion is a little faster (2.0 against 2.3 ms at 1280x720).
+    m.add(frame.data, frame.stride, AV_PIX_FMT_0RGB32);
+}
+
+void VideoWriter::Impl::add(const std::uint8_t* pixels, int stride, AVPixelFormat format) {
+    if (!sws || sws_src_format != format) {
+        sws_freeContext(sws);
+        sws = sws_getContext(width, height, format, width, height, AV_PIX_FMT_YUV420P,
+                             SWS_BICUBIC | SWS_ACCURATE_RND, nullptr, nullptr, nullptr);
+        if (!sws) {
+            throw IoError("video " + path + ": cannot create the RGB->YUV converter");
         }
-        m.sws_src_channels = img.channels;
+        sws_src_format = format;
     }
-    int rc = av_frame_make_writable(m.frame);
+    int rc = av_frame_make_writable(frame);
     if (rc < 0) {
-        throw IoError("video " + m.path + ": frame buffer not writable: " + avErr(rc));
+        throw IoError("video " + path + ": frame buffer not writable: " + avErr(rc));
     }
-    const uint8_t* src[1] = {img.pixels.data()};
-    const int src_stride[1] = {img.width * img.channels};
-    sws_scale(m.sws, src, src_stride, 0, m.height, m.frame->data, m.frame->linesize);
-    m.frame->pts = m.frames;
-    m.encode(m.frame);
-    ++m.frames;
+    const uint8_t* src[1] = {pixels};
+    const int src_stride[1] = {stride};
+    sws_scale(sws, src, src_stride, 0, height, frame->data, frame->linesize);
+    frame->pts = frames;
+    encode(frame);
+    ++frames;
 }
 
 void VideoWriter::finish() {

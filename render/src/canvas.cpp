@@ -116,7 +116,8 @@ const std::string& labelFontPath() {
 struct Canvas::Impl {
     cairo_surface_t* surface = nullptr;
     cairo_t* cr = nullptr;
-    Image* target = nullptr; // raster
+    Image* target = nullptr; // raster, copied in and out
+    bool in_place = false;   // raster, the caller's RGB24 buffer
     std::FILE* file = nullptr;
     std::string path, tmp;
     bool finished = false;
@@ -210,6 +211,24 @@ Canvas::Canvas(Image& img) : impl_(std::make_unique<Impl>()) {
     impl_->setup();
 }
 
+Canvas::Canvas(std::uint8_t* xrgb, int width, int height, int stride)
+    : impl_(std::make_unique<Impl>()) {
+    if (!xrgb || width <= 0 || height <= 0 || stride < 4 * width || stride % 4 != 0) {
+        throw InputError("Canvas: needs a non-empty RGB24 buffer with a stride of at least 4 "
+                         "bytes per pixel, a multiple of 4");
+    }
+    impl_->width = width;
+    impl_->height = height;
+    impl_->surface =
+        cairo_image_surface_create_for_data(xrgb, CAIRO_FORMAT_RGB24, width, height, stride);
+    if (cairo_surface_status(impl_->surface) != CAIRO_STATUS_SUCCESS) {
+        throw Error("cairo cannot draw on a " + std::to_string(width) + "x" +
+                    std::to_string(height) + " buffer of stride " + std::to_string(stride));
+    }
+    impl_->in_place = true;
+    impl_->setup();
+}
+
 Canvas::Canvas(const std::string& path, VectorFormat format, double width, double height,
                double dpi)
     : impl_(std::make_unique<Impl>()) {
@@ -258,7 +277,7 @@ Canvas::~Canvas() {
 }
 
 bool Canvas::isVector() const {
-    return impl_->target == nullptr;
+    return impl_->target == nullptr && !impl_->in_place;
 }
 
 double Canvas::width() const {
@@ -292,6 +311,15 @@ void Canvas::finish() {
                 dst[3 * x + 2] = static_cast<std::uint8_t>(row[x]);
             }
         }
+        cairo_surface_destroy(impl_->surface);
+        impl_->surface = nullptr;
+        if (drawn != CAIRO_STATUS_SUCCESS) {
+            throw Error(std::string("cairo: ") + cairo_status_to_string(drawn));
+        }
+        return;
+    }
+    if (impl_->in_place) {
+        cairo_surface_flush(impl_->surface);
         cairo_surface_destroy(impl_->surface);
         impl_->surface = nullptr;
         if (drawn != CAIRO_STATUS_SUCCESS) {

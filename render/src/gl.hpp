@@ -65,6 +65,7 @@
     X(glGetShaderInfoLog)                                                                          \
     X(glGetShaderiv)                                                                               \
     X(glGetString)                                                                                 \
+    X(glGetStringi)                                                                                \
     X(glGetUniformLocation)                                                                        \
     X(glLinkProgram)                                                                               \
     X(glPixelStorei)                                                                               \
@@ -160,6 +161,7 @@ const GlApi& api();
 #define glGetShaderInfoLog (::sph::render::gl::api().glGetShaderInfoLog)
 #define glGetShaderiv (::sph::render::gl::api().glGetShaderiv)
 #define glGetString (::sph::render::gl::api().glGetString)
+#define glGetStringi (::sph::render::gl::api().glGetStringi)
 #define glGetUniformLocation (::sph::render::gl::api().glGetUniformLocation)
 #define glLinkProgram (::sph::render::gl::api().glLinkProgram)
 #define glPixelStorei (::sph::render::gl::api().glPixelStorei)

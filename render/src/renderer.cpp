@@ -437,8 +437,10 @@ struct Renderer::Gl {
     std::vector<DiscInstance> instances;
     std::vector<SplatInstance> splats;
     FieldPass field;
-    std::vector<std::uint8_t> readback;
-    std::vector<Rgb> lut; ///< colour map sampled for the fluid colours
+    std::vector<std::uint32_t> frame;   ///< the last frame, XRGB, top row first
+    std::vector<std::uint32_t> flipped; ///< GL's bottom-up rows, without GL_MESA_pack_invert
+    int pack_invert = -1;               ///< GL_MESA_pack_invert: -1 not asked yet, 0 no, 1 yes
+    std::vector<Rgb> lut;               ///< colour map sampled for the fluid colours
     std::string lut_name;
     std::uint64_t lut_version = 0; ///< counts the rebuilds of `lut`
 
@@ -458,6 +460,21 @@ struct Renderer::Gl {
         glVertexAttribDivisor(1, 1);
         glBindVertexArray(0);
         field.init();
+    }
+
+    /// Whether the context reads pixels back top row first on request (GL_MESA_pack_invert:
+    /// every Mesa driver, llvmpipe included, in core profiles too).
+    bool packInvert() {
+        if (pack_invert < 0) {
+            GLint n = 0;
+            glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+            pack_invert = 0;
+            for (GLint i = 0; i < n && !pack_invert; ++i) {
+                const auto* e = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, i));
+                pack_invert = e && std::strcmp(e, "GL_MESA_pack_invert") == 0;
+            }
+        }
+        return pack_invert == 1;
     }
 
     void ensureTarget(int w, int h) {
@@ -613,16 +630,40 @@ std::vector<Disc> particleDiscs(const Snapshot& snap, const RenderSettings& s, c
     return out;
 }
 
-Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, int height) {
-    const FrameLayout L = computeLayout(width, height, snap, s);
-    Image img = drawScene(snap, s, width, height, L.camera);
+Image rgbImage(const XrgbFrame& frame) {
+    Image img(frame.width, frame.height, 3);
+    for (int y = 0; y < frame.height; ++y) {
+        const auto* row = reinterpret_cast<const std::uint32_t*>(
+            frame.data + static_cast<std::ptrdiff_t>(y) * frame.stride);
+        std::uint8_t* dst = img.at(0, y);
+        for (int x = 0; x < frame.width; ++x) {
+            dst[3 * x] = static_cast<std::uint8_t>(row[x] >> 16);
+            dst[3 * x + 1] = static_cast<std::uint8_t>(row[x] >> 8);
+            dst[3 * x + 2] = static_cast<std::uint8_t>(row[x]);
+        }
+    }
+    return img;
+}
 
-    // Overlays, drawn with cairo over the read-back pixels.
+Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, int height) {
+    return rgbImage(drawWithOverlays(snap, s, width, height));
+}
+
+XrgbFrame Renderer::drawFrame(const Snapshot& snap, const RenderSettings& s) {
+    return drawWithOverlays(snap, s, width_, height_);
+}
+
+XrgbFrame Renderer::drawWithOverlays(const Snapshot& snap, const RenderSettings& s, int width,
+                                     int height) {
+    const FrameLayout L = computeLayout(width, height, snap, s);
+    const XrgbFrame frame = renderScene(snap, s, width, height, L.camera);
+
+    // Overlays, drawn with cairo in place over the read-back pixels.
     const bool bar = !L.colorbar.empty();
     if (!(s.axes || bar || s.time_label || !s.title.empty())) {
-        return img;
+        return frame;
     }
-    Canvas cv(img);
+    Canvas cv(reinterpret_cast<std::uint8_t*>(gl_->frame.data()), width, height, frame.stride);
     const int f = L.font_px;
     if (s.axes) {
         AxesStyle ax;
@@ -653,11 +694,16 @@ Image Renderer::draw(const Snapshot& snap, const RenderSettings& s, int width, i
                 HAlign::Center, VAlign::Middle);
     }
     cv.finish();
-    return img;
+    return frame;
 }
 
 Image Renderer::drawScene(const Snapshot& snap, const RenderSettings& s, int width, int height,
                           const Camera& cam) {
+    return rgbImage(renderScene(snap, s, width, height, cam));
+}
+
+XrgbFrame Renderer::renderScene(const Snapshot& snap, const RenderSettings& s, int width,
+                                int height, const Camera& cam) {
     checkSnapshot(snap);
     checkSettings(s);
     if (width < 16 || height < 16) {
@@ -763,29 +809,33 @@ Image Renderer::drawScene(const Snapshot& snap, const RenderSettings& s, int wid
         glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(inst.size()));
         glBindVertexArray(0);
     }
-    auto& rb = gl_->readback;
-    rb.resize(static_cast<std::size_t>(width) * height * 4);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rb.data());
+    // Read back as native-endian 0xAARRGGBB words, cairo's RGB24 layout, so the overlays are
+    // drawn in place. GL rows run bottom-up, the frame's top-down: GL_MESA_pack_invert reads
+    // them top row first; without it they are read as they are and the rows swapped here.
+    auto& px = gl_->frame;
+    const std::size_t n = static_cast<std::size_t>(width) * height;
+    px.resize(n);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    if (gl_->packInvert()) {
+        glPixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
+        glReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_INT_8_8_8_8_REV, px.data());
+        glPixelStorei(GL_PACK_INVERT_MESA, GL_FALSE);
+    } else {
+        auto& up = gl_->flipped;
+        up.resize(n);
+        glReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_INT_8_8_8_8_REV, up.data());
+        for (int y = 0; y < height; ++y) {
+            std::memcpy(px.data() + static_cast<std::size_t>(y) * width,
+                        up.data() + static_cast<std::size_t>(height - 1 - y) * width,
+                        static_cast<std::size_t>(width) * 4);
+        }
+    }
     const GLenum err = glGetError();
     if (err != GL_NO_ERROR) {
         throw Error("renderer: OpenGL error " + std::to_string(err) + " while drawing '" +
                     snap.case_name + "'");
     }
-
-    // GL rows run bottom-up; Image rows run top-down.
-    Image img(width, height, 3);
-    for (int y = 0; y < height; ++y) {
-        const std::uint8_t* src = rb.data() + static_cast<std::size_t>(height - 1 - y) * width * 4;
-        std::uint8_t* dst = img.at(0, y);
-        for (int x = 0; x < width; ++x) {
-            dst[3 * x] = src[4 * x];
-            dst[3 * x + 1] = src[4 * x + 1];
-            dst[3 * x + 2] = src[4 * x + 2];
-        }
-    }
-
-    return img;
+    return {reinterpret_cast<const std::uint8_t*>(px.data()), width, height, width * 4};
 }
 
 } // namespace sph::render

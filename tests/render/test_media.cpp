@@ -189,6 +189,46 @@ TEST(Video, RgbaFramesAccepted) {
     EXPECT_EQ(probe(path).packets, 3);
 }
 
+// The renderer's XRGB frames (cairo's RGB24 layout) go to swscale as they are: the movie is
+// byte for byte the one of the same pixels as RGB Images.
+TEST(Video, XrgbFramesGiveTheSameMovieAsRgb) {
+    const auto rgb_path = scratch("from_rgb.mp4").string();
+    const auto xrgb_path = scratch("from_xrgb.mp4").string();
+    {
+        VideoWriter rgb(rgb_path, 320, 240, 24, 23);
+        VideoWriter xrgb(xrgb_path, 320, 240, 24, 23);
+        std::vector<std::uint32_t> words(320 * 240);
+        for (int i = 0; i < 12; ++i) {
+            const Image img = gradient(320, 240, 3, i);
+            for (std::size_t k = 0; k < words.size(); ++k) {
+                const std::uint8_t* p = img.pixels.data() + 3 * k;
+                words[k] =
+                    0xFF000000u | (std::uint32_t(p[0]) << 16) | (std::uint32_t(p[1]) << 8) | p[2];
+            }
+            rgb.addFrame(img);
+            xrgb.addFrame(sph::XrgbFrame{reinterpret_cast<const std::uint8_t*>(words.data()), 320,
+                                         240, 320 * 4});
+        }
+        rgb.finish();
+        xrgb.finish();
+        EXPECT_THROW(xrgb.addFrame(sph::XrgbFrame{
+                         reinterpret_cast<const std::uint8_t*>(words.data()), 320, 240, 320 * 4}),
+                     sph::Error);
+    }
+    auto bytes = [](const std::string& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    };
+    const std::string a = bytes(rgb_path), b = bytes(xrgb_path);
+    EXPECT_FALSE(a.empty());
+    EXPECT_TRUE(a == b) << a.size() << " against " << b.size() << " bytes";
+    VideoWriter w(scratch("xrgb_size.mp4").string(), 64, 48, 10);
+    std::vector<std::uint32_t> small(32 * 48);
+    EXPECT_THROW(w.addFrame(sph::XrgbFrame{reinterpret_cast<const std::uint8_t*>(small.data()), 32,
+                                           48, 128}),
+                 sph::InputError);
+}
+
 TEST(Video, OddSizeRejected) {
     try {
         VideoWriter w(scratch("odd.mp4").string(), 321, 240, 30);

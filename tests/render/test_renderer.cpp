@@ -310,6 +310,38 @@ TEST(Figure, SheetIsPrintWideWithPanelsAndSharedColourBar) {
     EXPECT_THROW(composeFigure(renderer(), {}, st, "", 2, 1800), InputError);
 }
 
+// drawFrame leaves the frame in the renderer's XRGB buffer (read back from GL top row first,
+// overlays drawn on it in place); its RGB pixels are draw()'s, in both modes, with and without
+// overlays, and the particle colours sit where the frame's rows say (top row first).
+TEST(Renderer, XrgbFrameHoldsTheImagesPixels) {
+    Renderer r(320, 240);
+    const Snapshot snap = synth::makeDamBreak(0.02);
+    RenderSettings st;
+    st.range_max = 5886;
+    st.axes = true;
+    st.title = "frame";
+    for (const char* mode : {"particles", "field"}) {
+        st.mode = mode;
+        const Image img = r.draw(snap, st);
+        const XrgbFrame frame = r.drawFrame(snap, st);
+        EXPECT_EQ(frame.width, 320);
+        EXPECT_EQ(frame.height, 240);
+        EXPECT_GE(frame.stride, 4 * 320);
+        EXPECT_TRUE(rgbImage(frame) == img) << mode;
+    }
+    Snapshot s = unitBox(0.03);
+    addParticle(s, 0.2, 0.8, 1.0); // top left, yellow
+    const XrgbFrame frame = r.drawFrame(s, bare());
+    const Image img = rgbImage(frame);
+    const FrameLayout L = r.layout(s, bare());
+    const int x = static_cast<int>(L.camera.px(0.2)), y = static_cast<int>(L.camera.py(0.8));
+    const Rgb yellow = Colormap("viridis")(1.0);
+    EXPECT_LE(maxDiff(pixel(img, x, y), yellow), 2);
+    const auto word = reinterpret_cast<const std::uint32_t*>(frame.data + y * frame.stride)[x];
+    EXPECT_EQ(word & 0xFFFFFFu, (std::uint32_t(img.at(x, y)[0]) << 16) |
+                                    (std::uint32_t(img.at(x, y)[1]) << 8) | img.at(x, y)[2]);
+}
+
 TEST(Renderer, Gallery) {
     // Example frames for people to look at (written next to the test binary).
     Renderer r(1280, 720);

@@ -27,4 +27,16 @@ struct Image {
     bool operator==(const Image&) const = default;
 };
 
+/// A borrowed frame in cairo's RGB24 layout: per pixel one native-endian std::uint32_t
+/// 0xXXRRGGBB (the top byte unused; bytes B, G, R, X on little-endian), rows top first, `stride`
+/// bytes apart. The renderer draws its frames in this layout (GL reads back into it, cairo draws
+/// the overlays on it in place) and the video writer converts it to YUV directly, so a movie
+/// frame is never repacked into RGB. Valid as long as its owner says.
+struct XrgbFrame {
+    const std::uint8_t* data = nullptr;
+    int width = 0;
+    int height = 0;
+    int stride = 0; ///< bytes from one row to the next (at least 4 * width)
+};
+
 } // namespace sph

@@ -31,6 +31,9 @@ public:
 
     /// Appends one frame; it must be width x height with 3 or 4 channels (alpha is ignored).
     void addFrame(const Image& frame);
+    /// The same for a frame in cairo's RGB24 layout (the renderer's own, Renderer::drawFrame):
+    /// converted to YUV from there, the same bytes as the frame's RGB Image would give.
+    void addFrame(const XrgbFrame& frame);
     /// Flushes the encoder, writes the trailer and renames the temp file onto the final path.
     /// Calling it twice is harmless.
     void finish();

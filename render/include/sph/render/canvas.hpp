@@ -30,6 +30,11 @@ public:
     /// Draws onto `img` (3 channels). The pixels are copied in now and back by finish() (or the
     /// destructor); `img` must outlive the Canvas and not be touched meanwhile.
     explicit Canvas(Image& img);
+    /// Draws in place onto `width` x `height` pixels in cairo's RGB24 layout (sph::XrgbFrame:
+    /// one native-endian 0xXXRRGGBB word per pixel, rows `stride` bytes apart, stride a multiple
+    /// of 4 and at least 4 * width): nothing is copied in or out; the buffer must outlive the
+    /// Canvas, and holds the drawing after finish().
+    Canvas(std::uint8_t* xrgb, int width, int height, int stride);
     /// A PDF or SVG file of width x height pixels printed at `dpi` (page size width * 72 / dpi
     /// points). Written by finish(); throws sph::IoError when the file cannot be written.
     Canvas(const std::string& path, VectorFormat format, double width, double height, double dpi);

@@ -153,6 +153,9 @@ std::string playbackLabel(double speed);
 ///    triangles when fluid values leave the range, "t = 0.30 s" (time_label) followed by the
 ///    playback speed when settings.playback > 0, title, axes in metres (axes).
 /// The output is byte-identical for the same input whatever LP_NUM_THREADS is.
+/// The RGB Image of an XRGB frame (the unused byte dropped).
+Image rgbImage(const XrgbFrame& frame);
+
 class Renderer {
 public:
     /// Frame size for draw(snapshot, settings); settings.width/height are not consulted (the
@@ -170,6 +173,11 @@ public:
     Image draw(const Snapshot& snap, const RenderSettings& s);
     /// The same at any size (figure panels).
     Image draw(const Snapshot& snap, const RenderSettings& s, int width, int height);
+    /// The frame of draw(snap, s) left in the Renderer's own buffer, in cairo's RGB24 layout
+    /// (sph::XrgbFrame), where GL read it back and cairo drew the overlays: the same pixels as
+    /// draw() returns, without repacking them into an RGB Image. Valid until the next draw on
+    /// this Renderer. rgbImage(frame) is the Image draw() returns.
+    XrgbFrame drawFrame(const Snapshot& snap, const RenderSettings& s);
     /// The particles (or field) alone, no overlays, placed by `camera` instead of the layout
     /// (figure panels: the sheet places the domain box itself).
     Image drawScene(const Snapshot& snap, const RenderSettings& s, int width, int height,
@@ -183,6 +191,12 @@ public:
     const GlContext& context() const { return *context_; }
 
 private:
+    /// GL pass and read-back into the Renderer's XRGB buffer (top row first).
+    XrgbFrame renderScene(const Snapshot& snap, const RenderSettings& s, int width, int height,
+                          const Camera& camera);
+    XrgbFrame drawWithOverlays(const Snapshot& snap, const RenderSettings& s, int width,
+                               int height);
+
     struct Gl;
     int width_, height_;
     std::unique_ptr<GlContext> context_;
