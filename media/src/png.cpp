@@ -82,16 +82,21 @@ void writePng(const std::string& path, const Image& img, double dpi) {
     const png_int_32 stride = static_cast<png_int_32>(img.width) * img.channels;
 
     // Into memory first (the simplified API writes no pHYs; the chunk is spliced in after
-    // IHDR, which the PNG format puts first: 8 signature bytes + 25 bytes of IHDR).
-    png_alloc_size_t size = 0;
-    int ok = png_image_write_to_memory(&png, nullptr, &size, 0, img.pixels.data(), stride, nullptr);
-    std::vector<unsigned char> data;
-    if (ok) {
+    // IHDR, which the PNG format puts first: 8 signature bytes + 25 bytes of IHDR). One pass
+    // into a buffer of the largest size the image can take (PNG_IMAGE_PNG_SIZE_MAX: the
+    // uncompressed rows and every chunk's overhead): asked for the size first, libpng would
+    // compress the whole image once only to count its bytes.
+    // (Where the bound overflows, 32-bit, the write fails short and reports the size it needs.)
+    png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(png);
+    std::vector<unsigned char> data(size);
+    int ok =
+        png_image_write_to_memory(&png, data.data(), &size, 0, img.pixels.data(), stride, nullptr);
+    if (!ok && size > data.size()) {
         data.resize(size);
         ok = png_image_write_to_memory(&png, data.data(), &size, 0, img.pixels.data(), stride,
                                        nullptr);
-        data.resize(size);
     }
+    data.resize(ok ? size : 0);
     const std::string reason = ok ? std::string() : std::string(png.message);
     png_image_free(&png);
     if (!ok) {
