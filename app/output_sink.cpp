@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <fmt/format.h>
+#include <future>
 
 namespace sph::app {
 namespace {
@@ -74,20 +75,21 @@ void OutputSink::panel(const Snapshot& s) {
 }
 
 std::vector<std::filesystem::path> OutputSink::finish() {
-    auto t0 = Clock::now();
-    if (video_) {
-        video_->finish();
-        written_.push_back(dir_ / "movie.mp4");
-    }
-    if (gif_) {
-        gif_->finish();
-        written_.push_back(dir_ / "movie.gif");
-    }
-    times_.encode += since(t0);
-    if (plan_.frames && frame_index_ > 0)
-        written_.push_back(dir_ / "frames");
+    // The movies' flush (x264 still holds its look-ahead's frames: about a dozen to encode) and
+    // the figure sheet share nothing, and when they come the solver has stopped and left its
+    // cores: the flush runs on a thread of its own while this one, which owns the GL context,
+    // draws the figure. (The future's destructor waits for the flush if the figure throws.)
+    auto movies = std::async(std::launch::async, [this] {
+        const auto t0 = Clock::now();
+        if (video_)
+            video_->finish();
+        if (gif_)
+            gif_->finish();
+        times_.encode += since(t0);
+    });
+    std::vector<std::filesystem::path> figures;
     if (plan_.figure && !panels_.empty() && renderer_) {
-        t0 = Clock::now();
+        const auto t0 = Clock::now();
         render::FigureOptions fo;
         fo.columns = plan_.figure_columns;
         fo.width_px = plan_.figure_width;
@@ -103,10 +105,18 @@ std::vector<std::filesystem::path> OutputSink::finish() {
                                                     : render::VectorFormat::Svg,
                                     *renderer_, panels_, settings_, title_, fo);
             }
-            written_.push_back(path);
+            figures.push_back(path);
         }
         times_.figure += since(t0);
     }
+    movies.get();
+    if (video_)
+        written_.push_back(dir_ / "movie.mp4");
+    if (gif_)
+        written_.push_back(dir_ / "movie.gif");
+    if (plan_.frames && frame_index_ > 0)
+        written_.push_back(dir_ / "frames");
+    written_.insert(written_.end(), figures.begin(), figures.end());
     return written_;
 }
 
