@@ -11,6 +11,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
 #include <memory>
@@ -504,7 +505,25 @@ int resumeCommand(const RunOptions& opt) {
 
 } // namespace
 
+namespace {
+
+/// llvmpipe rasterises on threads of its own, one per core, beside the thread that draws; Mesa
+/// reads LP_NUM_THREADS when the process makes its first GL context. In a run they gain nothing:
+/// the drawing thread waits for them, and they take the cores from the solver's threads. So a run
+/// rasterises on the output thread itself (0: no rasteriser threads) unless LP_NUM_THREADS is
+/// set; the frames are the same bytes for any count (Determinism.SameBytesForAnyThreadCount).
+/// Measured on the dam break's frames at 1280x720: 4.4 against 5.3-5.8 ms of CPU per frame, all
+/// threads; whole ./run.sh runs 2.38 against 2.43 s and 2.41 against 2.52 s (medians of two sets
+/// of 8-10 interleaved runs), user CPU 4.35 against 4.39 and 4.36 against 4.51 s. Set here,
+/// before any thread of the run exists.
+void rasteriseOnTheDrawingThread() {
+    setenv("LP_NUM_THREADS", "0", 0);
+}
+
+} // namespace
+
 int runCommand(const RunOptions& opt) {
+    rasteriseOnTheDrawingThread();
     if (opt.threads > 0)
         omp_set_num_threads(opt.threads);
     if (!opt.resume_dir.empty())
