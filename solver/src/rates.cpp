@@ -77,8 +77,14 @@ SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const Particl
     double t_r2[kPairBlock], t_ax[kPairBlock], t_ay[kPairBlock], t_div[kPairBlock];
     double t_diff[kPairBlock], t_heat[kPairBlock], t_xu[kPairBlock], t_xv[kPairBlock];
     for (std::size_t i = begin; i < end; ++i) {
-        if (s.lost[i])
+        if (s.lost[i]) { // zero rates: a particle that has left the flow stays where it is
+            out.ax[i] = out.ay[i] = out.drho[i] = 0.0;
+            if constexpr (kEnergy)
+                out.de[i] = 0.0;
+            if constexpr (kXsph)
+                out.xu[i] = out.xv[i] = 0.0;
             continue;
+        }
         const double xi = x[i], yi = y[i], ui = u[i], vi = v[i];
         const double rhoi = rho[i];
         const double pi_over = por2[i];
@@ -518,7 +524,12 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     }
     {
         PhaseTimer t(times, PhaseTimes::FluidForces);
-        out.resize(nf, terms_.xsph, terms_.energy); // lost particles keep these zeros
+        // Sized (and zeroed) once: the fluid pair loop writes every particle's rates, zero for
+        // a lost one, and the other loops add to them. (Zeroing them each time was a serial
+        // pass over 24 bytes a particle in every step.)
+        if (out.ax.size() != nf || out.de.size() != (terms_.energy ? nf : 0) ||
+            out.xu.size() != (terms_.xsph ? nf : 0))
+            out.resize(nf, terms_.xsph, terms_.energy);
         if (cfg_.physics.kernel == KernelType::CubicSpline)
             dispatchFluid<CubicSplineKernel>(s, cfg_, terms_, fluid_list_, p_over_rho2_, inv_rho_,
                                              out);

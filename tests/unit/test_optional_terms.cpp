@@ -69,6 +69,34 @@ TEST(Xsph, ZeroForUniformMotionAndTowardTheNeighboursOtherwise) {
     EXPECT_GT(r.xu[kCentre + 1], 0.0); // and its neighbour is dragged along
 }
 
+// A particle that has left the flow gets zero rates, also from a Rates that held its earlier
+// ones (the evaluator writes every entry rather than clearing the arrays first), and its
+// neighbours no longer see it.
+TEST(LostParticles, GetZeroRatesFromAReusedRates) {
+    auto cfg = config();
+    cfg.physics.xsph = 0.5;
+    cfg.physics.energy = true;
+    cfg.physics.gravity = 9.81;
+    auto s = lattice(1000.0);
+    for (std::size_t i = 0; i < s.n_fluid; ++i) {
+        s.rho[i] = 1000.0 + 0.1 * double(i % 7);
+        s.u[i] = i == kCentre ? 1.0 : 0.0;
+    }
+    sph::RateEvaluator ev(cfg, s, {-0.1, -0.1, 0.2, 0.2});
+    sph::Rates r;
+    ev.evaluate(s, r);
+    ASSERT_NE(r.ax[kCentre], 0.0);
+    ASSERT_NE(r.drho[kCentre + 1], 0.0);
+    const double drho_next = r.drho[kCentre + 1];
+    s.lost[kCentre] = 1;
+    ev.evaluate(s, r);
+    for (const auto* a : {&r.ax, &r.ay, &r.drho, &r.de, &r.xu, &r.xv}) {
+        ASSERT_EQ(a->size(), s.n_fluid);
+        EXPECT_EQ((*a)[kCentre], 0.0);
+    }
+    EXPECT_NE(r.drho[kCentre + 1], drho_next); // the moving centre no longer compresses it
+}
+
 TEST(Xsph, OffMeansNoCorrectionArrays) {
     auto cfg = config();
     auto s = lattice(1000.0);
