@@ -4,4 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh
+# The spin bound sphmovie otherwise sets for itself by re-executing once (README "On a shared
+# machine"): set here, the 150 shared libraries are loaded once, not twice (about 40 ms).
+export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-5000}
 build/app/sphmovie run cases/dam_break.toml -o out/dam_break "$@"
