@@ -3,7 +3,7 @@
 # Extra arguments go to `sphmovie run` (e.g. ./run.sh --set physics.alpha=0.05).
 set -euo pipefail
 cd "$(dirname "$0")"
-scripts/setup.sh
+scripts/setup.sh --target sphmovie # the program only; ./test.sh builds the rest
 # The spin bound sphmovie otherwise sets for itself by re-executing once (README "On a shared
 # machine"): set here, the 150 shared libraries are loaded once, not twice (about 40 ms).
 export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-5000}

@@ -22,14 +22,16 @@ PACKAGES=(
 # draws with EGL alone (the build needs one of the two render backends).
 OPTIONAL=(libosmesa6-dev)
 
-installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+# One dpkg-query for all of them (one call per package took 0.3 s of every ./run.sh).
+have=" $(dpkg-query -W -f='${Package}:${Status}\n' "${PACKAGES[@]}" "${OPTIONAL[@]}" 2>/dev/null |
+    sed -n 's/^\([^:]*\):.*install ok installed$/\1/p' | tr '\n' ' ' || true) "
 missing=()
 for p in "${PACKAGES[@]}"; do
-    installed "$p" || missing+=("$p")
+    [[ $have == *" $p "* ]] || missing+=("$p")
 done
 optional=()
 for p in "${OPTIONAL[@]}"; do
-    installed "$p" || optional+=("$p")
+    [[ $have == *" $p "* ]] || optional+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ] || [ ${#optional[@]} -gt 0 ]; then
     SUDO=""
@@ -52,5 +54,9 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 BUILD_DIR=${BUILD_DIR:-build}
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${SPH_CMAKE_ARGS:-} >/dev/null
+# Configured once (or again with SPH_CMAKE_ARGS); after that the build reconfigures by itself
+# when a CMakeLists.txt changes (a configure each time took 0.6 s of every ./run.sh).
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ] || [ -n "${SPH_CMAKE_ARGS:-}" ]; then
+    cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${SPH_CMAKE_ARGS:-} >/dev/null
+fi
 cmake --build "$BUILD_DIR" -j "$(nproc)" "$@"
