@@ -172,18 +172,22 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
 
 /// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0. Returns
 /// the smallest squared distance of a fluid-boundary pair within r0 in the range (infinity if
-/// none).
+/// none). `near_wall`, when given, is the wall pairs' fluid_start: a particle with no wall pair
+/// has no boundary particle within r0 (r0 within the pairs' reach), and is not searched.
 template <BoundaryModel kModel>
 SPH_ISA_CLONES double boundaryRange(std::size_t begin, std::size_t end, const ParticleSet& s,
                                     const PhysicsParams& ph, const NeighbourGrid& grid,
-                                    Rates& out) {
+                                    const std::uint32_t* near_wall, Rates& out) {
     const double r0 = ph.r0, r02 = r0 * r0;
     double dmin2 = std::numeric_limits<double>::infinity();
     for (std::size_t i = begin; i < end; ++i) {
         if (!s.lost[i]) {
             const double xi = s.x[i], yi = s.y[i];
             Eigen::Vector2d f = Eigen::Vector2d::Zero();
-            if (grid.hasCandidates(xi, yi)) // most fluid particles are far from any wall
+            // Most fluid particles are far from any wall: one look at the pair lists (read in
+            // order) or at the grid's occupied cells (a lookup per particle, 3.6 M cells at
+            // 1 M particles) says so.
+            if (near_wall ? near_wall[i + 1] > near_wall[i] : grid.hasCandidates(xi, yi))
                 grid.forEachCandidate(xi, yi, [&](std::size_t j) {
                     const Eigen::Vector2d d(xi - s.x[j], yi - s.y[j]);
                     const double r2 = d.squaredNorm();
@@ -206,9 +210,9 @@ SPH_ISA_CLONES double boundaryRange(std::size_t begin, std::size_t end, const Pa
 /// within r0 (infinity if none): a minimum, the same whatever the threads' shares.
 template <BoundaryModel kModel>
 double boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const NeighbourGrid& grid,
-                      Rates& out) {
+                      const std::uint32_t* near_wall, Rates& out) {
     return minOverChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        return boundaryRange<kModel>(begin, end, s, ph, grid, out);
+        return boundaryRange<kModel>(begin, end, s, ph, grid, near_wall, out);
     });
 }
 
@@ -540,11 +544,17 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);
         double dmin2 = 0;
+        // With the wall pairs made (they hold every boundary particle within 2h of a fluid
+        // particle), the boundary force searches only the particles that have one.
+        const std::uint32_t* near_wall = terms_.wall_pressure && cfg_.physics.r0 <= 2.0 * cfg_.h()
+                                             ? wall_pairs_.fluid_start.data()
+                                             : nullptr;
         if (cfg_.physics.boundary == BoundaryModel::TangMao)
-            dmin2 = boundaryForces<BoundaryModel::TangMao>(s, cfg_.physics, boundary_grid_, out);
+            dmin2 = boundaryForces<BoundaryModel::TangMao>(s, cfg_.physics, boundary_grid_,
+                                                           near_wall, out);
         else
-            dmin2 =
-                boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_, out);
+            dmin2 = boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_,
+                                                                near_wall, out);
         if (terms_.wall_pressure) {
             if (cfg_.physics.kernel == KernelType::CubicSpline)
                 wallInteractions<CubicSplineKernel>(s, cfg_, wall_pairs_, p_over_rho2_, walls_,
