@@ -206,16 +206,6 @@ SPH_ISA_CLONES double boundaryRange(std::size_t begin, std::size_t end, const Pa
     return dmin2;
 }
 
-/// The boundary forces on every fluid particle; returns the closest fluid-boundary distance
-/// within r0 (infinity if none): a minimum, the same whatever the threads' shares.
-template <BoundaryModel kModel>
-double boundaryForces(const ParticleSet& s, const PhysicsParams& ph, const NeighbourGrid& grid,
-                      const std::uint32_t* near_wall, Rates& out) {
-    return minOverChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        return boundaryRange<kModel>(begin, end, s, ph, grid, near_wall, out);
-    });
-}
-
 /// Wall particles' volumes (wallVolume), from the boundary particles around each one, and
 /// their positions, in the wall grid's order.
 template <class Kernel>
@@ -344,15 +334,25 @@ SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const Particle
     }
 }
 
-template <class Kernel>
-void wallInteractions(const ParticleSet& s, const SolverConfig& cfg,
-                      const RateEvaluator::WallPairs& pairs, const std::vector<double>& p_over_rho2,
-                      const RateEvaluator::WallArrays& walls, Rates& out) {
+/// The boundary forces (boundaryRange) and, when `pairs` is given (the wall pressure on), the
+/// wall terms (wallRange) on every fluid particle, in one pass over chunks of particles: a
+/// chunk's boundary forces, then its wall terms, added in that order as two passes would add
+/// them, with one team of threads instead of two. Returns the closest fluid-boundary distance
+/// within r0, squared (infinity if none): a minimum, the same whatever the threads' shares.
+template <BoundaryModel kModel, class Kernel>
+double boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
+                             const NeighbourGrid& boundary_grid, const std::uint32_t* near_wall,
+                             const RateEvaluator::WallPairs* pairs,
+                             const std::vector<double>& p_over_rho2,
+                             const RateEvaluator::WallArrays& walls, Rates& out) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
-    // In chunks, like the fluid pairs: only the particles near a wall have work here.
-    forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        wallRange(begin, end, s, k, support2, pairs, p_over_rho2, walls, out);
+    return minOverChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
+        const double dmin2 =
+            boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, near_wall, out);
+        if (pairs)
+            wallRange(begin, end, s, k, support2, *pairs, p_over_rho2, walls, out);
+        return dmin2;
     });
 }
 
@@ -549,19 +549,21 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         const std::uint32_t* near_wall = terms_.wall_pressure && cfg_.physics.r0 <= 2.0 * cfg_.h()
                                              ? wall_pairs_.fluid_start.data()
                                              : nullptr;
-        if (cfg_.physics.boundary == BoundaryModel::TangMao)
-            dmin2 = boundaryForces<BoundaryModel::TangMao>(s, cfg_.physics, boundary_grid_,
-                                                           near_wall, out);
+        const RateEvaluator::WallPairs* pairs = terms_.wall_pressure ? &wall_pairs_ : nullptr;
+        const bool tang_mao = cfg_.physics.boundary == BoundaryModel::TangMao;
+        const bool spline = cfg_.physics.kernel == KernelType::CubicSpline;
+        if (tang_mao && spline)
+            dmin2 = boundaryAndWallForces<BoundaryModel::TangMao, CubicSplineKernel>(
+                s, cfg_, boundary_grid_, near_wall, pairs, p_over_rho2_, walls_, out);
+        else if (tang_mao)
+            dmin2 = boundaryAndWallForces<BoundaryModel::TangMao, WendlandC2Kernel>(
+                s, cfg_, boundary_grid_, near_wall, pairs, p_over_rho2_, walls_, out);
+        else if (spline)
+            dmin2 = boundaryAndWallForces<BoundaryModel::LennardJones, CubicSplineKernel>(
+                s, cfg_, boundary_grid_, near_wall, pairs, p_over_rho2_, walls_, out);
         else
-            dmin2 = boundaryForces<BoundaryModel::LennardJones>(s, cfg_.physics, boundary_grid_,
-                                                                near_wall, out);
-        if (terms_.wall_pressure) {
-            if (cfg_.physics.kernel == KernelType::CubicSpline)
-                wallInteractions<CubicSplineKernel>(s, cfg_, wall_pairs_, p_over_rho2_, walls_,
-                                                    out);
-            else
-                wallInteractions<WendlandC2Kernel>(s, cfg_, wall_pairs_, p_over_rho2_, walls_, out);
-        }
+            dmin2 = boundaryAndWallForces<BoundaryModel::LennardJones, WendlandC2Kernel>(
+                s, cfg_, boundary_grid_, near_wall, pairs, p_over_rho2_, walls_, out);
         out.min_boundary_distance = std::sqrt(dmin2);
     }
 }
