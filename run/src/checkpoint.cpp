@@ -147,7 +147,11 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
     nb.y0 = r.getArray<double>();
     nb.skip = r.getArray<std::uint8_t>();
     nb.skipped = r.get<std::uint64_t>();
-    nb.valid = r.get<std::uint8_t>() != 0;
+    const auto valid = r.get<std::uint8_t>();
+    if (valid > 1) // written as 0 or 1: anything else would not be written back the same
+        throw IoError(file.string() + ": damaged checkpoint (neighbour list flag " +
+                      std::to_string(valid) + ")");
+    nb.valid = valid != 0;
     s.evaluator.pressure = r.getArray<double>();
     if (!r.atEnd())
         throw IoError(file.string() + ": damaged checkpoint (trailing bytes)");
