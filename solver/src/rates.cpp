@@ -22,13 +22,13 @@ constexpr std::size_t kChunk = 128;
 /// (particles near the free surface have fewer neighbours, so equal shares would not balance),
 /// and returns the smallest value f returned (infinity for none): a minimum, the same whatever
 /// the threads' shares.
-template <class F> double minOverChunks(std::size_t n, F&& f) {
-    const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
+template <class F> double minOverChunks(std::size_t n, F&& f, std::size_t chunk = kChunk) {
+    const auto chunks = static_cast<std::ptrdiff_t>((n + chunk - 1) / chunk);
     double lowest = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(dynamic) reduction(min : lowest)
     for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-        const auto begin = static_cast<std::size_t>(c) * kChunk;
-        lowest = std::min(lowest, f(begin, std::min(n, begin + kChunk)));
+        const auto begin = static_cast<std::size_t>(c) * chunk;
+        lowest = std::min(lowest, f(begin, std::min(n, begin + chunk)));
     }
     return lowest;
 }
@@ -40,6 +40,9 @@ template <class F> void forChunks(std::size_t n, F&& f) {
         return std::numeric_limits<double>::infinity();
     });
 }
+
+/// Near-wall fluid particles per chunk of the boundary pass (see boundaryAndWallForces).
+constexpr std::size_t kNearWallChunk = 16;
 
 /// Neighbours per block of the fluid pair loop (see fluidRange), and the multiple of neighbours
 /// its vector pass runs over (the widest vector of list indices, 8 x 32 bits with AVX2).
@@ -144,12 +147,15 @@ SPH_ISA_CLONES void fluidRange(std::size_t begin, std::size_t end, const Particl
                     diff += inside ? t_diff[k] : -0.0;
             }
         }
-        out.ax[i] = m * ax;
-        out.ay[i] = m * ay - ph.gravity;
+        // + 0.0: the boundary passes add at least +0.0 to every particle in the flow (which
+        // turns a -0 into +0); those that skip a particle far from the walls leave it as if
+        // they had.
+        out.ax[i] = m * ax + 0.0;
+        out.ay[i] = (m * ay - ph.gravity) + 0.0;
         double drho = rhoi * m * div;
         if constexpr (kDiffusion)
             drho += diffusion_coef * m * diff;
-        out.drho[i] = drho;
+        out.drho[i] = drho + 0.0;
         // Energy: pressure work (P_i/rho_i^2) times the continuity rate, plus viscous heating.
         if constexpr (kEnergy)
             out.de[i] = m * (pi_over * rhoi * div + visc_heat);
@@ -177,10 +183,12 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
 template <BoundaryModel kModel>
 SPH_ISA_CLONES double boundaryRange(std::size_t begin, std::size_t end, const ParticleSet& s,
                                     const PhysicsParams& ph, const NeighbourGrid& grid,
-                                    const std::uint32_t* near_wall, Rates& out) {
+                                    const std::uint32_t* near_wall, const std::uint32_t* which,
+                                    Rates& out) {
     const double r0 = ph.r0, r02 = r0 * r0;
     double dmin2 = std::numeric_limits<double>::infinity();
-    for (std::size_t i = begin; i < end; ++i) {
+    for (std::size_t k = begin; k < end; ++k) {
+        const std::size_t i = which ? which[k] : k;
         if (!s.lost[i]) {
             const double xi = s.x[i], yi = s.y[i];
             Eigen::Vector2d f = Eigen::Vector2d::Zero();
@@ -281,11 +289,11 @@ void wallPressures(const ParticleSet& s, const SolverConfig& cfg,
 /// sums in order, where a pair beyond the support adds -0: the result of adding those within it
 /// one by one.
 template <class Kernel>
-SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const ParticleSet& s,
-                              const Kernel& k, double support2,
-                              const RateEvaluator::WallPairs& pairs,
-                              const std::vector<double>& p_over_rho2,
-                              const RateEvaluator::WallArrays& walls, Rates& out) {
+SPH_ISA_CLONES void
+wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel& k,
+          double support2, const RateEvaluator::WallPairs& pairs,
+          const std::vector<double>& p_over_rho2, const RateEvaluator::WallArrays& walls,
+          const std::uint32_t* which, Rates& out) {
     const double* __restrict wx = walls.x.data();
     const double* __restrict wy = walls.y.data();
     const double* __restrict wrho = walls.rho.data();
@@ -293,7 +301,8 @@ SPH_ISA_CLONES void wallRange(std::size_t begin, std::size_t end, const Particle
     const double* __restrict wmass = walls.mass.data();
     const double* __restrict wpor2 = walls.p_over_rho2.data();
     double t_r2[kPairBlock], t_ax[kPairBlock], t_ay[kPairBlock], t_div[kPairBlock];
-    for (std::size_t i = begin; i < end; ++i) {
+    for (std::size_t at = begin; at < end; ++at) {
+        const std::size_t i = which ? which[at] : at;
         if (s.lost[i])
             continue;
         const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i], rhoi = s.rho[i];
@@ -347,13 +356,22 @@ double boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
                              const RateEvaluator::WallArrays& walls, Rates& out) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
-    return minOverChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        const double dmin2 =
-            boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, near_wall, out);
-        if (pairs)
-            wallRange(begin, end, s, k, support2, *pairs, p_over_rho2, walls, out);
-        return dmin2;
-    });
+    // With the wall pairs, only the fluid particles that have one (the rest have no boundary
+    // particle within r0 nor a wall in their support), in small chunks: they are few and
+    // bunched (the floor's rows are the first particles), so chunks of the whole range would
+    // leave one thread most of the work.
+    const std::uint32_t* which = near_wall && pairs ? pairs->near_fluid.data() : nullptr;
+    const std::size_t n = which ? pairs->near_fluid.size() : s.n_fluid;
+    return minOverChunks(
+        n,
+        [&](std::size_t begin, std::size_t end) {
+            const double dmin2 = boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid,
+                                                       near_wall, which, out);
+            if (pairs)
+                wallRange(begin, end, s, k, support2, *pairs, p_over_rho2, walls, which, out);
+            return dmin2;
+        },
+        which ? kNearWallChunk : kChunk);
 }
 
 /// Calls f.template operator()<b1, b2, ...>() with the runtime flags turned into template ones.
@@ -483,6 +501,10 @@ void RateEvaluator::buildWallPairs(const ParticleSet& s) {
     for (std::size_t f = nf; f > 0; --f)
         wp.fluid_start[f] = wp.fluid_start[f - 1];
     wp.fluid_start[0] = 0;
+    wp.near_fluid.clear();
+    for (std::size_t f = 0; f < nf; ++f)
+        if (wp.fluid_start[f + 1] > wp.fluid_start[f])
+            wp.near_fluid.push_back(static_cast<std::uint32_t>(f));
     wall_pairs_stale_ = false;
 }
 

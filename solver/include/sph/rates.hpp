@@ -78,6 +78,7 @@ public:
         std::vector<std::uint32_t> fluid_of;
         std::vector<std::uint32_t> fluid_start; ///< n_fluid + 1 offsets into wall_of
         std::vector<std::uint32_t> wall_of;
+        std::vector<std::uint32_t> near_fluid; ///< the fluid particles with a pair, ascending
     };
 
 private:
