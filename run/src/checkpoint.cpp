@@ -45,12 +45,12 @@ ParticleSet getParticles(binary::Reader& r, const std::string& path) {
     p.lost = r.getArray<std::uint8_t>();
     p.gate = r.getArray<std::uint8_t>();
     const std::size_t n = p.x.size();
-    for (const std::size_t m : {p.y.size(), p.u.size(), p.v.size(), p.rho.size(), kind.size(),
-                                p.lost.size(), p.gate.size()})
+    // The energy is empty when it is off (ParticleSet::e).
+    for (const std::size_t m :
+         {p.y.size(), p.u.size(), p.v.size(), p.rho.size(), p.e.empty() ? n : p.e.size(),
+          kind.size(), p.lost.size(), p.gate.size()})
         if (m != n)
             throw IoError(path + ": damaged checkpoint (particle arrays of different lengths)");
-    if (!p.e.empty() && p.e.size() != n) // empty when energy is off (ParticleSet::e)
-        throw IoError(path + ": damaged checkpoint (particle arrays of different lengths)");
     if (p.n_fluid > n)
         throw IoError(path + ": damaged checkpoint (more fluid particles than particles)");
     p.kind.resize(n);

@@ -178,13 +178,11 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
 
 /// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0. Returns
 /// the smallest squared distance of a fluid-boundary pair within r0 in the range (infinity if
-/// none). `near_wall`, when given, is the wall pairs' fluid_start: a particle with no wall pair
-/// has no boundary particle within r0 (r0 within the pairs' reach), and is not searched.
+/// none). The particles are [begin, end), or which[begin .. end) when `which` is given.
 template <BoundaryModel kModel>
 SPH_ISA_CLONES double boundaryRange(std::size_t begin, std::size_t end, const ParticleSet& s,
                                     const PhysicsParams& ph, const NeighbourGrid& grid,
-                                    const std::uint32_t* near_wall, const std::uint32_t* which,
-                                    Rates& out) {
+                                    const std::uint32_t* which, Rates& out) {
     const double r0 = ph.r0, r02 = r0 * r0;
     double dmin2 = std::numeric_limits<double>::infinity();
     for (std::size_t k = begin; k < end; ++k) {
@@ -192,10 +190,7 @@ SPH_ISA_CLONES double boundaryRange(std::size_t begin, std::size_t end, const Pa
         if (!s.lost[i]) {
             const double xi = s.x[i], yi = s.y[i];
             Eigen::Vector2d f = Eigen::Vector2d::Zero();
-            // Most fluid particles are far from any wall: one look at the pair lists (read in
-            // order) or at the grid's occupied cells (a lookup per particle, 3.6 M cells at
-            // 1 M particles) says so.
-            if (near_wall ? near_wall[i + 1] > near_wall[i] : grid.hasCandidates(xi, yi))
+            if (grid.hasCandidates(xi, yi)) // most fluid particles are far from any wall
                 grid.forEachCandidate(xi, yi, [&](std::size_t j) {
                     const Eigen::Vector2d d(xi - s.x[j], yi - s.y[j]);
                     const double r2 = d.squaredNorm();
@@ -348,25 +343,26 @@ wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel
 /// chunk's boundary forces, then its wall terms, added in that order as two passes would add
 /// them, with one team of threads instead of two. Returns the closest fluid-boundary distance
 /// within r0, squared (infinity if none): a minimum, the same whatever the threads' shares.
+/// `near_only`: the pairs hold every boundary particle within r0 of a fluid particle (r0 within
+/// their reach), so only the fluid particles that have a pair are visited.
 template <BoundaryModel kModel, class Kernel>
 double boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
-                             const NeighbourGrid& boundary_grid, const std::uint32_t* near_wall,
+                             const NeighbourGrid& boundary_grid, bool near_only,
                              const RateEvaluator::WallPairs* pairs,
                              const std::vector<double>& p_over_rho2,
                              const RateEvaluator::WallArrays& walls, Rates& out) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
-    // With the wall pairs, only the fluid particles that have one (the rest have no boundary
-    // particle within r0 nor a wall in their support), in small chunks: they are few and
-    // bunched (the floor's rows are the first particles), so chunks of the whole range would
-    // leave one thread most of the work.
-    const std::uint32_t* which = near_wall && pairs ? pairs->near_fluid.data() : nullptr;
+    // Near the walls only: the rest have no boundary particle within r0 nor a wall in their
+    // support. In small chunks: those particles are few and bunched (the floor's rows are the
+    // first particles), so chunks of the whole range would leave one thread most of the work.
+    const std::uint32_t* which = near_only && pairs ? pairs->near_fluid.data() : nullptr;
     const std::size_t n = which ? pairs->near_fluid.size() : s.n_fluid;
     return minOverChunks(
         n,
         [&](std::size_t begin, std::size_t end) {
-            const double dmin2 = boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid,
-                                                       near_wall, which, out);
+            const double dmin2 =
+                boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
             if (pairs)
                 wallRange(begin, end, s, k, support2, *pairs, p_over_rho2, walls, which, out);
             return dmin2;
@@ -566,26 +562,23 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);
         double dmin2 = 0;
-        // With the wall pairs made (they hold every boundary particle within 2h of a fluid
-        // particle), the boundary force searches only the particles that have one.
-        const std::uint32_t* near_wall = terms_.wall_pressure && cfg_.physics.r0 <= 2.0 * cfg_.h()
-                                             ? wall_pairs_.fluid_start.data()
-                                             : nullptr;
+        // The wall pairs, when made, hold every boundary particle within 2h of a fluid particle.
+        const bool near_only = terms_.wall_pressure && cfg_.physics.r0 <= 2.0 * cfg_.h();
         const RateEvaluator::WallPairs* pairs = terms_.wall_pressure ? &wall_pairs_ : nullptr;
         const bool tang_mao = cfg_.physics.boundary == BoundaryModel::TangMao;
         const bool spline = cfg_.physics.kernel == KernelType::CubicSpline;
         if (tang_mao && spline)
             dmin2 = boundaryAndWallForces<BoundaryModel::TangMao, CubicSplineKernel>(
-                s, cfg_, boundary_grid_, near_wall, pairs, p_over_rho2_, walls_, out);
+                s, cfg_, boundary_grid_, near_only, pairs, p_over_rho2_, walls_, out);
         else if (tang_mao)
             dmin2 = boundaryAndWallForces<BoundaryModel::TangMao, WendlandC2Kernel>(
-                s, cfg_, boundary_grid_, near_wall, pairs, p_over_rho2_, walls_, out);
+                s, cfg_, boundary_grid_, near_only, pairs, p_over_rho2_, walls_, out);
         else if (spline)
             dmin2 = boundaryAndWallForces<BoundaryModel::LennardJones, CubicSplineKernel>(
-                s, cfg_, boundary_grid_, near_wall, pairs, p_over_rho2_, walls_, out);
+                s, cfg_, boundary_grid_, near_only, pairs, p_over_rho2_, walls_, out);
         else
             dmin2 = boundaryAndWallForces<BoundaryModel::LennardJones, WendlandC2Kernel>(
-                s, cfg_, boundary_grid_, near_wall, pairs, p_over_rho2_, walls_, out);
+                s, cfg_, boundary_grid_, near_only, pairs, p_over_rho2_, walls_, out);
         out.min_boundary_distance = std::sqrt(dmin2);
     }
 }
