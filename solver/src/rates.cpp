@@ -170,10 +170,19 @@ template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXs
 void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
                        const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
                        const std::vector<double>& inv_rho, Rates& out) {
-    forChunks(s.n_fluid, [&](std::size_t begin, std::size_t end) {
-        fluidRange<Kernel, kViscosity, kDiffusion, kEnergy, kXsph>(begin, end, s, cfg, kernel, nbrs,
-                                                                   p_over_rho2, inv_rho, out);
-    });
+    // One contiguous range per thread, the shares of the element-wise loops (forRanges): each
+    // thread's particles keep their rates, positions and lists in its own core's cache from one
+    // phase and step to the next. Measured against chunks of 128 handed to the next free thread
+    // (dynamic): the dam break at dx = 0.005 m, 2 threads, 0.7 -> 0.66 ms a step from rest
+    // (BM_DamBreak) and 7.2 -> 6.7 s for the moving flow to t = 0.4 s; the splash's
+    // imbalance costs less than the cache lines that dynamic shares move between the cores.
+    forRanges(
+        s.n_fluid,
+        [&](std::size_t begin, std::size_t end) {
+            fluidRange<Kernel, kViscosity, kDiffusion, kEnergy, kXsph>(
+                begin, end, s, cfg, kernel, nbrs, p_over_rho2, inv_rho, out);
+        },
+        0);
 }
 
 /// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0. Returns

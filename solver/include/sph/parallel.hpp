@@ -21,9 +21,11 @@ namespace sph {
 inline constexpr std::ptrdiff_t kParallelMinParticles = 4096;
 
 /// Runs f(begin, end) over [0, n), one contiguous range per thread (all of it on the calling
-/// thread below kParallelMinParticles), for element-wise loop bodies.
-template <class F> void forRanges(std::size_t n, F&& f) {
-#pragma omp parallel if (static_cast <std::ptrdiff_t>(n) >= kParallelMinParticles)
+/// thread below `min_particles`: kParallelMinParticles for element-wise loop bodies, 0 for the
+/// pair loops, which always share their work).
+template <class F>
+void forRanges(std::size_t n, F&& f, std::ptrdiff_t min_particles = kParallelMinParticles) {
+#pragma omp parallel if (static_cast <std::ptrdiff_t>(n) >= min_particles)
     {
         const auto nt = static_cast<std::size_t>(omp_get_num_threads());
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
