@@ -5,7 +5,93 @@
 #include <algorithm>
 #include <omp.h>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(SPH_NO_ISA_CLONES)
+#define SPH_SEARCH_AVX2 1
+#include <immintrin.h>
+#endif
+
 namespace sph {
+namespace {
+
+/// One candidate at a time, branch-free: every candidate is written, and the next one
+/// overwrites it unless it is within reach. (In a moving flow which candidates are within reach
+/// follows no pattern, and a branch on it was mispredicted often enough to make a build 3 times
+/// slower than on the lattice: BM_NeighbourBuild.)
+std::size_t searchRunScalar(double xi, double yi, std::uint32_t self, const double* xs,
+                            const double* ys, const std::uint32_t* sorted, std::uint32_t begin,
+                            std::uint32_t end, double reach2, std::uint32_t* out, std::size_t c) {
+    for (std::uint32_t k = begin; k < end; ++k) {
+        const double dx = xi - xs[k], dy = yi - ys[k];
+        const std::uint32_t j = sorted[k];
+        out[c] = j;
+        c += static_cast<std::size_t>((dx * dx + dy * dy < reach2) & (j != self));
+    }
+    return c;
+}
+
+#ifdef SPH_SEARCH_AVX2
+/// Byte shuffles that move the kept lanes of four 32-bit indices (bit l of the mask: lane l
+/// kept) to the front, in order.
+struct CompressTable {
+    alignas(16) std::uint8_t bytes[16][16] = {};
+    constexpr CompressTable() {
+        for (int mask = 0; mask < 16; ++mask) {
+            int out = 0;
+            for (int lane = 0; lane < 4; ++lane)
+                if (mask & (1 << lane)) {
+                    for (int b = 0; b < 4; ++b)
+                        bytes[mask][4 * out + b] = static_cast<std::uint8_t>(4 * lane + b);
+                    ++out;
+                }
+        }
+    }
+};
+constexpr CompressTable kCompress;
+
+/// Four candidates at a time: the same squared distances (a product each, then their sum, no
+/// fused multiply-add: the scalar form's arithmetic), their test as a 4-bit mask, and the kept
+/// indices moved to the front by one shuffle and stored as one vector; the rest of the run
+/// one at a time.
+__attribute__((target("avx2"))) std::size_t
+searchRunAvx2(double xi, double yi, std::uint32_t self, const double* xs, const double* ys,
+              const std::uint32_t* sorted, std::uint32_t begin, std::uint32_t end, double reach2,
+              std::uint32_t* out, std::size_t c) {
+    const __m256d vx = _mm256_set1_pd(xi), vy = _mm256_set1_pd(yi);
+    const __m256d vr2 = _mm256_set1_pd(reach2);
+    const __m128i vself = _mm_set1_epi32(static_cast<int>(self));
+    std::uint32_t k = begin;
+    for (; k + 4 <= end; k += 4) {
+        const __m256d dx = _mm256_sub_pd(vx, _mm256_loadu_pd(xs + k));
+        const __m256d dy = _mm256_sub_pd(vy, _mm256_loadu_pd(ys + k));
+        const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+        const int near = _mm256_movemask_pd(_mm256_cmp_pd(r2, vr2, _CMP_LT_OQ));
+        const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sorted + k));
+        const int is_self = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(j, vself)));
+        const int keep = near & ~is_self;
+        const __m128i shuffle =
+            _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.bytes[keep]));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c), _mm_shuffle_epi8(j, shuffle));
+        c += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(keep)));
+    }
+    return searchRunScalar(xi, yi, self, xs, ys, sorted, k, end, reach2, out, c);
+}
+
+const bool kHaveAvx2 = __builtin_cpu_supports("avx2");
+#endif
+
+} // namespace
+
+std::size_t searchRun(double xi, double yi, std::uint32_t self, const double* xs, const double* ys,
+                      const std::uint32_t* sorted, std::uint32_t begin, std::uint32_t end,
+                      double reach2, std::uint32_t* out, std::size_t c, bool vector) {
+#ifdef SPH_SEARCH_AVX2
+    if (vector && kHaveAvx2)
+        return searchRunAvx2(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
+#else
+    (void)vector;
+#endif
+    return searchRunScalar(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
+}
 
 bool NeighbourList::update(const double* x, const double* y, std::size_t n,
                            const std::uint8_t* skip, std::size_t skipped, double radius,
@@ -105,9 +191,9 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
                     }
                 });
             }
-            // A search writes one entry past its list (the candidate after the last one within
-            // reach), and the lists are followed by their padding.
-            want += 1 + kListPadding;
+            // A search writes up to kSearchOverwrite entries past its list (candidates after
+            // the last one within reach), and the lists are followed by their padding.
+            want += kSearchOverwrite + kListPadding;
         }
         if (part.capacity() < want || part.capacity() > want + want / 4)
             std::vector<std::uint32_t>().swap(part);
@@ -122,24 +208,17 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
                 std::size_t candidates = 0;
                 grid_.forEachCandidateRun(
                     xi, yi, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+                static_assert(kSearchOverwrite <= kListPadding);
                 if (used + candidates + kListPadding > part.size())
                     part.resize(
                         std::max(part.size() + part.size() / 2, used + candidates + kListPadding));
             }
             std::uint32_t* out = part.data() + used;
             std::size_t c = 0;
-            // Branch-free: every candidate is written, and the next one overwrites it unless
-            // it is within reach (the same test, on the same values, as a search through x, y).
-            // In a moving flow which candidates are within reach follows no pattern, and a
-            // branch on it was mispredicted often enough to make a build 3 times slower than on
-            // the lattice (BM_NeighbourBuild).
+            // (The same test, on the same values, as a search through x, y.)
             grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
-                for (std::uint32_t k = b; k < e; ++k) {
-                    const double dx = xi - xs[k], dy = yi - ys[k];
-                    const std::uint32_t j = sorted[k];
-                    out[c] = j;
-                    c += static_cast<std::size_t>((dx * dx + dy * dy < reach2) & (j != i));
-                }
+                c = searchRun(xi, yi, static_cast<std::uint32_t>(i), xs, ys, sorted, b, e, reach2,
+                              out, c);
             });
             count_[i] = static_cast<std::uint32_t>(c);
             used += c;

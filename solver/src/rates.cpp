@@ -465,18 +465,14 @@ void RateEvaluator::buildWallPairs(const ParticleSet& s) {
             std::size_t candidates = 0;
             grid.forEachCandidateRun(
                 xw, yw, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
-            if (buf.size() < used + candidates)
-                buf.resize(std::max(used + candidates, 2 * buf.size()));
-            // Branch-free, as the fluid list's search: every candidate is written, and the
-            // next one overwrites it unless it is within reach.
+            if (buf.size() < used + candidates + kSearchOverwrite)
+                buf.resize(std::max(used + candidates + kSearchOverwrite, 2 * buf.size()));
+            // The fluid list's search (no particle is the wall particle itself).
             std::uint32_t* out = buf.data() + used;
             std::size_t c = 0;
             grid.forEachCandidateRun(xw, yw, [&](std::uint32_t b, std::uint32_t e) {
-                for (std::uint32_t k = b; k < e; ++k) {
-                    const double dx = xw - gx[k], dy = yw - gy[k];
-                    out[c] = sorted[k];
-                    c += static_cast<std::size_t>(dx * dx + dy * dy < reach2);
-                }
+                c = searchRun(xw, yw, std::numeric_limits<std::uint32_t>::max(), gx, gy, sorted, b,
+                              e, reach2, out, c);
             });
             used += c;
             wp.wall_start[q + 1] = static_cast<std::uint32_t>(c);

@@ -254,3 +254,49 @@ TEST(NeighbourList, DroppingAParticleRebuilds) {
 }
 
 } // namespace
+
+// One run of a search, in its vector (AVX2, where the CPU has it) and one-at-a-time forms: the
+// same entries in the same order, each the candidate of the run within reach and not the
+// particle itself (reference: the test written out here), for runs of every length from 0 to
+// 21 (whole vectors and every remainder), with candidates exactly at the reach (a squared
+// distance equal to reach2 is outside, in both), and nothing written beyond kSearchOverwrite
+// entries past the count.
+TEST(NeighbourList, SearchRunVectorFormMatchesOneAtATime) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double xi = 0.25, yi = -0.5, reach2 = 0.5;
+    const std::uint32_t self = 7;
+    constexpr std::uint32_t kSentinel = 0xdeadbeef;
+    for (std::uint32_t len = 0; len <= 21; ++len)
+        for (int trial = 0; trial < 20; ++trial) {
+            std::vector<double> xs(len + 3), ys(len + 3);
+            std::vector<std::uint32_t> sorted(len + 3);
+            const std::uint32_t begin = static_cast<std::uint32_t>(trial % 3);
+            std::vector<std::uint32_t> want;
+            for (std::uint32_t k = begin; k < begin + len; ++k) {
+                xs[k] = xi + u(rng);
+                ys[k] = yi + u(rng);
+                if (k % 5 == 2) { // exactly at the reach: dx^2 = 0.25 + dy^2 = 0.25
+                    xs[k] = xi - 0.5;
+                    ys[k] = yi + 0.5;
+                }
+                sorted[k] = k % 6 == 1 ? self : 100 + k;
+                const double dx = xi - xs[k], dy = yi - ys[k];
+                if (dx * dx + dy * dy < reach2 && sorted[k] != self)
+                    want.push_back(sorted[k]);
+            }
+            for (const bool vector : {false, true}) {
+                std::vector<std::uint32_t> out(3 + len + sph::kSearchOverwrite + 4, kSentinel);
+                const std::size_t c =
+                    sph::searchRun(xi, yi, self, xs.data(), ys.data(), sorted.data(), begin,
+                                   begin + len, reach2, out.data(), 3, vector);
+                ASSERT_EQ(c - 3, want.size()) << "length " << len << ", vector " << vector;
+                for (std::size_t e = 0; e < want.size(); ++e)
+                    ASSERT_EQ(out[3 + e], want[e]) << "length " << len << ", entry " << e;
+                for (std::size_t e = 0; e < 3; ++e)
+                    ASSERT_EQ(out[e], kSentinel) << "written before the start";
+                for (std::size_t e = c + sph::kSearchOverwrite; e < out.size(); ++e)
+                    ASSERT_EQ(out[e], kSentinel) << "length " << len << ": written past the bound";
+            }
+        }
+}

@@ -11,6 +11,18 @@
 
 namespace sph {
 
+/// One run of a grid search (candidates [begin, end) of the grid's order, at positions xs, ys):
+/// writes from out[c] on, in order, the particles sorted[k] within reach (squared distance below
+/// reach2) other than `self` (a value no particle has, e.g. UINT32_MAX, keeps them all), and
+/// returns the new count. It may write up to kSearchOverwrite entries past the returned count
+/// (the rejected candidates' slots, overwritten by the next write). `vector` chooses the AVX2
+/// form where the CPU has it (the list is the same: the test is the same arithmetic, element
+/// by element); false, or a CPU without AVX2, takes the one-candidate-at-a-time form.
+inline constexpr std::size_t kSearchOverwrite = 4;
+std::size_t searchRun(double xi, double yi, std::uint32_t self, const double* xs, const double* ys,
+                      const std::uint32_t* sorted, std::uint32_t begin, std::uint32_t end,
+                      double reach2, std::uint32_t* out, std::size_t c, bool vector = true);
+
 class NeighbourList {
 public:
     NeighbourList() = default;
