@@ -11,14 +11,17 @@ namespace sph {
 /// run on one thread below this many particles, with `#pragma omp parallel for if (n >=
 /// kParallelMinParticles)` or forRanges. Such a loop costs a few ns a particle, so below it a
 /// loop takes about as long as starting and joining a team of threads, and every team is a
-/// barrier that a thread preempted by another process holds up. Measured (bench_solver
-/// BM_DamBreak, 2 threads): at 20 000 the dam break at dx = 0.005 (11 634 particles) spent 10 %
-/// of its step in the integrator on one thread and ran 13.0 M particle-steps/s, at 4 096 14.3 M;
-/// at dx = 0.01 (2 500 fluid particles) one thread is as fast and keeps a run out of 5 900 x 5
-/// barriers. The pair loops (100 ns and more a particle) always share their work. Which loops
-/// run on one thread changes no result: the loops are element-wise and their reductions are
-/// maxima, minima and counts.
-inline constexpr std::ptrdiff_t kParallelMinParticles = 4096;
+/// barrier that a thread preempted by another process holds up. The fluid pair loop gives each
+/// thread the same contiguous range as these loops, so a thread finds its particles' rates in
+/// its own core's cache. Measured (the default dam break, dx = 0.01 m, 2 500 fluid particles,
+/// 2 threads, no media, 3 runs each): 4 096 -> 1 024 took the integrator from 0.16 to 0.10 s
+/// and the guards from 0.05 to 0.03 s, the run from 1.48-1.59 to 1.40-1.42 s (with its media
+/// 2.02-2.11 -> 1.99-2.00 s). (With the pair loop in chunks handed to the next free thread, the
+/// rates were in the other core's cache half the time, and 4 096 was the better bound.) The
+/// pair loops (100 ns and more a particle) always share their work. Which loops run on one
+/// thread changes no result: the loops are element-wise and their reductions are maxima, minima
+/// and counts.
+inline constexpr std::ptrdiff_t kParallelMinParticles = 1024;
 
 /// Runs f(begin, end) over [0, n), one contiguous range per thread (all of it on the calling
 /// thread below `min_particles`: kParallelMinParticles for element-wise loop bodies, 0 for the
