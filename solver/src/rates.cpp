@@ -2,6 +2,7 @@
 
 #include "sph/parallel.hpp"
 #include "sph/physics.hpp"
+#include <omp.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -14,35 +15,20 @@ namespace {
 // The pair loops' bodies are compiled for any x86-64 and for AVX2 (SPH_ISA_CLONES,
 // parallel.hpp); bench/run.sh measures them.
 
-/// Particles per chunk of a parallel pair loop. Which thread runs a chunk changes no result:
-/// every particle's sums are its own, in the order of its neighbour list.
+/// Wall particles per chunk of the wall pressures' loop. Which thread runs a chunk changes no
+/// result: every wall particle's sums are its own, in the order of its pair list.
 constexpr std::size_t kChunk = 128;
 
 /// Runs f(begin, end) over [0, n) in chunks of kChunk, each chunk given to the next free thread
-/// (particles near the free surface have fewer neighbours, so equal shares would not balance),
-/// and returns the smallest value f returned (infinity for none): a minimum, the same whatever
-/// the threads' shares.
-template <class F> double minOverChunks(std::size_t n, F&& f, std::size_t chunk = kChunk) {
-    const auto chunks = static_cast<std::ptrdiff_t>((n + chunk - 1) / chunk);
-    double lowest = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(dynamic) reduction(min : lowest)
-    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-        const auto begin = static_cast<std::size_t>(c) * chunk;
-        lowest = std::min(lowest, f(begin, std::min(n, begin + chunk)));
-    }
-    return lowest;
-}
-
-/// The same for an f that returns nothing.
+/// (the wall particles away from the water have no work, so equal shares would not balance).
 template <class F> void forChunks(std::size_t n, F&& f) {
-    minOverChunks(n, [&](std::size_t begin, std::size_t end) {
-        f(begin, end);
-        return std::numeric_limits<double>::infinity();
-    });
+    const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(dynamic)
+    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+        const auto begin = static_cast<std::size_t>(c) * kChunk;
+        f(begin, std::min(n, begin + kChunk));
+    }
 }
-
-/// Near-wall fluid particles per chunk of the boundary pass (see boundaryAndWallForces).
-constexpr std::size_t kNearWallChunk = 16;
 
 /// Neighbours per block of the fluid pair loop (see fluidRange), and the multiple of neighbours
 /// its vector pass runs over (the widest vector of list indices, 8 x 32 bits with AVX2).
@@ -363,20 +349,24 @@ double boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
     // Near the walls only: the rest have no boundary particle within r0 nor a wall in their
-    // support. In small chunks: those particles are few and bunched (the floor's rows are the
-    // first particles), so chunks of the whole range would leave one thread most of the work.
+    // support. One contiguous share of them per thread: they are bunched (the floor's rows are
+    // the first particles), so shares of all the fluid would leave one thread most of the work,
+    // and equal shares of the near-wall ones are as even as their pair counts. Measured against
+    // chunks of 16 to the next free thread (default dam break, 2 threads, 3 runs each): the
+    // boundary phase 0.124-0.130 -> 0.091-0.093 s, the run 1.38-1.41 -> 1.36-1.39 s.
     const std::uint32_t* which = near_only && pairs ? pairs->near_fluid.data() : nullptr;
     const std::size_t n = which ? pairs->near_fluid.size() : s.n_fluid;
-    return minOverChunks(
-        n,
-        [&](std::size_t begin, std::size_t end) {
-            const double dmin2 =
-                boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
-            if (pairs)
-                wallRange(begin, end, s, k, support2, *pairs, p_over_rho2, walls, which, out);
-            return dmin2;
-        },
-        which ? kNearWallChunk : kChunk);
+    double lowest = std::numeric_limits<double>::infinity();
+#pragma omp parallel reduction(min : lowest)
+    {
+        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+        lowest = boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
+        if (pairs)
+            wallRange(begin, end, s, k, support2, *pairs, p_over_rho2, walls, which, out);
+    }
+    return lowest;
 }
 
 /// Calls f.template operator()<b1, b2, ...>() with the runtime flags turned into template ones.
