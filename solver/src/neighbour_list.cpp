@@ -179,16 +179,17 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
         const std::size_t last = part.size();
         std::size_t want = last + last / 10;
         if (last == 0) {
+            // The same search, into a scratch buffer grown to the longest run, counted.
+            std::vector<std::uint32_t> scratch;
             for (std::size_t i = begin; i < end; ++i) {
                 if (skip && skip[i])
                     continue;
                 const double xi = x[i], yi = y[i];
                 grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
-                    for (std::uint32_t k = b; k < e; ++k) {
-                        const double dx = xi - xs[k], dy = yi - ys[k];
-                        want += static_cast<std::size_t>((dx * dx + dy * dy < reach2) &
-                                                         (sorted[k] != i));
-                    }
+                    if (scratch.size() < e - b + kSearchOverwrite)
+                        scratch.resize(e - b + kSearchOverwrite);
+                    want += searchRun(xi, yi, static_cast<std::uint32_t>(i), xs, ys, sorted, b, e,
+                                      reach2, scratch.data(), 0);
                 });
             }
             // A search writes up to kSearchOverwrite entries past its list (candidates after
