@@ -29,12 +29,20 @@ big = json.load(open(sys.argv[2]))["benchmarks"]
 doc["benchmarks"] = [b for b in doc["benchmarks"] if "BM_DamBreak" in b["run_name"]] + big + \
     [b for b in doc["benchmarks"] if "BM_DamBreak" not in b["run_name"]]
 ctx = doc["context"]
+# With --benchmark_repetitions=N the JSON holds every repetition and then the aggregates: a
+# point that has a median is printed as its median alone (the table says so), one without as
+# its single run.
+medians = {b["run_name"] for b in doc["benchmarks"] if b.get("aggregate_name") == "median"}
+repeats = max((b.get("repetitions", 1) for b in doc["benchmarks"]), default=1)
+rows = [b for b in doc["benchmarks"]
+        if (b.get("run_type") == "iteration" and b["run_name"] not in medians)
+        or b.get("aggregate_name") == "median"]
+note = f" (medians of {repeats} repetitions)" if medians else ""
 print(f"# bench_solver BM_DamBreak, {ctx['date']}, {ctx['num_cpus']} CPUs at {ctx['mhz_per_cpu']} MHz,"
-      f" load average {' '.join(f'{x:.2f}' for x in ctx.get('load_avg', []))}")
+      f" load average {' '.join(f'{x:.2f}' for x in ctx.get('load_avg', []))}{note}")
 print()
 print("| dx (m) | threads | particles | ms/step | M particle-steps/s | fluid pairs | boundary | neighbours | integrate | RSS (B/particle) | peak RSS (B/particle) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
-rows = [b for b in doc["benchmarks"] if b.get("run_type") == "iteration" or b.get("aggregate_name") == "median"]
 builds = [b for b in rows if b["run_name"].startswith("BM_NeighbourBuild")]
 rows = [b for b in rows if b["run_name"].startswith("BM_DamBreak")]
 for b in rows:
