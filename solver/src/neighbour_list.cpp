@@ -76,7 +76,9 @@ searchRunAvx2(double xi, double yi, std::uint32_t self, const double* xs, const 
     return searchRunScalar(xi, yi, self, xs, ys, sorted, k, end, reach2, out, c);
 }
 
-const bool kHaveAvx2 = __builtin_cpu_supports("avx2");
+// __builtin_cpu_init first: this initialiser may run before the one that fills in the CPU's
+// features.
+const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
 #endif
 
 } // namespace
