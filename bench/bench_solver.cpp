@@ -168,6 +168,38 @@ BENCHMARK(BM_NeighbourBuild)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
+/// One rate evaluation's phases alone, on the moving flow of the dam break at dx = range(0) um and
+/// t = 0.3 s, on range(1) threads: the same particles evaluated again and again (the neighbour
+/// list stays valid, so "neighbours" is its validity check alone; BM_NeighbourBuild is the
+/// build), each phase's microseconds an evaluation as a counter. For A/B comparisons of one
+/// phase with less noise than a run: the cold-start BM_DamBreak hardly exercises the walls and
+/// the list, a run mixes everything.
+void BM_RatePhases(benchmark::State& state) {
+    omp_set_num_threads(int(state.range(1)));
+    MovingCase c = movingCase("dam_break", 0.3,
+                              {"particles.dx=" + std::to_string(double(state.range(0)) * 1e-6)});
+    const sph::ParticleSet& s = c->particles();
+    sph::RateEvaluator evaluator(c->config(), s, c->domain());
+    sph::Rates rates;
+    evaluator.evaluate(s, rates); // builds the list and the wall pairs
+    sph::PhaseTimes times;
+    for (auto _ : state) {
+        evaluator.evaluate(s, rates, &times);
+        benchmark::ClobberMemory();
+    }
+    const double per = 1e6 / double(state.iterations());
+    for (const auto p : {sph::PhaseTimes::Neighbours, sph::PhaseTimes::Pressure,
+                         sph::PhaseTimes::FluidForces, sph::PhaseTimes::BoundaryForce})
+        state.counters[std::string(sph::PhaseTimes::names[p]) + "_us"] = times.seconds[p] * per;
+    state.counters["particles"] = double(s.size());
+    omp_set_num_threads(omp_get_num_procs());
+}
+BENCHMARK(BM_RatePhases)
+    ->ArgsProduct({{10000, 5000}, {1, 2}})
+    ->ArgNames({"dx_um", "threads"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
 // Layout comparison on the continuity sum of the dam at t = 0.1 s: identical arithmetic, only
 // the memory layout of positions and velocities differs.
 struct LayoutFixture {

@@ -4,9 +4,10 @@
 # of a step and the memory per particle, resident at the end and the process's peak (meaningful
 # where the particles dominate the process: the 1 M-particle point, which runs in a process of
 # its own so that its peak is its own); then the neighbour list's build alone (BM_NeighbourBuild),
-# which those cold-start steps hardly exercise and a real run does every few steps. Timings are
-# noisy on a shared
-# machine: run it on a quiet one; --benchmark_repetitions=N (passed through) reports medians.
+# which those cold-start steps hardly exercise and a real run does every few steps; then one rate
+# evaluation's phases alone on the moving flow (BM_RatePhases). The whole `./run.sh` job, media
+# included, is bench/pipeline.sh. Timings are noisy on a shared machine: run it on a quiet one;
+# --benchmark_repetitions=N (passed through) reports medians.
 # Usage: bench/run.sh [BUILD_DIR] [extra bench_solver arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +19,7 @@ big=$(mktemp)
 trap 'rm -f "$json" "$big"' EXIT
 "$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:500/' --benchmark_format=json \
     --benchmark_out="$big" --benchmark_out_format=json "$@" > /dev/null
-"$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:[^5]|BM_DamBreak/dx_um:5000|BM_NeighbourBuild' \
+"$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:[^5]|BM_DamBreak/dx_um:5000|BM_NeighbourBuild|BM_RatePhases' \
     --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json "$@" > /dev/null
 PY=python3
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
@@ -44,6 +45,7 @@ print()
 print("| dx (m) | threads | particles | ms/step | M particle-steps/s | fluid pairs | boundary | neighbours | integrate | RSS (B/particle) | peak RSS (B/particle) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 builds = [b for b in rows if b["run_name"].startswith("BM_NeighbourBuild")]
+phases = [b for b in rows if b["run_name"].startswith("BM_RatePhases")]
 rows = [b for b in rows if b["run_name"].startswith("BM_DamBreak")]
 for b in rows:
     if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
@@ -65,4 +67,14 @@ for b in builds:
     parts = dict(p.split(":") for p in b["run_name"].split("/")[1:] if ":" in p)
     print(f"| {int(parts['dx_um']) * 1e-6:g} | {parts['threads']} | {int(parts['t_ms']) * 1e-3:g} | "
           f"{b['particles']:.0f} | {b['real_time'] / 1e3:.3g} | {b['particles/s'] / 1e6:.2f} |")
+print()
+print("One rate evaluation's phases alone (BM_RatePhases), the moving flow at t = 0.3 s, us an evaluation")
+print()
+print("| dx (m) | threads | particles | neighbours (check) | pressure | fluid pairs | boundary |")
+print("|---|---|---|---|---|---|---|")
+for b in phases:
+    parts = dict(p.split(":") for p in b["run_name"].split("/")[1:] if ":" in p)
+    print(f"| {int(parts['dx_um']) * 1e-6:g} | {parts['threads']} | {b['particles']:.0f} | "
+          f"{b['neighbours_us']:.3g} | {b['pressure_us']:.3g} | {b['fluid_forces_us']:.3g} | "
+          f"{b['boundary_force_us']:.3g} |")
 PYEOF
