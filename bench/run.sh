@@ -75,6 +75,6 @@ print("|---|---|---|---|---|---|---|")
 for b in phases:
     parts = dict(p.split(":") for p in b["run_name"].split("/")[1:] if ":" in p)
     print(f"| {int(parts['dx_um']) * 1e-6:g} | {parts['threads']} | {b['particles']:.0f} | "
-          f"{b['neighbours_us']:.3g} | {b['pressure_us']:.3g} | {b['fluid_forces_us']:.3g} | "
-          f"{b['boundary_force_us']:.3g} |")
+          f"{b['neighbours_us']:.4g} | {b['pressure_us']:.4g} | {b['fluid_forces_us']:.4g} | "
+          f"{b['boundary_force_us']:.4g} |")
 PYEOF
