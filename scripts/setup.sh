@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(
-    build-essential cmake pkg-config
+    build-essential cmake ninja-build pkg-config
     libeigen3-dev libpng-dev
     libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
     libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
@@ -56,7 +56,12 @@ fi
 BUILD_DIR=${BUILD_DIR:-build}
 # Configured once (or again with SPH_CMAKE_ARGS); after that the build reconfigures by itself
 # when a CMakeLists.txt changes (a configure each time took 0.6 s of every ./run.sh).
-if [ ! -f "$BUILD_DIR/CMakeCache.txt" ] || [ -n "${SPH_CMAKE_ARGS:-}" ]; then
+# A new build directory is configured for Ninja: its check of an up-to-date build takes 0.01 s
+# where make's took 0.17 s of every ./run.sh, and it builds the whole tree as one graph. (A
+# directory configured before keeps its generator: cmake refuses to change it.)
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+    cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release ${SPH_CMAKE_ARGS:-} >/dev/null
+elif [ -n "${SPH_CMAKE_ARGS:-}" ]; then
     cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${SPH_CMAKE_ARGS:-} >/dev/null
 fi
 cmake --build "$BUILD_DIR" -j "$(nproc)" "$@"
