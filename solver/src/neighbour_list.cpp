@@ -208,9 +208,7 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             const double xi = x[i], yi = y[i];
             // Room for every candidate (the first build's count is exact: it needs no check).
             if (last > 0) {
-                std::size_t candidates = 0;
-                grid_.forEachCandidateRun(
-                    xi, yi, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+                const std::size_t candidates = grid_.candidateCount(xi, yi);
                 static_assert(kSearchOverwrite <= kListPadding);
                 if (used + candidates + kListPadding > part.size())
                     part.resize(

@@ -2,7 +2,6 @@
 
 #include "sph/parallel.hpp"
 #include "sph/physics.hpp"
-#include <omp.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -334,12 +333,12 @@ wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel
 }
 
 /// The boundary forces (boundaryRange) and, when `pairs` is given (the wall pressure on), the
-/// wall terms (wallRange) on every fluid particle, in one pass over chunks of particles: a
-/// chunk's boundary forces, then its wall terms, added in that order as two passes would add
-/// them, with one team of threads instead of two. Returns the closest fluid-boundary distance
-/// within r0, squared (infinity if none): a minimum, the same whatever the threads' shares.
-/// `near_only`: the pairs hold every boundary particle within r0 of a fluid particle (r0 within
-/// their reach), so only the fluid particles that have a pair are visited.
+/// wall terms (wallRange) on every fluid particle, in one pass over each thread's range of
+/// particles: the range's boundary forces, then its wall terms, added in that order as two
+/// passes would add them, with one team of threads instead of two. Returns the closest
+/// fluid-boundary distance within r0, squared (infinity if none): a minimum, the same whatever the
+/// threads' shares. `near_only`: the pairs hold every boundary particle within r0 of a fluid
+/// particle (r0 within their reach), so only the fluid particles that have a pair are visited.
 template <BoundaryModel kModel, class Kernel>
 double boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
                              const NeighbourGrid& boundary_grid, bool near_only,
@@ -356,17 +355,16 @@ double boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
     // boundary phase 0.124-0.130 -> 0.091-0.093 s, the run 1.38-1.41 -> 1.36-1.39 s.
     const std::uint32_t* which = near_only && pairs ? pairs->near_fluid.data() : nullptr;
     const std::size_t n = which ? pairs->near_fluid.size() : s.n_fluid;
-    double lowest = std::numeric_limits<double>::infinity();
-#pragma omp parallel reduction(min : lowest)
-    {
-        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-        const auto t = static_cast<std::size_t>(omp_get_thread_num());
-        const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
-        lowest = boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
-        if (pairs)
-            wallRange(begin, end, s, k, support2, *pairs, p_over_rho2, walls, which, out);
-    }
-    return lowest;
+    return minOverRanges(
+        n,
+        [&](std::size_t begin, std::size_t end) {
+            const double dmin2 =
+                boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
+            if (pairs)
+                wallRange(begin, end, s, k, support2, *pairs, p_over_rho2, walls, which, out);
+            return dmin2;
+        },
+        0);
 }
 
 /// Calls f.template operator()<b1, b2, ...>() with the runtime flags turned into template ones.
@@ -434,7 +432,7 @@ void RateEvaluator::buildWallPairs(const ParticleSet& s) {
     // The list's build positions are the current ones: it has just been built.
     const double* gx = fluid_list_.gridX().data();
     const double* gy = fluid_list_.gridY().data();
-    const double reach = (2.0 + kNeighbourSkin) * cfg_.h(), reach2 = reach * reach;
+    const double reach2 = fluid_list_.reach() * fluid_list_.reach();
     WallPairs& wp = wall_pairs_;
     const std::size_t nq = walls_.x.size(), nf = s.n_fluid;
     wp.wall_start.assign(nq + 1, 0);
@@ -452,9 +450,7 @@ void RateEvaluator::buildWallPairs(const ParticleSet& s) {
         for (std::size_t q = chunk * kWallPairChunk; q < std::min(nq, (chunk + 1) * kWallPairChunk);
              ++q) {
             const double xw = walls_.x[q], yw = walls_.y[q];
-            std::size_t candidates = 0;
-            grid.forEachCandidateRun(
-                xw, yw, [&](std::uint32_t b, std::uint32_t e) { candidates += e - b; });
+            const std::size_t candidates = grid.candidateCount(xw, yw);
             if (buf.size() < used + candidates + kSearchOverwrite)
                 buf.resize(std::max(used + candidates + kSearchOverwrite, 2 * buf.size()));
             // The fluid list's search (no particle is the wall particle itself).

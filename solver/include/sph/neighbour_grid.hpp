@@ -55,6 +55,14 @@ public:
             f(start_[row + x_lo], start_[row + x_hi + 1]);
         }
     }
+    /// How many candidates forEachCandidate(px, py, f) visits: the room a search around the
+    /// point needs.
+    std::size_t candidateCount(double px, double py) const {
+        std::size_t n = 0;
+        forEachCandidateRun(px, py,
+                            [&](std::uint32_t begin, std::uint32_t end) { n += end - begin; });
+        return n;
+    }
     /// The particles in the grid, grouped by cell (row by row), in index order within a cell.
     const std::vector<std::uint32_t>& sorted() const { return sorted_; }
 

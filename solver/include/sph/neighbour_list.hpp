@@ -55,6 +55,8 @@ public:
     /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
     /// radius up to radius + skin / 2 around current positions while the list is valid.
     const NeighbourGrid& grid() const { return grid_; }
+    /// radius + skin of the last build: the distance its lists hold every pair within.
+    double reach() const { return radius_ + skin_; }
     /// The positions at the last build in the grid's order: gridX()[k] = x[grid().sorted()[k]]
     /// then (searches of the grid read them as runs of consecutive values).
     const std::vector<double>& gridX() const { return xs_; }

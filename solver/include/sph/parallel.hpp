@@ -2,6 +2,7 @@
 // When a loop over the particles is worth a team of threads, and the vector instructions its
 // body may be compiled for.
 #include <cstddef>
+#include <limits>
 #include <omp.h>
 
 namespace sph {
@@ -34,6 +35,20 @@ void forRanges(std::size_t n, F&& f, std::ptrdiff_t min_particles = kParallelMin
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
         f(n * t / nt, n * (t + 1) / nt);
     }
+}
+
+/// forRanges for an f that returns a double: the smallest value any thread's range returned
+/// (infinity for none), a minimum, so the same whatever the threads' shares.
+template <class F>
+double minOverRanges(std::size_t n, F&& f, std::ptrdiff_t min_particles = kParallelMinParticles) {
+    double lowest = std::numeric_limits<double>::infinity();
+#pragma omp parallel if (static_cast <std::ptrdiff_t>(n) >= min_particles) reduction(min : lowest)
+    {
+        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        lowest = f(n * t / nt, n * (t + 1) / nt);
+    }
+    return lowest;
 }
 
 } // namespace sph
