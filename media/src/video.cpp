@@ -71,6 +71,10 @@ struct VideoWriter::Impl : detail::AvOutput {
             // that compress well anyway; at 1280x720 it encodes ~3x faster than "medium" for a
             // file ~1.3x larger, which keeps encoding a small share of a run next to the solver.
             av_dict_set(&opts, "preset", preset.c_str(), 0);
+            // No weighted prediction: it looks for fades, which particle renders never have.
+            // Measured on the dam break's 61 frames (1280x720, crf 20, veryfast): 5 % less
+            // encoding time, a 0.5 % smaller file and a higher PSNR (40.11 against 40.07 dB).
+            av_dict_set(&opts, "x264-params", "weightp=0", 0);
         } else {
             // MPEG-4 part 2 has no CRF: map it onto a fixed quantiser (crf 20 -> q 3).
             const int q = std::clamp(1 + (crf - 14) / 3, 1, 31);
