@@ -7,4 +7,4 @@ add_library(sph_media STATIC
     src/resize.cpp
     src/av_output.cpp)
 target_include_directories(sph_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sph_media PUBLIC sph_common PRIVATE PNG::PNG PkgConfig::LIBAV sph_warnings)
+target_link_libraries(sph_media PUBLIC sph_common PRIVATE PNG::PNG PkgConfig::LIBAV sph_libyuv sph_warnings)

@@ -1,4 +1,4 @@
-// VideoWriter: RGB frames -> swscale to yuv420p -> encoder send/receive loop -> muxer.
+// VideoWriter: RGB frames -> libyuv to yuv420p -> encoder send/receive loop -> muxer.
 #include "sph/media/video.hpp"
 
 #include "av_output.hpp"
@@ -8,10 +8,11 @@ extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/error.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
+#include <libyuv/convert.h>
 
 #include <algorithm>
+#include <bit>
 #include <filesystem>
 #include <system_error>
 #include <vector>
@@ -27,15 +28,15 @@ struct VideoWriter::Impl : detail::AvOutput {
     int width = 0, height = 0, fps = 0;
     std::string preset = "veryfast"; ///< x264 preset (output.preset)
     bool fallback = false;
-    SwsContext* sws = nullptr;
-    AVPixelFormat sws_src_format = AV_PIX_FMT_NONE;
     bool header_written = false;
 
     Impl() : AvOutput("video") {}
-    ~Impl() { sws_freeContext(sws); }
 
-    /// Converts one frame of `format` pixels to YUV and encodes it.
-    void add(const std::uint8_t* pixels, int stride, AVPixelFormat format);
+    /// The byte orders of the frames addFrame takes: R,G,B; R,G,B,A; and B,G,R,X (native-endian
+    /// 0xXXRRGGBB words on x86).
+    enum class Layout { Rgb, Rgba, Xrgb };
+    /// Converts one frame to YUV and encodes it.
+    void add(const std::uint8_t* pixels, int stride, Layout layout);
 
     // Tries to open `codec` with the writer's settings; returns the opened context or nullptr.
     AVCodecContext* tryOpen(const AVCodec* codec, int crf, bool global_header) {
@@ -50,7 +51,7 @@ struct VideoWriter::Impl : detail::AvOutput {
         c->pix_fmt = AV_PIX_FMT_YUV420P;
         c->gop_size = std::max(1, 2 * fps);
         c->max_b_frames = 2;
-        // swscale converts with BT.601 coefficients in limited range; tag the stream to match.
+        // libyuv's I420 has BT.601 coefficients in limited range; tag the stream to match.
         c->colorspace = AVCOL_SPC_SMPTE170M;
         c->color_range = AVCOL_RANGE_MPEG;
         c->color_primaries = AVCOL_PRI_BT709;
@@ -217,7 +218,7 @@ void VideoWriter::addFrame(const Image& img) {
                          " RGB/RGBA; render every frame at the same size");
     }
     m.add(img.pixels.data(), img.width * img.channels,
-          img.channels == 4 ? AV_PIX_FMT_RGBA : AV_PIX_FMT_RGB24);
+          img.channels == 4 ? Impl::Layout::Rgba : Impl::Layout::Rgb);
 }
 
 void VideoWriter::addFrame(const XrgbFrame& frame) {
@@ -232,29 +233,27 @@ void VideoWriter::addFrame(const XrgbFrame& frame) {
                          " but the movie is " + std::to_string(m.width) + "x" +
                          std::to_string(m.height) + "; render every frame at the same size");
     }
-    // Native-endian 0xXXRRGGBB words: swscale's 0RGB32 (BGR0 on little-endian). Its YUV is
-    // byte for byte that of the same pixels as RGB24 (measured on every frame of the dam break,
-    // FFmpeg 5.1), and the conversion is a little faster (2.0 against 2.3 ms at 1280x720).
-    m.add(frame.data, frame.stride, AV_PIX_FMT_0RGB32);
+    static_assert(std::endian::native == std::endian::little, "XRGB words as B,G,R,X bytes");
+    m.add(frame.data, frame.stride, Impl::Layout::Xrgb);
 }
 
-void VideoWriter::Impl::add(const std::uint8_t* pixels, int stride, AVPixelFormat format) {
-    if (!sws || sws_src_format != format) {
-        sws_freeContext(sws);
-        sws = sws_getContext(width, height, format, width, height, AV_PIX_FMT_YUV420P,
-                             SWS_BICUBIC | SWS_ACCURATE_RND, nullptr, nullptr, nullptr);
-        if (!sws) {
-            throw IoError("video " + path + ": cannot create the RGB->YUV converter");
-        }
-        sws_src_format = format;
-    }
+void VideoWriter::Impl::add(const std::uint8_t* pixels, int stride, Layout layout) {
     int rc = av_frame_make_writable(frame);
     if (rc < 0) {
         throw IoError("video " + path + ": frame buffer not writable: " + avErr(rc));
     }
-    const uint8_t* src[1] = {pixels};
-    const int src_stride[1] = {stride};
-    sws_scale(sws, src, src_stride, 0, height, frame->data, frame->linesize);
+    // libyuv: the 2x2 average of each block's chroma, 8-bit fixed-point coefficients. Against
+    // swscale's bicubic chroma (FFmpeg 5.1, SWS_BICUBIC | SWS_ACCURATE_RND) on a dam-break frame,
+    // luma differs by 1 in 0.6 % of the pixels and chroma by up to 8 along the particles' edges;
+    // the conversion takes 0.38 instead of 2.1 ms at 1280x720. libyuv names byte orders by
+    // little-endian words: its ARGB is B,G,R,A in memory, ABGR is R,G,B,A and RAW is R,G,B.
+    const auto to_i420 = layout == Layout::Xrgb   ? libyuv::ARGBToI420
+                         : layout == Layout::Rgba ? libyuv::ABGRToI420
+                                                  : libyuv::RAWToI420;
+    if (to_i420(pixels, stride, frame->data[0], frame->linesize[0], frame->data[1],
+                frame->linesize[1], frame->data[2], frame->linesize[2], width, height) != 0)
+        throw IoError("video " + path + ": cannot convert frame " + std::to_string(frames) +
+                      " to YUV");
     frame->pts = frames;
     encode(frame);
     ++frames;

@@ -6,10 +6,14 @@ extern "C" {
 #include <libavformat/avformat.h>
 }
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sph/error.hpp"
 #include "sph/media/gif.hpp"
@@ -90,6 +94,53 @@ StreamInfo probe(const std::string& path) {
     }
     avformat_close_input(&fmt);
     return info;
+}
+
+/// The last frame of the movie at `path`, decoded and turned back into RGB with the inverse of
+/// BT.601 in limited range (the stream's tags), written out here rather than by a library.
+Image lastFrameRgb(const std::string& path) {
+    AVFormatContext* fmt = nullptr;
+    Image out;
+    if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) {
+        ADD_FAILURE() << "libavformat cannot open " << path;
+        return out;
+    }
+    avformat_find_stream_info(fmt, nullptr);
+    const int idx = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    const AVCodec* codec = avcodec_find_decoder(fmt->streams[idx]->codecpar->codec_id);
+    AVCodecContext* dec = avcodec_alloc_context3(codec);
+    avcodec_parameters_to_context(dec, fmt->streams[idx]->codecpar);
+    avcodec_open2(dec, codec, nullptr);
+    AVPacket* pkt = av_packet_alloc();
+    AVFrame* frame = av_frame_alloc();
+    const auto keep = [&] {
+        out = Image(frame->width, frame->height, 3);
+        for (int y = 0; y < frame->height; ++y)
+            for (int x = 0; x < frame->width; ++x) {
+                const double Y = frame->data[0][y * frame->linesize[0] + x] - 16.0;
+                const double U = frame->data[1][(y / 2) * frame->linesize[1] + x / 2] - 128.0;
+                const double V = frame->data[2][(y / 2) * frame->linesize[2] + x / 2] - 128.0;
+                const double rgb[3] = {1.164 * Y + 1.596 * V, 1.164 * Y - 0.392 * U - 0.813 * V,
+                                       1.164 * Y + 2.017 * U};
+                for (int c = 0; c < 3; ++c)
+                    out.at(x, y)[c] =
+                        static_cast<std::uint8_t>(std::clamp(std::lround(rgb[c]), 0L, 255L));
+            }
+    };
+    while (av_read_frame(fmt, pkt) >= 0) {
+        if (pkt->stream_index == idx && avcodec_send_packet(dec, pkt) == 0)
+            while (avcodec_receive_frame(dec, frame) == 0)
+                keep();
+        av_packet_unref(pkt);
+    }
+    avcodec_send_packet(dec, nullptr);
+    while (avcodec_receive_frame(dec, frame) == 0)
+        keep();
+    av_frame_free(&frame);
+    av_packet_free(&pkt);
+    avcodec_free_context(&dec);
+    avformat_close_input(&fmt);
+    return out;
 }
 
 std::string slurp(const fs::path& p) {
@@ -179,6 +230,55 @@ TEST(Video, PresetTradesEncodingTimeForSize) {
     EXPECT_GT(size[1], size[0]) << "ultrafast " << size[1] << " B, veryfast " << size[0] << " B";
 }
 
+// Colours come out of the movie as they went in, whichever byte order the frames have (RGB,
+// RGBA, the renderer's XRGB words): four flat quadrants (red, green, blue, an orange), their
+// centres compared after decoding. The tolerance, 6 levels a channel: 8-bit Y, U and V round
+// to half a level each, which the inverse matrix turns into up to about 2 levels of R, G or B,
+// and crf 10 leaves flat blocks within a few levels more. A channel order mixed up (red for
+// blue) is off by 255.
+TEST(Video, ColoursSurviveInEveryByteOrder) {
+    const std::uint8_t colours[4][3] = {
+        {230, 20, 20}, {20, 200, 40}, {30, 40, 220}, {240, 150, 30}};
+    const int w = 64, h = 48;
+    const auto colourAt = [&](int x, int y) { return colours[(y >= h / 2) * 2 + (x >= w / 2)]; };
+    for (int layout = 0; layout < 3; ++layout) {
+        const auto path = scratch("colours" + std::to_string(layout) + ".mp4").string();
+        {
+            VideoWriter writer(path, w, h, 10, 10);
+            if (writer.isFallback())
+                GTEST_SKIP() << "no H.264 encoder";
+            Image img(w, h, layout == 1 ? 4 : 3);
+            std::vector<std::uint32_t> words(w * h);
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const std::uint8_t* c = colourAt(x, y);
+                    std::copy(c, c + 3, img.at(x, y));
+                    if (layout == 1)
+                        img.at(x, y)[3] = 255;
+                    words[y * w + x] = 0xFF000000u | (std::uint32_t(c[0]) << 16) |
+                                       (std::uint32_t(c[1]) << 8) | c[2];
+                }
+            for (int i = 0; i < 3; ++i) {
+                if (layout == 2)
+                    writer.addFrame(sph::XrgbFrame{
+                        reinterpret_cast<const std::uint8_t*>(words.data()), w, h, w * 4});
+                else
+                    writer.addFrame(img);
+            }
+            writer.finish();
+        }
+        const Image back = lastFrameRgb(path);
+        ASSERT_EQ(back.width, w);
+        ASSERT_EQ(back.height, h);
+        for (const auto& [x, y] : {std::pair{w / 4, h / 4}, std::pair{3 * w / 4, h / 4},
+                                   std::pair{w / 4, 3 * h / 4}, std::pair{3 * w / 4, 3 * h / 4}})
+            for (int c = 0; c < 3; ++c)
+                EXPECT_NEAR(back.at(x, y)[c], colourAt(x, y)[c], 6)
+                    << "layout " << layout << " (0 RGB, 1 RGBA, 2 XRGB), pixel " << x << "," << y
+                    << ", channel " << c;
+    }
+}
+
 TEST(Video, RgbaFramesAccepted) {
     const auto path = scratch("rgba.mp4").string();
     VideoWriter w(path, 64, 48, 10);
@@ -189,7 +289,7 @@ TEST(Video, RgbaFramesAccepted) {
     EXPECT_EQ(probe(path).packets, 3);
 }
 
-// The renderer's XRGB frames (cairo's RGB24 layout) go to swscale as they are: the movie is
+// The renderer's XRGB frames (cairo's RGB24 layout) go to libyuv as they are: the movie is
 // byte for byte the one of the same pixels as RGB Images.
 TEST(Video, XrgbFramesGiveTheSameMovieAsRgb) {
     const auto rgb_path = scratch("from_rgb.mp4").string();

@@ -1,5 +1,5 @@
 #pragma once
-// MP4 movies from a sequence of sph::Image frames, through libavcodec/libavformat/libswscale.
+// MP4 movies from a sequence of sph::Image frames, through libyuv and libavcodec/libavformat.
 #include <memory>
 #include <string>
 
