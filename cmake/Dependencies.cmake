@@ -3,7 +3,7 @@ find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PNG REQUIRED)
-find_package(ZLIB REQUIRED) # VTK appended data (zlib1g-dev comes with libpng-dev)
+find_package(ZLIB REQUIRED) # the tests read VTK arrays back (zlib1g-dev comes with libpng-dev)
 find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -14,6 +14,8 @@ find_package(Threads REQUIRED)
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# VTK appended data: zlib streams written by libdeflate (libdeflate-dev).
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # Headless OpenGL for render/: EGL (libegl-dev) and/or OSMesa (libosmesa6-dev, gone from Mesa
 # 25.1); either one is enough, render/CMakeLists.txt builds a backend for each one found. Only
 # their libraries are linked: GL entry points are loaded through the backend (render/src/gl.hpp),

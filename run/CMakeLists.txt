@@ -14,4 +14,4 @@ add_library(sph_run STATIC src/checkpoint.cpp src/driver.cpp src/errors.cpp src/
                            src/snapshot_io.cpp ${CMAKE_CURRENT_BINARY_DIR}/reference_data.cpp)
 target_include_directories(sph_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sph_run PUBLIC sph_cases sph_solver sph_common nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt OpenSSL::Crypto ZLIB::ZLIB hdf5::hdf5 sph_warnings)
+                      PRIVATE fmt::fmt OpenSSL::Crypto PkgConfig::LIBDEFLATE hdf5::hdf5 sph_warnings)

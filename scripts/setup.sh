@@ -8,7 +8,7 @@ PACKAGES=(
     build-essential cmake ninja-build pkg-config
     libeigen3-dev libpng-dev
     libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
-    libavcodec-dev libavformat-dev libavutil-dev libyuv-dev
+    libavcodec-dev libavformat-dev libavutil-dev libyuv-dev libdeflate-dev
     libgtest-dev libgmock-dev libbenchmark-dev
     libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libssl-dev
     libfreetype-dev libfontconfig-dev fonts-dejavu-core libcairo2-dev

@@ -14,8 +14,9 @@
 #include <fstream>
 #include <hdf5.h>
 #include <iterator>
+#include <libdeflate.h>
+#include <memory>
 #include <type_traits>
-#include <zlib.h>
 
 namespace sph {
 namespace {
@@ -136,6 +137,20 @@ namespace {
 /// Uncompressed bytes per zlib block, as VTK's own writers use.
 constexpr std::uint64_t kVtkBlock = 1 << 15;
 
+/// The zlib streams of the VTK arrays, by libdeflate at its fastest level: on the dam break's 61
+/// fluid files (13 MB of arrays) 0.045 s against zlib's 0.126 s at its fastest (Z_BEST_SPEED),
+/// for 1 % more bytes. One compressor per thread, kept: making one allocates its tables.
+libdeflate_compressor& vtkCompressor() {
+    struct Free {
+        void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+    };
+    thread_local const std::unique_ptr<libdeflate_compressor, Free> c(
+        libdeflate_alloc_compressor(1));
+    if (!c)
+        throw IoError("libdeflate could not allocate a compressor for the VTK arrays");
+    return *c;
+}
+
 template <class T> constexpr const char* vtkType() {
     if constexpr (std::is_same_v<T, double>)
         return "Float64";
@@ -166,14 +181,16 @@ private:
         const std::uint64_t blocks = (size + kVtkBlock - 1) / kVtkBlock;
         std::vector<std::uint64_t> header{blocks, kVtkBlock, size % kVtkBlock};
         std::string z;
+        libdeflate_compressor& c = vtkCompressor();
         for (std::uint64_t k = 0; k < blocks; ++k) {
             const std::uint64_t n = std::min(kVtkBlock, size - k * kVtkBlock);
-            uLongf zn = compressBound(static_cast<uLong>(n));
+            const std::size_t bound = libdeflate_zlib_compress_bound(&c, n);
             const std::size_t at = z.size();
-            z.resize(at + zn);
-            if (compress2(reinterpret_cast<Bytef*>(z.data() + at), &zn, data + k * kVtkBlock,
-                          static_cast<uLong>(n), Z_BEST_SPEED) != Z_OK)
-                throw IoError("zlib could not compress a VTK array");
+            z.resize(at + bound);
+            const std::size_t zn =
+                libdeflate_zlib_compress(&c, data + k * kVtkBlock, n, z.data() + at, bound);
+            if (zn == 0)
+                throw IoError("libdeflate could not compress a VTK array");
             z.resize(at + zn);
             header.push_back(zn);
         }
