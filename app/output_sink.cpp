@@ -28,13 +28,14 @@ OutputSink::OutputSink(std::filesystem::path dir, const OutputPlan& plan,
             settings_.width, settings_.height, render::createHeadlessContext(settings_.backend));
     if (plan_.frame_interval > 0 && plan_.movie) {
         // No transparent huge pages for this process: x264 asks for them (madvise) for its
-        // frame buffers, about 50 MB at 1280x720, and the kernel then compacts and zeroes 2 MB
-        // pages on their first touch, a cost a 61-frame movie never earns back. Measured on
-        // ./run.sh's dam break (2 cores, THP in "madvise" mode as on this machine, 9
-        // interleaved runs each): 0.24 s less CPU (user 3.83 -> 3.70 s, sys 0.24 -> 0.13 s) and
-        // the run's median 1.98 -> 1.92 s. Nothing else of the run asks for huge pages; where
-        // the kernel gives them to every large mapping ("always"), the solver's arrays lose
-        // them too (not measured). If the call fails (an old kernel) the run is only slower.
+        // frame buffers, about 50 MB at 1280x720 (20 regions), and the kernel then zeroes a
+        // 2 MB page at each first touch (clear_page in a profile), a cost a 61-frame movie
+        // never earns back. Measured on ./run.sh's dam break (2 cores, THP in "madvise" mode
+        // as on this machine, 9 interleaved runs each): 0.24 s less CPU (user 3.83 -> 3.70 s,
+        // sys 0.24 -> 0.13 s) and the run's median 1.98 -> 1.92 s. Nothing else of the run
+        // asks for huge pages; where the kernel gives them to every large mapping ("always"),
+        // the solver's arrays lose them too (not measured). If the call fails (an old kernel)
+        // the run is only slower.
         prctl(PR_SET_THP_DISABLE, 1, 0, 0, 0);
         video_ = std::make_unique<media::VideoWriter>((dir_ / "movie.mp4").string(),
                                                       settings_.width, settings_.height, plan_.fps,
