@@ -3,6 +3,7 @@
 #include "output_sink.hpp"
 #include "output_worker.hpp"
 #include "sph/error.hpp"
+#include "sph/media/video.hpp"
 #include "sph/run/checkpoint.hpp"
 #include "sph/run/driver.hpp"
 #include "sph/run/run_directory.hpp"
@@ -531,6 +532,8 @@ int runCommand(const RunOptions& opt) {
         throw InputError("run needs a case file, e.g. sphmovie run cases/dam_break.toml (or "
                          "--resume RUN_DIR)");
     Scene sc = loadScene(opt.case_file, parseSets(opt.sets, opt.quality));
+    if (sc.output.frame_interval > 0 && (sc.output.movie || sc.output.gif))
+        media::loadCodecs();
     if (!opt.quiet)
         printNotes(sc);
     const std::filesystem::path dir =

@@ -5,6 +5,11 @@ add_library(sph_media STATIC
     src/gif.cpp
     src/compare.cpp
     src/resize.cpp
-    src/av_output.cpp)
+    src/av_output.cpp
+    src/av_api.cpp)
 target_include_directories(sph_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sph_media PUBLIC sph_common PRIVATE PNG::PNG PkgConfig::LIBAV sph_libyuv sph_warnings)
+# FFmpeg's headers only: its libraries are loaded on first use (src/av_api.hpp), not linked.
+target_include_directories(sph_media PRIVATE
+    $<TARGET_PROPERTY:PkgConfig::LIBAV,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(sph_media PUBLIC sph_common PRIVATE PNG::PNG sph_libyuv ${CMAKE_DL_LIBS}
+                      sph_warnings)

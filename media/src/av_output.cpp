@@ -13,7 +13,7 @@ namespace sph::media::detail {
 
 std::string avErr(int code) {
     char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(code, buf, sizeof buf);
+    av().av_strerror(code, buf, sizeof buf);
     return buf;
 }
 
@@ -26,26 +26,26 @@ AvOutput::~AvOutput() {
 }
 
 void AvOutput::release() {
-    av_frame_free(&frame);
-    av_packet_free(&pkt);
-    avcodec_free_context(&enc);
+    av().av_frame_free(&frame);
+    av().av_packet_free(&pkt);
+    av().avcodec_free_context(&enc);
     if (fmt) {
         if (fmt->pb) {
-            avio_closep(&fmt->pb);
+            av().avio_closep(&fmt->pb);
         }
-        avformat_free_context(fmt);
+        av().avformat_free_context(fmt);
         fmt = nullptr;
     }
 }
 
 void AvOutput::encode(AVFrame* f) {
-    int rc = avcodec_send_frame(enc, f);
+    int rc = av().avcodec_send_frame(enc, f);
     if (rc < 0) {
         throw IoError(kind + " " + path + ": encoding frame " + std::to_string(frames) +
                       " failed: " + avErr(rc));
     }
     for (;;) {
-        rc = avcodec_receive_packet(enc, pkt);
+        rc = av().avcodec_receive_packet(enc, pkt);
         if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) {
             return;
         }
@@ -55,10 +55,10 @@ void AvOutput::encode(AVFrame* f) {
         if (default_duration > 0 && pkt->duration <= 0) {
             pkt->duration = default_duration;
         }
-        av_packet_rescale_ts(pkt, enc->time_base, stream->time_base);
+        av().av_packet_rescale_ts(pkt, enc->time_base, stream->time_base);
         pkt->stream_index = stream->index;
-        rc = av_interleaved_write_frame(fmt, pkt);
-        av_packet_unref(pkt);
+        rc = av().av_interleaved_write_frame(fmt, pkt);
+        av().av_packet_unref(pkt);
         if (rc < 0) {
             throw IoError(kind + " " + path + ": writing a packet to " + tmp +
                           " failed: " + avErr(rc) + " (disk full?)");
@@ -71,7 +71,7 @@ void AvOutput::finish() {
         return;
     }
     encode(nullptr); // flush: drain every delayed (B-frame / lookahead) packet
-    const int rc = av_write_trailer(fmt);
+    const int rc = av().av_write_trailer(fmt);
     if (rc < 0) {
         throw IoError(kind + " " + path + ": writing the trailer failed: " + avErr(rc));
     }

@@ -2,10 +2,7 @@
 // What the MP4 and GIF writers share: an opened encoder feeding a muxer that writes a temporary
 // file, the send-frame / receive-packet loop, the flush at the end, the trailer, and the rename
 // onto the final path (an unfinished output removes its temporary file instead).
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-}
+#include "av_api.hpp"
 
 #include <cstdint>
 #include <string>

@@ -22,6 +22,7 @@ extern "C" {
 
 namespace sph::media {
 
+using detail::av;
 using detail::avErr;
 
 namespace {
@@ -142,45 +143,45 @@ GifWriter::GifWriter(const std::string& path, int width, int height, int delay_c
         throw InputError("GIF " + path + ": frame delay " + std::to_string(delay_cs) +
                          " cs must be between 2 and 65535 hundredths of a second");
     }
-    const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_GIF);
+    const AVCodec* codec = av().avcodec_find_encoder(AV_CODEC_ID_GIF);
     if (!codec) {
         throw IoError("GIF " + path + ": this FFmpeg build has no GIF encoder");
     }
     m.tmp = path + ".tmp";
-    int rc = avformat_alloc_output_context2(&m.fmt, nullptr, "gif", m.tmp.c_str());
+    int rc = av().avformat_alloc_output_context2(&m.fmt, nullptr, "gif", m.tmp.c_str());
     if (rc < 0 || !m.fmt) {
         throw IoError("GIF " + path + ": cannot create the GIF muxer: " + avErr(rc));
     }
-    m.enc = avcodec_alloc_context3(codec);
+    m.enc = av().avcodec_alloc_context3(codec);
     m.enc->width = width;
     m.enc->height = height;
     m.enc->pix_fmt = AV_PIX_FMT_PAL8;
     m.enc->time_base = AVRational{1, 100};
-    rc = avcodec_open2(m.enc, codec, nullptr);
+    rc = av().avcodec_open2(m.enc, codec, nullptr);
     if (rc < 0) {
         throw IoError("GIF " + path + ": cannot open the GIF encoder: " + avErr(rc));
     }
-    m.stream = avformat_new_stream(m.fmt, nullptr);
+    m.stream = av().avformat_new_stream(m.fmt, nullptr);
     m.stream->time_base = m.enc->time_base;
-    avcodec_parameters_from_context(m.stream->codecpar, m.enc);
-    rc = avio_open(&m.fmt->pb, m.tmp.c_str(), AVIO_FLAG_WRITE);
+    av().avcodec_parameters_from_context(m.stream->codecpar, m.enc);
+    rc = av().avio_open(&m.fmt->pb, m.tmp.c_str(), AVIO_FLAG_WRITE);
     if (rc < 0) {
         throw IoError("GIF " + path + ": cannot open " + m.tmp + " for writing: " + avErr(rc) +
                       "; check that the directory exists and is writable");
     }
     AVDictionary* opts = nullptr;
-    av_dict_set(&opts, "loop", "0", 0); // 0 = loop forever
-    rc = avformat_write_header(m.fmt, &opts);
-    av_dict_free(&opts);
+    av().av_dict_set(&opts, "loop", "0", 0); // 0 = loop forever
+    rc = av().avformat_write_header(m.fmt, &opts);
+    av().av_dict_free(&opts);
     if (rc < 0) {
         throw IoError("GIF " + path + ": cannot write the header: " + avErr(rc));
     }
-    m.frame = av_frame_alloc();
-    m.pkt = av_packet_alloc();
+    m.frame = av().av_frame_alloc();
+    m.pkt = av().av_packet_alloc();
     m.frame->format = AV_PIX_FMT_PAL8;
     m.frame->width = width;
     m.frame->height = height;
-    rc = av_frame_get_buffer(m.frame, 0);
+    rc = av().av_frame_get_buffer(m.frame, 0);
     if (rc < 0) {
         throw IoError("GIF " + path + ": cannot allocate a frame: " + avErr(rc));
     }
@@ -201,7 +202,7 @@ void GifWriter::addFrame(const Image& img) {
                          std::to_string(m.width) + "x" + std::to_string(m.height) + " RGB/RGBA");
     }
     quantizeImage(img, m.indices, m.palette);
-    int rc = av_frame_make_writable(m.frame);
+    int rc = av().av_frame_make_writable(m.frame);
     if (rc < 0) {
         throw IoError("GIF " + m.path + ": frame buffer not writable: " + avErr(rc));
     }

@@ -21,6 +21,7 @@ extern "C" {
 
 namespace sph::media {
 
+using detail::av;
 using detail::avErr;
 
 struct VideoWriter::Impl : detail::AvOutput {
@@ -40,7 +41,7 @@ struct VideoWriter::Impl : detail::AvOutput {
 
     // Tries to open `codec` with the writer's settings; returns the opened context or nullptr.
     AVCodecContext* tryOpen(const AVCodec* codec, int crf, bool global_header) {
-        AVCodecContext* c = avcodec_alloc_context3(codec);
+        AVCodecContext* c = av().avcodec_alloc_context3(codec);
         if (!c) {
             return nullptr;
         }
@@ -67,25 +68,25 @@ struct VideoWriter::Impl : detail::AvOutput {
         c->thread_count = 1;
         AVDictionary* opts = nullptr;
         if (codec->id == AV_CODEC_ID_H264) {
-            av_dict_set(&opts, "crf", std::to_string(crf).c_str(), 0);
+            av().av_dict_set(&opts, "crf", std::to_string(crf).c_str(), 0);
             // output.preset, "veryfast" by default: particle frames are flat colour regions
             // that compress well anyway; at 1280x720 it encodes ~3x faster than "medium" for a
             // file ~1.3x larger, which keeps encoding a small share of a run next to the solver.
-            av_dict_set(&opts, "preset", preset.c_str(), 0);
+            av().av_dict_set(&opts, "preset", preset.c_str(), 0);
             // No weighted prediction: it looks for fades, which particle renders never have.
             // Measured on the dam break's 61 frames (1280x720, crf 20, veryfast): 5 % less
             // encoding time, a 0.5 % smaller file and a higher PSNR (40.11 against 40.07 dB).
-            av_dict_set(&opts, "x264-params", "weightp=0", 0);
+            av().av_dict_set(&opts, "x264-params", "weightp=0", 0);
         } else {
             // MPEG-4 part 2 has no CRF: map it onto a fixed quantiser (crf 20 -> q 3).
             const int q = std::clamp(1 + (crf - 14) / 3, 1, 31);
             c->flags |= AV_CODEC_FLAG_QSCALE;
             c->global_quality = FF_QP2LAMBDA * q;
         }
-        const int rc = avcodec_open2(c, codec, &opts);
-        av_dict_free(&opts);
+        const int rc = av().avcodec_open2(c, codec, &opts);
+        av().av_dict_free(&opts);
         if (rc < 0) {
-            avcodec_free_context(&c);
+            av().avcodec_free_context(&c);
             return nullptr;
         }
         return c;
@@ -93,12 +94,12 @@ struct VideoWriter::Impl : detail::AvOutput {
 
     void openEncoder(int crf, bool global_header) {
         std::vector<const AVCodec*> candidates;
-        if (const AVCodec* x264 = avcodec_find_encoder_by_name("libx264")) {
+        if (const AVCodec* x264 = av().avcodec_find_encoder_by_name("libx264")) {
             candidates.push_back(x264);
         }
         void* it = nullptr;
-        while (const AVCodec* c = av_codec_iterate(&it)) {
-            if (av_codec_is_encoder(c) && c->id == AV_CODEC_ID_H264 &&
+        while (const AVCodec* c = av().av_codec_iterate(&it)) {
+            if (av().av_codec_is_encoder(c) && c->id == AV_CODEC_ID_H264 &&
                 std::find(candidates.begin(), candidates.end(), c) == candidates.end()) {
                 candidates.push_back(c);
             }
@@ -109,7 +110,7 @@ struct VideoWriter::Impl : detail::AvOutput {
                 return;
             }
         }
-        if (const AVCodec* m4 = avcodec_find_encoder(AV_CODEC_ID_MPEG4)) {
+        if (const AVCodec* m4 = av().avcodec_find_encoder(AV_CODEC_ID_MPEG4)) {
             if ((enc = tryOpen(m4, crf, global_header))) {
                 codec_name = m4->name;
                 fallback = true;
@@ -146,32 +147,32 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
                          " must be between 0 and 51 (lower = better quality)");
     }
     // libx264 prints its statistics at AV_LOG_INFO; keep a default-configured process quiet.
-    if (av_log_get_level() == AV_LOG_INFO) {
-        av_log_set_level(AV_LOG_ERROR);
+    if (av().av_log_get_level() == AV_LOG_INFO) {
+        av().av_log_set_level(AV_LOG_ERROR);
     }
     m.tmp = path + ".tmp";
     // The container follows the final name's extension (.mp4 -> mp4); the temp name would not.
-    const AVOutputFormat* ofmt = av_guess_format(nullptr, path.c_str(), nullptr);
+    const AVOutputFormat* ofmt = av().av_guess_format(nullptr, path.c_str(), nullptr);
     if (!ofmt) {
-        ofmt = av_guess_format("mp4", nullptr, nullptr);
+        ofmt = av().av_guess_format("mp4", nullptr, nullptr);
     }
-    int rc = avformat_alloc_output_context2(&m.fmt, ofmt, nullptr, m.tmp.c_str());
+    int rc = av().avformat_alloc_output_context2(&m.fmt, ofmt, nullptr, m.tmp.c_str());
     if (rc < 0 || !m.fmt) {
         throw IoError("video " + path + ": cannot create the container: " + avErr(rc));
     }
     m.openEncoder(crf, (m.fmt->oformat->flags & AVFMT_GLOBALHEADER) != 0);
 
-    m.stream = avformat_new_stream(m.fmt, nullptr);
+    m.stream = av().avformat_new_stream(m.fmt, nullptr);
     if (!m.stream) {
         throw IoError("video " + path + ": cannot add a video stream");
     }
     m.stream->time_base = m.enc->time_base;
     m.stream->avg_frame_rate = AVRational{fps, 1};
-    rc = avcodec_parameters_from_context(m.stream->codecpar, m.enc);
+    rc = av().avcodec_parameters_from_context(m.stream->codecpar, m.enc);
     if (rc < 0) {
         throw IoError("video " + path + ": cannot set stream parameters: " + avErr(rc));
     }
-    rc = avio_open(&m.fmt->pb, m.tmp.c_str(), AVIO_FLAG_WRITE);
+    rc = av().avio_open(&m.fmt->pb, m.tmp.c_str(), AVIO_FLAG_WRITE);
     if (rc < 0) {
         throw IoError("video " + path + ": cannot open " + m.tmp + " for writing: " + avErr(rc) +
                       "; check that the directory exists and is writable");
@@ -179,24 +180,24 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
     AVDictionary* mux_opts = nullptr;
     if (std::string(m.fmt->oformat->name).find("mp4") != std::string::npos ||
         std::string(m.fmt->oformat->name).find("mov") != std::string::npos) {
-        av_dict_set(&mux_opts, "movflags", "+faststart", 0);
+        av().av_dict_set(&mux_opts, "movflags", "+faststart", 0);
     }
-    rc = avformat_write_header(m.fmt, &mux_opts);
-    av_dict_free(&mux_opts);
+    rc = av().avformat_write_header(m.fmt, &mux_opts);
+    av().av_dict_free(&mux_opts);
     if (rc < 0) {
         throw IoError("video " + path + ": cannot write the container header: " + avErr(rc));
     }
     m.header_written = true;
 
-    m.frame = av_frame_alloc();
-    m.pkt = av_packet_alloc();
+    m.frame = av().av_frame_alloc();
+    m.pkt = av().av_packet_alloc();
     if (!m.frame || !m.pkt) {
         throw IoError("video " + path + ": out of memory allocating frame buffers");
     }
     m.frame->format = AV_PIX_FMT_YUV420P;
     m.frame->width = width;
     m.frame->height = height;
-    rc = av_frame_get_buffer(m.frame, 0);
+    rc = av().av_frame_get_buffer(m.frame, 0);
     if (rc < 0) {
         throw IoError("video " + path + ": cannot allocate a frame: " + avErr(rc));
     }
@@ -238,7 +239,7 @@ void VideoWriter::addFrame(const XrgbFrame& frame) {
 }
 
 void VideoWriter::Impl::add(const std::uint8_t* pixels, int stride, Layout layout) {
-    int rc = av_frame_make_writable(frame);
+    int rc = av().av_frame_make_writable(frame);
     if (rc < 0) {
         throw IoError("video " + path + ": frame buffer not writable: " + avErr(rc));
     }

@@ -68,6 +68,9 @@ open("truncated.png", "wb").write(good[: len(good) - 20])
 bad = bytearray(good); bad[29] ^= 0xFF                                  # IHDR's CRC
 open("bad_crc.png", "wb").write(bytes(bad))
 
+# The out-of-memory row: 11 M particles at dx = 0.00015 m peak at 890 MB, well beyond the 600 MB
+# it allows (dx = 0.0002 m, 6.25 M particles, peaks at 520 MB once FFmpeg is no longer mapped at
+# start: too close to the limit to test it).
 # Damaged snapshots (docs/FORMATS.md): header fields at fixed offsets, then two strings, n, arrays.
 data = bytearray(open(snap, "rb").read())
 off = 80
@@ -160,7 +163,7 @@ TABLE=$(cat << EOF
 4 | /dev/null                                     | $RUN -o /dev/null
 4 | /proc/no_such_dir                             | $RUN -o /proc/no_such_dir/run
 4 | cannot write PNG a_file/diff.png              | $T diff rgb.png other.png --out a_file/diff.png
-6 | out of memory                                 | ulimit -v 600000 ; $T check $CASE --set particles.dx=0.0002
+6 | out of memory                                 | ulimit -v 600000 ; $T check $CASE --set particles.dx=0.00015
 6 | out of resources                              | ulimit -v 800000; OMP_STACKSIZE=200M $RUN -j 16 -o threads --set 'output.times=[]' --set output.movie=false
 EOF
 )

@@ -50,4 +50,10 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+/// Loads FFmpeg's libraries now; the first VideoWriter or GifWriter otherwise does (they are not
+/// linked, so that a process that writes no movie does not load them: 30 ms of every start).
+/// Calling it again, or from several threads, is harmless. Throws sph::IoError when they cannot
+/// be loaded.
+void loadCodecs();
+
 } // namespace sph::media
