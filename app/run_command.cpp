@@ -532,8 +532,6 @@ int runCommand(const RunOptions& opt) {
         throw InputError("run needs a case file, e.g. sphmovie run cases/dam_break.toml (or "
                          "--resume RUN_DIR)");
     Scene sc = loadScene(opt.case_file, parseSets(opt.sets, opt.quality));
-    if (sc.output.frame_interval > 0 && (sc.output.movie || sc.output.gif))
-        media::loadCodecs();
     if (!opt.quiet)
         printNotes(sc);
     const std::filesystem::path dir =
@@ -554,8 +552,14 @@ int runCommand(const RunOptions& opt) {
         run::writeRunJson(dir, running);
     }
     printHeader(opt, sc, "case");
-    run::Driver driver(sc, std::move(sc.particles)); // held once, by the simulation
+    // The output thread first: it opens its GL context (Mesa's libraries, about 30 ms) while
+    // this thread opens FFmpeg's (as long again) and sets the run up, rather than while the
+    // solver steps one thread short. Its job reads sc.output, sc.render and sc.title; the
+    // driver takes sc.particles.
     Outputs out(dir, sc);
+    if (sc.output.frame_interval > 0 && (sc.output.movie || sc.output.gif))
+        media::loadCodecs();
+    run::Driver driver(sc, std::move(sc.particles)); // held once, by the simulation
     return execute(opt, sc, dir, files, driver, out, {}, base);
 }
 
