@@ -67,14 +67,15 @@ const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_disc;  // centre x, y (pixels, y down), radius (pixels)
 layout(location = 1) in vec4 a_color;
 uniform vec2 u_size;
-out vec2 v_offset;
+flat out vec2 v_centre;
 flat out float v_radius;
 flat out vec4 v_color;
 void main() {
+    // A square of half-side r + 1/2 around the disc: every pixel whose centre the disc's
+    // coverage ramp reaches (distance below r + 1/2) lies inside it.
     vec2 corner = vec2((gl_VertexID & 1) == 0 ? -1.0 : 1.0, (gl_VertexID & 2) == 0 ? -1.0 : 1.0);
-    float extent = a_disc.z + 1.0;
-    vec2 p = a_disc.xy + corner * extent;
-    v_offset = corner * extent;
+    vec2 p = a_disc.xy + corner * (a_disc.z + 0.5);
+    v_centre = vec2(a_disc.x, u_size.y - a_disc.y); // in window coordinates (y up)
     v_radius = a_disc.z;
     v_color = a_color;
     gl_Position = vec4(p.x / u_size.x * 2.0 - 1.0, 1.0 - p.y / u_size.y * 2.0, 0.0, 1.0);
@@ -82,13 +83,14 @@ void main() {
 )";
 
 const char* kFragmentShader = R"(#version 330 core
-in vec2 v_offset;
+flat in vec2 v_centre;
 flat in float v_radius;
 flat in vec4 v_color;
 out vec4 o_color;
 void main() {
-    // Coverage of the pixel by the disc, approximated by a one-pixel linear ramp at the edge.
-    float a = clamp(v_radius + 0.5 - length(v_offset), 0.0, 1.0);
+    // Coverage of the pixel by the disc, approximated by a one-pixel linear ramp at the edge,
+    // from the pixel centre's distance to the disc's centre (exact, whatever the square).
+    float a = clamp(v_radius + 0.5 - length(gl_FragCoord.xy - v_centre), 0.0, 1.0);
     if (a <= 0.0) discard;
     o_color = vec4(v_color.rgb, a * v_color.a);
 }
