@@ -73,10 +73,12 @@ struct VideoWriter::Impl : detail::AvOutput {
             // that compress well anyway; at 1280x720 it encodes ~3x faster than "medium" for a
             // file ~1.3x larger, which keeps encoding a small share of a run next to the solver.
             av().av_dict_set(&opts, "preset", preset.c_str(), 0);
-            // No weighted prediction: it looks for fades, which particle renders never have.
-            // Measured on the dam break's 61 frames (1280x720, crf 20, veryfast): 5 % less
-            // encoding time, a 0.5 % smaller file and a higher PSNR (40.11 against 40.07 dB).
-            av().av_dict_set(&opts, "x264-params", "weightp=0", 0);
+            // No weighted prediction, of P frames nor of B frames: it serves fades, which
+            // particle renders never have. Measured on the dam break's 61 frames (1280x720, crf
+            // 20, veryfast, x264's PSNR): weightp=0 took 5 % off the encoding time for a 0.5 %
+            // smaller file and a higher PSNR (40.11 against 40.07 dB); weightb=0 then 4 % more,
+            // for a 0.3 % smaller file at 0.025 dB less, the same rate for the quality.
+            av().av_dict_set(&opts, "x264-params", "weightp=0:weightb=0", 0);
         } else {
             // MPEG-4 part 2 has no CRF: map it onto a fixed quantiser (crf 20 -> q 3).
             const int q = std::clamp(1 + (crf - 14) / 3, 1, 31);
