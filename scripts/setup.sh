@@ -64,4 +64,16 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
 elif [ -n "${SPH_CMAKE_ARGS:-}" ]; then
     cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${SPH_CMAKE_ARGS:-} >/dev/null
 fi
+# A Ninja directory is built by ninja itself: `cmake --build` only starts it, 14 ms of every
+# ./run.sh. (`--target NAME`, the one option the scripts pass, is ninja's NAME.)
+if [ -f "$BUILD_DIR/build.ninja" ] && command -v ninja > /dev/null; then
+    targets=()
+    while [ $# -gt 0 ]; do
+        case $1 in
+            --target) targets+=("$2"); shift 2 ;;
+            *) echo "setup.sh: unknown argument $1 (only --target NAME)" >&2; exit 2 ;;
+        esac
+    done
+    cd "$BUILD_DIR" && exec ninja -j "$(nproc)" "${targets[@]}"
+fi
 cmake --build "$BUILD_DIR" -j "$(nproc)" "$@"
