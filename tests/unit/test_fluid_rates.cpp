@@ -1,0 +1,151 @@
+// The evaluator's fluid sums against their definition: for every particle, the pair terms of
+// physics.hpp summed directly over every other particle within the kernel's support (an O(N^2)
+// loop, the particles in index order), with every fluid term on (pressure, artificial
+// viscosity, density diffusion, energy, XSPH), for both kernels. Checked at the neighbour
+// list's build and again after the particles have moved without a rebuild: the lists then hold
+// pairs between 2h and 2h + skin, beyond the support, which must add nothing (the fast loop
+// gives them F = 0 and W = 0 rather than testing them in its sums).
+// Tolerance: 1e-10 of the largest magnitude of each quantity; the sums differ only in the order
+// of their additions (the list's order against the index order), some 30 terms of one sign
+// mostly, so their rounding differs by a few 1e-16 of the largest term.
+#include "sph/kernel.hpp"
+#include "sph/physics.hpp"
+#include "sph/rates.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+struct Direct {
+    std::vector<double> ax, ay, drho, de, xu, xv;
+};
+
+template <class Kernel> Direct directSums(const sph::ParticleSet& s, const sph::SolverConfig& cfg) {
+    const sph::PhysicsParams& ph = cfg.physics;
+    const Kernel k(cfg.h());
+    const double m = cfg.mass(), h = cfg.h();
+    const std::size_t n = s.n_fluid;
+    Direct d{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n),
+             std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+    const auto por2 = [&](std::size_t i) {
+        return sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], ph), s.rho[i]);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        double ax = 0, ay = 0, div = 0, diff = 0, heat = 0, xs_u = 0, xs_v = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+            const double r = std::sqrt(dx * dx + dy * dy);
+            if (j == i || r >= k.support())
+                continue;
+            const sph::FluidPair p{.dx = dx,
+                                   .dy = dy,
+                                   .r2 = dx * dx + dy * dy,
+                                   .F = k.dWdr(r) / r,
+                                   .du = s.u[i] - s.u[j],
+                                   .dv = s.v[i] - s.v[j],
+                                   .rho_i = s.rho[i],
+                                   .rho_j = s.rho[j],
+                                   .inv_rho_j = 1.0 / s.rho[j]};
+            const double pij = sph::artificialViscosity(p, h, ph.c0, ph.alpha, ph.beta);
+            const Eigen::Vector2d a =
+                sph::momentumPair(p, sph::pressurePair(por2(i), por2(j)) + pij);
+            ax += a.x();
+            ay += a.y();
+            div += sph::continuityPair(p);
+            diff += sph::densityDiffusionPair(p, sph::hydrostaticDensityGradient(ph));
+            heat += sph::energyPair(p, pij);
+            const Eigen::Vector2d c = sph::xsphPair(p, k.W(r));
+            xs_u += c.x();
+            xs_v += c.y();
+        }
+        // Eqs. (1)-(3) with the factors every pair shares, as the evaluator's comments state.
+        d.ax[i] = m * ax;
+        d.ay[i] = m * ay - ph.gravity;
+        d.drho[i] = s.rho[i] * m * div + ph.delta * h * ph.c0 * m * diff;
+        d.de[i] = m * (por2(i) * s.rho[i] * div + heat);
+        d.xu[i] = ph.xsph * m * xs_u;
+        d.xv[i] = ph.xsph * m * xs_v;
+    }
+    return d;
+}
+
+void expectClose(const std::vector<double>& got, const std::vector<double>& want,
+                 const char* what) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    double scale = 0;
+    for (double w : want)
+        scale = std::max(scale, std::abs(w));
+    ASSERT_GT(scale, 0.0) << what << " is zero everywhere: the test would not test it";
+    for (std::size_t i = 0; i < want.size(); ++i)
+        ASSERT_NEAR(got[i], want[i], 1e-10 * scale) << what << " of particle " << i;
+}
+
+template <class Kernel> void checkAgainstDirectSums(sph::KernelType kernel) {
+    sph::SolverConfig cfg;
+    cfg.dx = 0.01;
+    cfg.physics.kernel = kernel;
+    cfg.physics.c0 = 20.0;
+    cfg.physics.alpha = 0.1;
+    cfg.physics.delta = 0.1;
+    cfg.physics.energy = true;
+    cfg.physics.xsph = 0.5;
+    cfg.physics.wall_model = sph::WallModel::ForceOnly; // no walls: the fluid sums alone
+    // A jittered 14 x 12 lattice, random velocities (some pairs approach, some separate, so the
+    // viscosity is on for some) and densities around rho0.
+    sph::ParticleSet s;
+    s.n_fluid = 14 * 12;
+    s.resize(s.n_fluid);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> jitter(-0.15, 0.15), speed(-0.5, 0.5), rho(-4.0, 4.0);
+    for (std::size_t j = 0; j < 12; ++j)
+        for (std::size_t i = 0; i < 14; ++i) {
+            const std::size_t q = j * 14 + i;
+            s.x[q] = cfg.dx * (double(i) + jitter(rng));
+            s.y[q] = cfg.dx * (double(j) + jitter(rng));
+            s.u[q] = speed(rng);
+            s.v[q] = speed(rng);
+            s.rho[q] = 1000.0 + rho(rng);
+        }
+    sph::RateEvaluator ev(cfg, s, {-0.1, -0.1, 0.3, 0.3});
+    const double h = cfg.h(), skin = sph::kNeighbourSkin * h;
+    std::uniform_real_distribution<double> move(-0.2 * skin, 0.2 * skin);
+    for (int pass = 0; pass < 2; ++pass) {
+        if (pass == 1) // at most 0.29 skin from the build's positions: the list stays valid
+            for (std::size_t i = 0; i < s.n_fluid; ++i) {
+                s.x[i] += move(rng);
+                s.y[i] += move(rng);
+            }
+        sph::Rates r;
+        ev.evaluate(s, r);
+        ASSERT_EQ(ev.fluidNeighbours().builds(), 1u) << "the list was rebuilt on pass " << pass;
+        // The lists hold pairs beyond the support, which the sums must leave out.
+        std::size_t beyond = 0;
+        for (std::size_t i = 0; i < s.n_fluid; ++i)
+            ev.fluidNeighbours().forEach(i, [&](std::size_t j) {
+                beyond += std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]) >= 2.0 * h;
+            });
+        ASSERT_GT(beyond, 100u);
+        const Direct d = directSums<Kernel>(s, cfg);
+        expectClose(r.ax, d.ax, "ax");
+        expectClose(r.ay, d.ay, "ay");
+        expectClose(r.drho, d.drho, "drho");
+        expectClose(r.de, d.de, "de");
+        expectClose(r.xu, d.xu, "xu");
+        expectClose(r.xv, d.xv, "xv");
+    }
+}
+
+} // namespace
+
+TEST(FluidPairs, EvaluatorRatesAreTheDirectSumsCubicSpline) {
+    checkAgainstDirectSums<sph::CubicSplineKernel>(sph::KernelType::CubicSpline);
+}
+
+TEST(FluidPairs, EvaluatorRatesAreTheDirectSumsWendland) {
+    checkAgainstDirectSums<sph::WendlandC2Kernel>(sph::KernelType::WendlandC2);
+}
