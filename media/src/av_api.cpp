@@ -29,7 +29,8 @@ AvApi load() {
             throw IoError("cannot load FFmpeg's " + names[k] +
                           " for the movie or GIF: " + (why ? why : "unknown error") +
                           "; install it (Debian: libavcodec-dev libavformat-dev, which the "
-                          "setup installs) or set output.movie = false and output.gif = false");
+                          "setup installs), rebuild sphmovie if FFmpeg was upgraded since it was "
+                          "built, or set output.movie = false and output.gif = false");
         }
     }
     AvApi api;

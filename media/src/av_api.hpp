@@ -1,7 +1,7 @@
 #pragma once
 // FFmpeg's libraries (libavutil, libavcodec, libavformat), loaded when a movie or GIF is first
 // made rather than when the program starts: they and the codec and network libraries they bring
-// (about 120) took 30 ms of every sphmovie process's start, movie or not. The writers call
+// (about 90) took 30 ms of every sphmovie process's start, movie or not. The writers call
 // FFmpeg through av(), a table of the functions they use, typed from FFmpeg's own declarations.
 extern "C" {
 #include <libavcodec/avcodec.h>

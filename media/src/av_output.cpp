@@ -26,6 +26,10 @@ AvOutput::~AvOutput() {
 }
 
 void AvOutput::release() {
+    // Nothing allocated (a writer whose FFmpeg could not be loaded, or that refused its
+    // arguments first): nothing to free, and no FFmpeg to ask; a destructor must not throw.
+    if (!frame && !pkt && !enc && !fmt)
+        return;
     av().av_frame_free(&frame);
     av().av_packet_free(&pkt);
     av().avcodec_free_context(&enc);

@@ -128,7 +128,7 @@ struct GifWriter::Impl : detail::AvOutput {
 };
 
 GifWriter::GifWriter(const std::string& path, int width, int height, int delay_cs)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_((av(), std::make_unique<Impl>())) { // FFmpeg loaded (or its error thrown) first
     Impl& m = *impl_;
     m.path = path;
     m.width = width;

@@ -127,7 +127,7 @@ struct VideoWriter::Impl : detail::AvOutput {
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps, int crf,
                          const std::string& preset)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_((av(), std::make_unique<Impl>())) { // FFmpeg loaded (or its error thrown) first
     Impl& m = *impl_;
     m.path = path;
     m.preset = preset;

@@ -52,16 +52,17 @@ add_test(NAME Progress.Terminal
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/progress_test.sh $<TARGET_FILE:sphmovie> ${_case}
                  ${_out}/progress)
 set_tests_properties(Progress.Terminal PROPERTIES LABELS unit TIMEOUT 120)
-# FFmpeg is opened when a movie or GIF is made (media/src/av_api.hpp), not at start: a command
-# that writes none does not load it and the ~90 libraries it brings (glibc's loader names every
-# library it opens under LD_DEBUG=files); `run` with the case's movie does.
+# FFmpeg is opened when a movie or GIF is made (media/src/av_api.hpp), not at start; without it,
+# a run with a movie is refused with a clear error and a run without one runs.
 add_test(NAME Startup.FFmpegOnlyWhenAMovieIsMade
-         COMMAND sh -c "! LD_DEBUG=files \"$1\" --version 2>&1 | grep -q 'file=libavcodec' && \
-                        ! LD_DEBUG=files \"$1\" check \"$2\" 2>&1 | grep -q 'file=libavcodec' && \
-                        LD_DEBUG=files \"$1\" run \"$2\" -o \"$3\" --force -q --quality draft \
-                            --set time.end=0.02 2>&1 | grep -q 'file=libavcodec'"
-                 startup $<TARGET_FILE:sphmovie> ${_case} ${_out}/startup)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ffmpeg_on_use_test.sh $<TARGET_FILE:sphmovie> ${_case}
+                 ${_out}/startup)
 set_tests_properties(Startup.FFmpegOnlyWhenAMovieIsMade PROPERTIES LABELS unit TIMEOUT 120)
+add_test(NAME Startup.WithoutFFmpegAMovieIsAClearError
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_ffmpeg_test.sh $<TARGET_FILE:sphmovie> ${_case}
+                 ${_out}/no_ffmpeg)
+set_tests_properties(Startup.WithoutFFmpegAMovieIsAClearError
+                     PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
 sph_cli_test(HelpCli.ListsCommandsAndExitCodes unit 0 "Exit codes:" help)
 sph_cli_test(HelpCli.Command unit 0 "--threads" help run)
 sph_cli_test(HelpCli.UnknownCommand unit 2 "sphmovie: error: unknown command 'rnu' (did you mean 'run'?)" rnu)
