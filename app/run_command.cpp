@@ -351,6 +351,17 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
     const Simulation& sim = driver.simulation();
     Progress progress(!opt.quiet, sc.solver.time.end);
     CliSink sink(files, out, progress, opt.quiet, sc, std::move(rows));
+    // The output thread's queued jobs refer to `sink`: on every way out of here (an exception
+    // from the run included) they finish before it goes. Errors were reported already.
+    struct DrainFirst {
+        Outputs& out;
+        ~DrainFirst() {
+            try {
+                out.worker.drain();
+            } catch (...) {
+            }
+        }
+    } drain_first{out};
     StopSignals signals;
     std::string status = "completed", error;
     try {
@@ -557,8 +568,17 @@ int runCommand(const RunOptions& opt) {
     // solver steps one thread short. Its job reads sc.output, sc.render and sc.title; the
     // driver takes sc.particles.
     Outputs out(dir, sc);
-    if (sc.output.frame_interval > 0 && (sc.output.movie || sc.output.gif))
-        media::loadCodecs();
+    if (sc.output.frame_interval > 0 && (sc.output.movie || sc.output.gif)) {
+        try {
+            media::loadCodecs();
+        } catch (const std::exception& e) { // no FFmpeg: say so in run.json too
+            nlohmann::json failed = base;
+            failed["status"] = "failed";
+            failed["error"] = e.what();
+            run::writeRunJson(dir, failed);
+            throw;
+        }
+    }
     run::Driver driver(sc, std::move(sc.particles)); // held once, by the simulation
     return execute(opt, sc, dir, files, driver, out, {}, base);
 }
