@@ -65,15 +65,18 @@ elif [ -n "${SPH_CMAKE_ARGS:-}" ]; then
     cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${SPH_CMAKE_ARGS:-} >/dev/null
 fi
 # A Ninja directory is built by ninja itself: `cmake --build` only starts it, 14 ms of every
-# ./run.sh. (`--target NAME`, the one option the scripts pass, is ninja's NAME.)
+# ./run.sh. Arguments of the form `--target NAME` (what run.sh passes) become ninja's NAME; any
+# other form goes to `cmake --build` as before.
 if [ -f "$BUILD_DIR/build.ninja" ] && command -v ninja > /dev/null; then
+    args=("$@")
     targets=()
-    while [ $# -gt 0 ]; do
-        case $1 in
-            --target) targets+=("$2"); shift 2 ;;
-            *) echo "setup.sh: unknown argument $1 (only --target NAME)" >&2; exit 2 ;;
-        esac
+    while [ $# -ge 2 ] && [ "$1" = --target ]; do
+        targets+=("$2")
+        shift 2
     done
-    cd "$BUILD_DIR" && exec ninja -j "$(nproc)" "${targets[@]}"
+    if [ $# = 0 ]; then
+        cd "$BUILD_DIR" && exec ninja -j "$(nproc)" "${targets[@]}"
+    fi
+    set -- "${args[@]}"
 fi
 cmake --build "$BUILD_DIR" -j "$(nproc)" "$@"

@@ -68,9 +68,9 @@ open("truncated.png", "wb").write(good[: len(good) - 20])
 bad = bytearray(good); bad[29] ^= 0xFF                                  # IHDR's CRC
 open("bad_crc.png", "wb").write(bytes(bad))
 
-# The out-of-memory row: 11 M particles at dx = 0.00015 m peak at 890 MB, well beyond the 600 MB
-# it allows (dx = 0.0002 m, 6.25 M particles, peaks at 520 MB once FFmpeg is no longer mapped at
-# start: too close to the limit to test it).
+# The table's out-of-memory row (below): 11 M particles at dx = 0.00015 m peak at 890 MB, beyond
+# the 600 MB it allows (dx = 0.0002 m, 6.25 M particles, peaks at 520 MB once FFmpeg is no longer
+# mapped at start: too close to the limit to test it).
 # Damaged snapshots (docs/FORMATS.md): header fields at fixed offsets, then two strings, n, arrays.
 data = bytearray(open(snap, "rb").read())
 off = 80

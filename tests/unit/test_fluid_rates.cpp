@@ -1,19 +1,24 @@
-// The evaluator's fluid sums against their definition: for every particle, the pair terms of
-// physics.hpp summed directly over every other particle within the kernel's support (an O(N^2)
-// loop, the particles in index order), with every fluid term on (pressure, artificial
-// viscosity, density diffusion, energy, XSPH), for both kernels. Checked at the neighbour
-// list's build and again after the particles have moved without a rebuild: the lists then hold
-// pairs between 2h and 2h + skin, beyond the support, which must add nothing (the fast loop
-// gives them F = 0 and W = 0 rather than testing them in its sums).
-// Tolerance: 1e-10 of the largest magnitude of each quantity; the sums differ only in the order
-// of their additions (the list's order against the index order), some 30 terms of one sign
-// mostly, so their rounding differs by a few 1e-16 of the largest term.
+// The evaluator's fluid sums against their definition, two ways, with every fluid term on
+// (pressure, artificial viscosity, density diffusion, energy, XSPH), for both kernels, at the
+// neighbour list's build and again after the particles have moved without a rebuild (the lists
+// then hold many pairs between 2h and 2h + skin, beyond the support):
+// - physics: the pair terms of physics.hpp summed directly over every other particle within the
+//   support (an O(N^2) loop, in index order), to 1e-10 of each quantity's largest value: the
+//   sums differ only in the order of their additions (some 30 terms, mostly of one sign, so
+//   their rounding differs by a few 1e-16 of the largest). It fails when a pair beyond the
+//   support adds anything that is not a zero, or a term or factor is wrong.
+// - bits: the same terms for the pairs within the support (r^2 < (2h)^2), added one by one in
+//   the list's order, exactly as the fast loop's expressions: equal bit for bit. It fails when
+//   the loop's vectorised passes or its treatment of the pairs beyond the support (F = 0 there,
+//   no select in the sums) change any result, even in its last bit.
 #include "sph/kernel.hpp"
 #include "sph/physics.hpp"
 #include "sph/rates.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -72,6 +77,71 @@ template <class Kernel> Direct directSums(const sph::ParticleSet& s, const sph::
         d.xv[i] = ph.xsph * m * xs_v;
     }
     return d;
+}
+
+/// The fast loop's sums, written out: the pairs within the support in the list's order, each
+/// term and each final factor as rates.cpp's fluidRange forms them.
+template <class Kernel>
+Direct listOrderSums(const sph::ParticleSet& s, const sph::SolverConfig& cfg,
+                     const sph::NeighbourList& nbrs) {
+    const sph::PhysicsParams& ph = cfg.physics;
+    const Kernel k(cfg.h());
+    const double m = cfg.mass(), h = cfg.h(), support2 = k.support() * k.support();
+    const double diffusion_coef = ph.delta * h * ph.c0;
+    const double hydro_grad = sph::hydrostaticDensityGradient(ph);
+    const std::size_t n = s.n_fluid;
+    Direct d{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n),
+             std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+    const auto por2 = [&](std::size_t i) {
+        return sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], ph), s.rho[i]);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        double ax = 0, ay = 0, div = 0, diff = 0, heat = 0, xs_u = 0, xs_v = 0;
+        nbrs.forEach(i, [&](std::size_t j) {
+            const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+            const double r2 = dx * dx + dy * dy;
+            if (!(r2 < support2))
+                return;
+            const double r = std::sqrt(r2);
+            const sph::FluidPair p{.dx = dx,
+                                   .dy = dy,
+                                   .r2 = r2,
+                                   .F = sph::kernelGradientFactor(k, r),
+                                   .du = s.u[i] - s.u[j],
+                                   .dv = s.v[i] - s.v[j],
+                                   .rho_i = s.rho[i],
+                                   .rho_j = s.rho[j],
+                                   .inv_rho_j = 1.0 / s.rho[j]};
+            div += sph::continuityPair(p);
+            const double pij = sph::artificialViscosity(p, h, ph.c0, ph.alpha, ph.beta);
+            const double coef = sph::pressurePair(por2(i), por2(j)) + pij;
+            heat += sph::energyPair(p, pij);
+            const Eigen::Vector2d a = sph::momentumPair(p, coef);
+            ax += a.x();
+            ay += a.y();
+            const Eigen::Vector2d c = sph::xsphPair(p, k.W(r));
+            xs_u += c.x();
+            xs_v += c.y();
+            diff += sph::densityDiffusionPair(p, hydro_grad);
+        });
+        d.ax[i] = m * ax + 0.0;
+        d.ay[i] = (m * ay - ph.gravity) + 0.0;
+        double drho = s.rho[i] * m * div;
+        drho += diffusion_coef * m * diff;
+        d.drho[i] = drho + 0.0;
+        d.de[i] = m * (por2(i) * s.rho[i] * div + heat);
+        d.xu[i] = ph.xsph * m * xs_u;
+        d.xv[i] = ph.xsph * m * xs_v;
+    }
+    return d;
+}
+
+void expectBitwise(const std::vector<double>& got, const std::vector<double>& want,
+                   const char* what) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    for (std::size_t i = 0; i < want.size(); ++i)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(want[i]))
+            << what << " of particle " << i << ": " << got[i] << " against " << want[i];
 }
 
 void expectClose(const std::vector<double>& got, const std::vector<double>& want,
@@ -137,6 +207,13 @@ template <class Kernel> void checkAgainstDirectSums(sph::KernelType kernel) {
         expectClose(r.de, d.de, "de");
         expectClose(r.xu, d.xu, "xu");
         expectClose(r.xv, d.xv, "xv");
+        const Direct l = listOrderSums<Kernel>(s, cfg, ev.fluidNeighbours());
+        expectBitwise(r.ax, l.ax, "ax");
+        expectBitwise(r.ay, l.ay, "ay");
+        expectBitwise(r.drho, l.drho, "drho");
+        expectBitwise(r.de, l.de, "de");
+        expectBitwise(r.xu, l.xu, "xu");
+        expectBitwise(r.xv, l.xv, "xv");
     }
 }
 
