@@ -63,20 +63,30 @@ struct StreamInfo {
     double duration_s = 0;
 };
 
-StreamInfo probe(const std::string& path) {
+/// The movie at `path` opened, with its video stream's index in `idx`; nullptr (and a test
+/// failure) when it cannot be opened or has no video stream.
+AVFormatContext* openVideo(const std::string& path, int& idx) {
     AVFormatContext* fmt = nullptr;
-    StreamInfo info;
     if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) {
         ADD_FAILURE() << "libavformat cannot open " << path;
-        return info;
+        return nullptr;
     }
     avformat_find_stream_info(fmt, nullptr);
-    const int idx = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    idx = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
     if (idx < 0) {
         ADD_FAILURE() << "no video stream in " << path;
         avformat_close_input(&fmt);
-        return info;
+        return nullptr;
     }
+    return fmt;
+}
+
+StreamInfo probe(const std::string& path) {
+    StreamInfo info;
+    int idx = -1;
+    AVFormatContext* fmt = openVideo(path, idx);
+    if (!fmt)
+        return info;
     const AVStream* st = fmt->streams[idx];
     info.codec = st->codecpar->codec_id;
     info.width = st->codecpar->width;
@@ -99,14 +109,11 @@ StreamInfo probe(const std::string& path) {
 /// The last frame of the movie at `path`, decoded and turned back into RGB with the inverse of
 /// BT.601 in limited range (the stream's tags), written out here rather than by a library.
 Image lastFrameRgb(const std::string& path) {
-    AVFormatContext* fmt = nullptr;
     Image out;
-    if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) {
-        ADD_FAILURE() << "libavformat cannot open " << path;
+    int idx = -1;
+    AVFormatContext* fmt = openVideo(path, idx);
+    if (!fmt)
         return out;
-    }
-    avformat_find_stream_info(fmt, nullptr);
-    const int idx = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
     const AVCodec* codec = avcodec_find_decoder(fmt->streams[idx]->codecpar->codec_id);
     AVCodecContext* dec = avcodec_alloc_context3(codec);
     avcodec_parameters_to_context(dec, fmt->streams[idx]->codecpar);

@@ -27,19 +27,36 @@
 namespace {
 
 struct Direct {
+    explicit Direct(std::size_t n) : ax(n), ay(n), drho(n), de(n), xu(n), xv(n) {}
     std::vector<double> ax, ay, drho, de, xu, xv;
 };
+
+/// Particle i's P / rho^2, as the evaluator's pressure phase forms it.
+double pOverRho2(const sph::ParticleSet& s, const sph::PhysicsParams& ph, std::size_t i) {
+    return sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], ph), s.rho[i]);
+}
+
+/// The pair (i, j) of `s`: r_ij = (dx, dy), |r_ij|^2 = r2, kernel gradient factor F.
+sph::FluidPair pairOf(const sph::ParticleSet& s, std::size_t i, std::size_t j, double dx, double dy,
+                      double r2, double F) {
+    return {.dx = dx,
+            .dy = dy,
+            .r2 = r2,
+            .F = F,
+            .du = s.u[i] - s.u[j],
+            .dv = s.v[i] - s.v[j],
+            .rho_i = s.rho[i],
+            .rho_j = s.rho[j],
+            .inv_rho_j = 1.0 / s.rho[j]};
+}
 
 template <class Kernel> Direct directSums(const sph::ParticleSet& s, const sph::SolverConfig& cfg) {
     const sph::PhysicsParams& ph = cfg.physics;
     const Kernel k(cfg.h());
     const double m = cfg.mass(), h = cfg.h();
     const std::size_t n = s.n_fluid;
-    Direct d{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n),
-             std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
-    const auto por2 = [&](std::size_t i) {
-        return sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], ph), s.rho[i]);
-    };
+    Direct d(n);
+    const auto por2 = [&](std::size_t i) { return pOverRho2(s, ph, i); };
     for (std::size_t i = 0; i < n; ++i) {
         double ax = 0, ay = 0, div = 0, diff = 0, heat = 0, xs_u = 0, xs_v = 0;
         for (std::size_t j = 0; j < n; ++j) {
@@ -47,15 +64,7 @@ template <class Kernel> Direct directSums(const sph::ParticleSet& s, const sph::
             const double r = std::sqrt(dx * dx + dy * dy);
             if (j == i || r >= k.support())
                 continue;
-            const sph::FluidPair p{.dx = dx,
-                                   .dy = dy,
-                                   .r2 = dx * dx + dy * dy,
-                                   .F = k.dWdr(r) / r,
-                                   .du = s.u[i] - s.u[j],
-                                   .dv = s.v[i] - s.v[j],
-                                   .rho_i = s.rho[i],
-                                   .rho_j = s.rho[j],
-                                   .inv_rho_j = 1.0 / s.rho[j]};
+            const sph::FluidPair p = pairOf(s, i, j, dx, dy, dx * dx + dy * dy, k.dWdr(r) / r);
             const double pij = sph::artificialViscosity(p, h, ph.c0, ph.alpha, ph.beta);
             const Eigen::Vector2d a =
                 sph::momentumPair(p, sph::pressurePair(por2(i), por2(j)) + pij);
@@ -90,11 +99,8 @@ Direct listOrderSums(const sph::ParticleSet& s, const sph::SolverConfig& cfg,
     const double diffusion_coef = ph.delta * h * ph.c0;
     const double hydro_grad = sph::hydrostaticDensityGradient(ph);
     const std::size_t n = s.n_fluid;
-    Direct d{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n),
-             std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
-    const auto por2 = [&](std::size_t i) {
-        return sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], ph), s.rho[i]);
-    };
+    Direct d(n);
+    const auto por2 = [&](std::size_t i) { return pOverRho2(s, ph, i); };
     for (std::size_t i = 0; i < n; ++i) {
         double ax = 0, ay = 0, div = 0, diff = 0, heat = 0, xs_u = 0, xs_v = 0;
         nbrs.forEach(i, [&](std::size_t j) {
@@ -103,15 +109,7 @@ Direct listOrderSums(const sph::ParticleSet& s, const sph::SolverConfig& cfg,
             if (!(r2 < support2))
                 return;
             const double r = std::sqrt(r2);
-            const sph::FluidPair p{.dx = dx,
-                                   .dy = dy,
-                                   .r2 = r2,
-                                   .F = sph::kernelGradientFactor(k, r),
-                                   .du = s.u[i] - s.u[j],
-                                   .dv = s.v[i] - s.v[j],
-                                   .rho_i = s.rho[i],
-                                   .rho_j = s.rho[j],
-                                   .inv_rho_j = 1.0 / s.rho[j]};
+            const sph::FluidPair p = pairOf(s, i, j, dx, dy, r2, sph::kernelGradientFactor(k, r));
             div += sph::continuityPair(p);
             const double pij = sph::artificialViscosity(p, h, ph.c0, ph.alpha, ph.beta);
             const double coef = sph::pressurePair(por2(i), por2(j)) + pij;
