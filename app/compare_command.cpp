@@ -5,6 +5,7 @@
 
 #include "cli_common.hpp"
 #include "process_tuning.hpp"
+#include "run_lock.hpp"
 #include "sph/atomic_file.hpp"
 #include "sph/error.hpp"
 #include "sph/media/png.hpp"
@@ -19,6 +20,7 @@
 #include <cstring>
 #include <fmt/format.h>
 #include <map>
+#include <memory>
 #include <set>
 
 namespace sph::app {
@@ -101,6 +103,12 @@ int compareCommand(const CompareOptions& opt) {
     if (opt.columns < 0)
         throw InputError(fmt::format("--columns {}: must be at least 1", opt.columns));
     checkOutputDirectory(opt.out_dir, opt.runs);
+    // Shared locks on the runs read (a run, resume or render writing one of them is refused
+    // until it ends), held until the comparison is written.
+    std::vector<std::unique_ptr<DirectoryLock>> read_locks;
+    for (const auto& dir : opt.runs)
+        if (std::filesystem::is_directory(dir))
+            read_locks.push_back(std::make_unique<DirectoryLock>(dir, "compare runs", true));
 
     std::vector<Panelled> runs;
     std::vector<run::FinishedRun> finished;
@@ -186,6 +194,7 @@ int compareCommand(const CompareOptions& opt) {
                                                                         : runs.front().scene.title);
 
     std::filesystem::create_directories(opt.out_dir);
+    const DirectoryLock out_lock(opt.out_dir, "write a comparison");
     tuneForOutputs(plan, false);
     render::Renderer renderer(rs.width, rs.height, render::createHeadlessContext(rs.backend));
 

@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "html.hpp"
+#include "run_lock.hpp"
 #include "sph/atomic_file.hpp"
 #include "sph/error.hpp"
 #include "sph/run/compare.hpp"
@@ -472,6 +473,8 @@ for (const table of document.querySelectorAll("table.sortable")) {
 
 int sweepReport(const fs::path& dir, bool quiet, Clock::time_point t0) {
     const run::SweepPlan plan = run::readPlan(dir);
+    // The sweep's own lock: a sweep still running there (or another report) is refused.
+    const DirectoryLock lock(dir, "write a report");
     const run::SweepResult res = run::collect(dir, plan);
     const fs::path report = prepareReportDir(dir);
 
@@ -633,6 +636,9 @@ int reportCommand(const ReportOptions& opt) {
         throw InputError(fmt::format("{} is neither a run directory (no case.toml) nor a sweep "
                                      "directory (no plan.json)",
                                      opt.dir.string()));
+    // The run's lock: a run, resume or render writing the directory (or another report) is
+    // refused until it ends.
+    const DirectoryLock lock(opt.dir, "write a report");
     const json j = requireRunJson(opt.dir);
     writeRunPage(opt.dir, prepareReportDir(opt.dir), j, std::nullopt, "");
     const fs::path index = opt.dir / "report" / "index.html";

@@ -438,12 +438,19 @@ timeout 30 "$S" run --resume killed -q > lock_resume.log 2>&1
 rc_resume=$?
 timeout 30 "$S" render killed -q > lock_render.log 2>&1
 rc_render=$?
+timeout 30 "$S" compare locked killed -o lock_compare -q > lock_compare.log 2>&1
+rc_compare=$?
+timeout 30 "$S" report killed -q > lock_report.log 2>&1
+rc_report=$?
 kill -KILL $pk
 wait $pk 2> /dev/null
 check "a resume while the run goes: exit $rc_resume, the holder's pid named" \
     grep -q "killed is in use by another sphmovie process (pid $pk)" lock_resume.log
 check "a render while the run goes: exit $rc_render, the holder's pid named" \
     bash -c "[ $rc_render = 2 ] && [ $rc_resume = 2 ] && grep -q 'pid $pk' lock_render.log"
+check "a compare or a report reading the run while it goes: exits $rc_compare and $rc_report, the holder's pid named, nothing written" \
+    bash -c "[ $rc_compare = 2 ] && [ $rc_report = 2 ] && grep -q 'pid $pk' lock_compare.log &&
+             grep -q 'pid $pk' lock_report.log && [ ! -e lock_compare ] && [ ! -e killed/report ]"
 timeout 120 "$S" run --resume killed -q > lock_after_kill.log 2>&1
 rc=$?
 check "after SIGKILL the resume is not locked out: exit $rc" \
