@@ -428,6 +428,21 @@ check "two runs into one directory: exits $ra and $rb, one refused naming the ot
     bash -c "[ \$(( $ra + $rb )) = 2 ] && grep -q 'locked is in use by another sphmovie process (pid $winner)' $loser"
 check "the run that held the directory finished whole" \
     bash -c "grep -q '\"status\": \"completed\"' locked/run.json && [ ! -e locked/sphmovie.lock ]"
+# A reader's shared lock (as a render or a compare holds on a run it reads: flock(1) stands in for
+# it, held long enough to be seen) keeps a run out, and the refusal names the reader's pid.
+flock -s locked/sphmovie.lock sleep 20 &
+pr=$!
+for _ in $(seq 100); do
+    grep -q "FLOCK.* $pr " /proc/locks && break
+    sleep 0.05
+done
+timeout 30 "$S" run "$CASE" "${LONG[@]}" -o locked --force > lock_reader.log 2>&1
+rc=$?
+kill $pr
+wait $pr 2> /dev/null
+check "a run into a directory a reader holds: exit $rc, the reader's pid named" \
+    bash -c "[ $rc = 2 ] && grep -q 'locked is in use by another sphmovie process (pid $pr)' lock_reader.log &&
+             grep -q '\"status\": \"completed\"' locked/run.json"
 "$S" run "$CASE" "${LONG[@]}" -o killed > /dev/null 2>&1 &
 pk=$!
 for _ in $(seq 300); do
