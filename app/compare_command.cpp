@@ -327,6 +327,11 @@ int compareCommand(const CompareOptions& opt) {
     }
     if (!sheet.empty()) {
         so.columns = columns;
+        // The runs' captions once, over the first time's panels, when every time starts a row
+        // of its own: the times below repeat the runs in the same places and keep only their
+        // "t = ..." lines (and notes).
+        if (runs.size() % std::size_t(columns) == 0)
+            sheet_captions.resize(std::min(sheet_captions.size(), runs.size()));
         so.captions = sheet_captions;
         so.notes = sheet_notes;
         const auto path = opt.out_dir / "figure.png";

@@ -107,10 +107,11 @@ std::vector<WorldBox> panelWorlds(const std::vector<Snapshot>& panels, bool shar
     return w;
 }
 
-std::size_t captionLines(const FigureOptions& o) {
+/// The most caption lines of any panel in [first, last) (panels past the captions have none).
+std::size_t captionLines(const FigureOptions& o, std::size_t first, std::size_t last) {
     std::size_t n = 0;
-    for (const auto& c : o.captions)
-        n = std::max(n, c.size());
+    for (std::size_t i = first; i < last && i < o.captions.size(); ++i)
+        n = std::max(n, o.captions[i].size());
     return n;
 }
 
@@ -233,13 +234,20 @@ FigureLayout figureLayout(const std::vector<Snapshot>& panels, const RenderSetti
     const int title_band =
         title.empty() ? 0 : static_cast<int>(std::lround(z.pad + 1.25 * z.ftitle));
     const bool top_labels = s.time_label || s.panel_letters;
-    const std::size_t caption_lines = captionLines(opt);
-    const double captions_h =
-        caption_lines > 0 ? double(caption_lines - (top_labels ? 0 : 1)) * captionStep(m, z.f) +
-                                (top_labels ? 0 : label_h + 0.35 * z.f)
-                          : 0;
-    const int label_band = static_cast<int>(
-        std::lround((top_labels ? 0.5 * z.pad + label_h + 0.35 * z.f : 0.5 * z.pad) + captions_h));
+    // Each row's band above its boxes: the label line and the row's captions (a row whose
+    // panels have none, such as the later rows of a comparison captioned once at the top, gets
+    // no room for them).
+    std::vector<int> label_band(static_cast<std::size_t>(rows));
+    for (int r = 0; r < rows; ++r) {
+        const std::size_t caption_lines =
+            captionLines(opt, std::size_t(r * cols), std::size_t(std::min(n, (r + 1) * cols)));
+        const double captions_h =
+            caption_lines > 0 ? double(caption_lines - (top_labels ? 0 : 1)) * captionStep(m, z.f) +
+                                    (top_labels ? 0 : label_h + 0.35 * z.f)
+                              : 0;
+        label_band[std::size_t(r)] = static_cast<int>(std::lround(
+            (top_labels ? 0.5 * z.pad + label_h + 0.35 * z.f : 0.5 * z.pad) + captions_h));
+    }
     // Below a box: ticks and their labels; under the bottom row also "x (m)".
     const int below = axes ? static_cast<int>(std::lround(z.lw + z.tick_len + 0.15 * z.ft + tick_h))
                            : static_cast<int>(std::lround(0.3 * z.f));
@@ -276,8 +284,9 @@ FigureLayout figureLayout(const std::vector<Snapshot>& panels, const RenderSetti
         const AxesStyle ax = axesStyle(z, probe);
         y_label_w = tickLabelWidth(m, probe, cam, ax, true);
         x_label_w = tickLabelWidth(m, probe, cam, ax, false);
-        const int bar_h =
-            rows * box_h + (rows - 1) * (below + row_gap + label_band) - 2 * extendLength(bar_w);
+        int bar_h = rows * box_h + (rows - 1) * (below + row_gap) - 2 * extendLength(bar_w);
+        for (int r = 1; r < rows; ++r)
+            bar_h += label_band[std::size_t(r)];
         bar_label_w = bar ? colorbarLabelWidth(m, bar_h, s, barStyle(z, {})) : 0;
     }
     // Centre the grid in the width left by the margins.
@@ -285,7 +294,7 @@ FigureLayout figureLayout(const std::vector<Snapshot>& panels, const RenderSetti
     const int x_start = left + std::max(0, (W - left - right - content_w) / 2);
     int y = title_band;
     for (int r = 0; r < rows; ++r) {
-        y += label_band;
+        y += label_band[std::size_t(r)];
         for (int c = 0; c < cols && r * cols + c < n; ++c) {
             const int x = x_start + c * (box_w + gap);
             const PixelRect b{x, y, x + box_w, y + box_h};

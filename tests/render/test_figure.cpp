@@ -353,3 +353,31 @@ TEST(Renderer, PlaybackSpeedFollowsTheTimeLabel) {
     EXPECT_GT(extra, 30);
     EXPECT_EQ(elsewhere, 0);
 }
+
+namespace {
+
+// Room for captions only where a row has them: a comparison's sheet captions its runs once, over
+// the first row, and the rows below start as close as the label line alone needs.
+TEST(Figure, CaptionsTakeRoomOnlyInTheirRows) {
+    const auto p = panels(4);
+    FigureOptions o;
+    o.columns = 2;
+    const std::vector<PanelCaption> three{{"run a"}, {"time.cfl = 0.2"}, {"2.0 s wall"}};
+    const FigureLayout bare = figureLayout(p, settings(), "", o);
+    o.captions = {three, three, three, three};
+    const FigureLayout every = figureLayout(p, settings(), "", o);
+    o.captions = {three, three};
+    const FigureLayout first = figureLayout(p, settings(), "", o);
+    const int band = every.boxes[0].y0 - bare.boxes[0].y0; // three lines of captions
+    EXPECT_GT(band, 2 * bare.label_px);
+    // The first row as with captions everywhere, the second moved up by one band.
+    EXPECT_EQ(first.boxes[0].y0, every.boxes[0].y0);
+    EXPECT_EQ(first.boxes[1].y0, every.boxes[1].y0);
+    EXPECT_EQ(first.boxes[2].y0, every.boxes[2].y0 - band);
+    EXPECT_EQ(first.boxes[3].y0, first.boxes[2].y0);
+    EXPECT_EQ(first.height, every.height - band);
+    // The colour bar spans the boxes as it does on every sheet.
+    EXPECT_EQ(first.colorbar.y1 - first.colorbar.y0, every.colorbar.y1 - every.colorbar.y0 - band);
+}
+
+} // namespace

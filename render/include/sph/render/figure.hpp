@@ -30,8 +30,9 @@ struct FigureOptions {
     int width_px = 2008;
     double dpi = 300;
     /// Lines drawn above each panel (index as the panels), top to bottom, over its "(a)  t = ..."
-    /// line; a line wider than its panel is shortened with "...". Empty: none. Every panel gets
-    /// room for the longest list, so the panels stay on one grid.
+    /// line; a line wider than its panel is shortened with "...". Empty: none; a panel past the
+    /// end of the list has none. Every panel of a row gets room for the row's longest list, so
+    /// the panels of a row stay in line (rows without captions get no room for them).
     std::vector<std::vector<PanelCaption>> captions;
     /// Text after each panel's "t = ..." on its label line (index as the panels; empty text:
     /// none), shortened with "..." to the panel's width.
