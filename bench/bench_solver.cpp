@@ -12,13 +12,24 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <benchmark/benchmark.h>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <omp.h>
 #include <string>
+#include <utility>
+#include <vector>
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
 
 namespace {
 
@@ -84,10 +95,15 @@ long residentBytes(const char* field) {
 /// Steps `sim` once per benchmark iteration and sets the counters every stepping benchmark
 /// reports: all particles (fluid and boundary) times steps per second, and each phase's share of
 /// the timed steps (the Shepard phase only where `shepard`).
+/// Under `valgrind --tool=callgrind --instr-atstart=no` the timed steps alone are instrumented
+/// (their instructions and, with --cache-sim=yes, their cache misses), the setup runs
+/// uninstrumented; outside valgrind the requests are a few instructions.
 void stepAndCount(benchmark::State& state, sph::Simulation& sim, bool shepard = true) {
     const sph::PhaseTimes before = sim.phaseTimes();
+    CALLGRIND_START_INSTRUMENTATION;
     for (auto _ : state)
         sim.step();
+    CALLGRIND_STOP_INSTRUMENTATION;
     const double n = double(sim.particles().size());
     state.counters["particles"] = n;
     state.counters["particle_steps/s"] =
@@ -139,48 +155,70 @@ BENCHMARK(BM_DamBreak)
     ->UseRealTime()
     ->Iterations(10);
 
-/// The real run: the default dam break (time.relax = 0) at dx = range(0) um on range(1) threads,
-/// from its state at t = 0.3 s (the surge has gone over the obstacle and runs up the far wall:
-/// both walls and the obstacle loaded, the list rebuilt every few steps), stepped 200 times as a
-/// run steps it: list builds, wall terms and guards count as they do in `sphmovie run`. Each
-/// phase's share of the steps, list builds per step, particle-steps per second.
-/// The state at 0.3 s is computed once and kept as a checkpoint in $SPH_BENCH_CACHE (default
-/// bench_cache/ beside this binary), named by dx and the case file's SHA-256, so every
-/// repetition and every later invocation starts from the same particles (delete the folder to
-/// recompute it; A/B comparisons of two builds can share it through SPH_BENCH_CACHE).
-void BM_RealRun(benchmark::State& state) {
-    const long dx_um = long(state.range(0));
-    const std::string case_file = kCases + "dam_break.toml";
-    sph::Scene scene = sph::loadScene(
-        case_file, {sph::parseOverride("particles.dx=" + std::to_string(double(dx_um) * 1e-6)),
-                    sph::parseOverride("time.relax=0"), sph::parseOverride("time.end=0.3"),
-                    sph::parseOverride("output.times=[]")});
-    const std::string case_sha = sph::run::sha256Hex(sph::run::readTextFile(case_file));
+/// The timed steps of a real-run point: `steps`, or $SPH_BENCH_STEPS when set (fewer steps for
+/// a run under callgrind).
+int realRunSteps(int steps) {
+    const char* env = std::getenv("SPH_BENCH_STEPS");
+    return env && *env ? std::max(1, std::atoi(env)) : steps;
+}
+
+/// `driver`'s case (the file `case_file`, loaded with `case_sha`) at time.end, its run from
+/// the start computed once (on the threads set now) and kept as a checkpoint in
+/// $SPH_BENCH_CACHE (default bench_cache/ beside this binary), named by `name` (the case, dx and
+/// the time) and the case file's SHA-256, so every repetition and every later invocation
+/// starts from the same particles (delete the folder to recompute it; A/B comparisons of two
+/// builds can share it through SPH_BENCH_CACHE).
+void startFromCache(sph::run::Driver& driver, const std::string& name,
+                    const std::string& case_sha) {
     const char* env = std::getenv("SPH_BENCH_CACHE");
     const std::filesystem::path dir =
         env && *env ? std::filesystem::path(env)
                     : std::filesystem::read_symlink("/proc/self/exe").parent_path() / "bench_cache";
-    const std::filesystem::path file = dir / ("dam_break_dx" + std::to_string(dx_um) +
-                                              "um_t300ms_" + case_sha.substr(0, 12) + ".sphchk");
-    sph::run::Driver driver(scene, std::move(scene.particles));
-    bool cached = false;
+    const std::filesystem::path file = dir / (name + "_" + case_sha.substr(0, 12) + ".sphchk");
     if (std::filesystem::exists(file)) {
         try {
             const sph::run::Checkpoint c = sph::run::readCheckpoint(file);
-            cached = c.case_sha256 == case_sha;
-            if (cached)
+            if (c.case_sha256 == case_sha) {
                 driver.resumeFrom(c.state);
+                return;
+            }
         } catch (const std::exception&) {
-            cached = false; // a checkpoint of another build's format: computed again below
+            // a checkpoint of another build's format: computed again below
         }
     }
-    omp_set_num_threads(int(state.range(1)));
-    if (!cached) {
-        driver.run();
-        std::filesystem::create_directories(dir);
-        sph::run::writeCheckpoint(file, {case_sha, driver.simulation().state()});
-    }
-    sph::Simulation& sim = driver.simulation();
+    driver.run();
+    std::filesystem::create_directories(dir);
+    sph::run::writeCheckpoint(file, {case_sha, driver.simulation().state()});
+}
+
+/// `case_name` at dx = `dx_um` um run to t = `t_ms` ms (from the cache of startFromCache),
+/// with `extra` further --set overrides.
+struct CachedCase {
+    std::unique_ptr<sph::Scene> scene; // the driver keeps a reference: it must not move
+    std::unique_ptr<sph::run::Driver> driver;
+};
+CachedCase cachedCase(const std::string& case_name, long dx_um, long t_ms,
+                      const std::vector<std::string>& extra = {}) {
+    const std::string case_file = kCases + case_name + ".toml";
+    std::vector<sph::Override> overrides = {
+        sph::parseOverride("particles.dx=" + std::to_string(double(dx_um) * 1e-6)),
+        sph::parseOverride("time.end=" + std::to_string(double(t_ms) * 1e-3)),
+        sph::parseOverride("output.times=[]")};
+    for (const auto& e : extra)
+        overrides.push_back(sph::parseOverride(e));
+    CachedCase c;
+    c.scene = std::make_unique<sph::Scene>(sph::loadScene(case_file, overrides));
+    c.driver = std::make_unique<sph::run::Driver>(*c.scene, std::move(c.scene->particles));
+    startFromCache(*c.driver,
+                   case_name + "_dx" + std::to_string(dx_um) + "um_t" + std::to_string(t_ms) + "ms",
+                   sph::run::sha256Hex(sph::run::readTextFile(case_file)));
+    return c;
+}
+
+/// Steps `sim` as a run steps it (list builds, wall terms and guards count as they do in
+/// `sphmovie run`) once per iteration, with stepAndCount's counters, list builds per step and
+/// the times the steps ran from and to.
+void realSteps(benchmark::State& state, sph::Simulation& sim) {
     const std::size_t builds_before = sim.neighbourBuilds();
     const double t0 = sim.time();
     stepAndCount(state, sim);
@@ -188,6 +226,17 @@ void BM_RealRun(benchmark::State& state) {
         double(sim.neighbourBuilds() - builds_before) / double(state.iterations());
     state.counters["t_start_s"] = t0;
     state.counters["t_end_s"] = sim.time();
+}
+
+/// The real run: the default dam break (time.relax = 0) at dx = range(0) um on range(1) threads,
+/// from its state at t = 0.3 s (the surge has gone over the obstacle and runs up the far wall:
+/// both walls and the obstacle loaded, the list rebuilt every few steps), stepped 200 times
+/// (realSteps). The state at 0.3 s comes from startFromCache's cache. 12 k particles at
+/// dx = 0.005, 45 k at 0.0025; finer is BM_RealRunRefined.
+void BM_RealRun(benchmark::State& state) {
+    omp_set_num_threads(int(state.range(1)));
+    CachedCase c = cachedCase("dam_break", long(state.range(0)), 300, {"time.relax=0"});
+    realSteps(state, c.driver->simulation());
     omp_set_num_threads(omp_get_num_procs());
 }
 BENCHMARK(BM_RealRun)
@@ -195,7 +244,170 @@ BENCHMARK(BM_RealRun)
     ->ArgNames({"dx_um", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
-    ->Iterations(200);
+    ->Iterations(realRunSteps(200));
+
+/// The fluid particles of `s` renumbered in the order of the cells of side `cell` (m) over `box`
+/// they are in, row by row from the bottom, in their order within a cell: what a reordering of
+/// the particles by cell would give (the ids change; the boundary stays as it is).
+void sortFluidByCell(sph::ParticleSet& s, double cell, const sph::Bounds& box) {
+    const std::size_t n = s.n_fluid;
+    const auto columns = static_cast<std::int64_t>(std::ceil((box.xmax - box.xmin) / cell)) + 1;
+    std::vector<std::int64_t> key(n);
+    for (std::size_t i = 0; i < n; ++i)
+        key[i] = static_cast<std::int64_t>(std::floor((s.y[i] - box.ymin) / cell)) * columns +
+                 static_cast<std::int64_t>(std::floor((s.x[i] - box.xmin) / cell));
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i)
+        order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+    const auto permute = [&](auto& v) {
+        if (v.size() < n)
+            return;
+        auto old = v;
+        for (std::size_t i = 0; i < n; ++i)
+            v[i] = old[order[i]];
+    };
+    permute(s.x);
+    permute(s.y);
+    permute(s.u);
+    permute(s.v);
+    permute(s.rho);
+    permute(s.e);
+    permute(s.kind);
+    permute(s.lost);
+    permute(s.gate);
+}
+
+/// The real run at scale, by refinement (reaching t = 0.3 s by simulation at 1 M particles
+/// takes far too long for a benchmark): the default dam break's state at t = 0.3 s at
+/// dx = 2500 um (BM_RealRun's, from its cache) carried onto the lattice of dx = 2500 / range(0)
+/// um. Each fluid particle of the fine lattice (the case loaded at the fine dx, its own walls,
+/// obstacle and particle ids) takes the state of the coarse particle whose lattice cell held it
+/// at t = 0: that particle's position at 0.3 s plus the fine particle's offset in the cell at
+/// t = 0, its velocity, density and loss. So the fine particles' ids lie in the flow as the
+/// coarse run's deformation has carried the coarse lattice, k x k particles a cell moving as one
+/// (a fine run's own 0.3 s, its splashes at the fine scale, are not there). The gate is
+/// removed, the clock starts at 0 (nothing in the case depends on it after the release), and
+/// 20 untimed steps let the velocity steps between the cells' blocks and the walls' layers
+/// settle before 200 steps (100 at 1 M particles) are timed on range(1) threads (realSteps;
+/// the peak memory as
+/// BM_DamBreak's, meaningful where the point runs in a process of its own: bench/run.sh runs
+/// the 1 M-particle point so). range(0) = 2: 170 k particles (dx = 1250 um); 5: 1.0 M
+/// (dx = 500 um, as BM_DamBreak's 1 M point); 1: the coarse state itself (45 k particles)
+/// through the same path. range(2) = 1: the fine particles renumbered by the cells of 2h they
+/// are in before the first step (sortFluidByCell), the flow then scrambling them for the 220
+/// steps: how much of the cost is the order the particles are in memory.
+void BM_RealRunRefined(benchmark::State& state) {
+    constexpr long kCoarseUm = 2500;
+    const long k = long(state.range(0));
+    omp_set_num_threads(int(state.range(1)));
+    sph::ParticleSet coarse_start;
+    sph::SimulationState coarse_now;
+    {
+        CachedCase c = cachedCase("dam_break", kCoarseUm, 300, {"time.relax=0"});
+        coarse_start = sph::loadScene(kCases + "dam_break.toml",
+                                      {sph::parseOverride("particles.dx=" +
+                                                          std::to_string(double(kCoarseUm) * 1e-6)),
+                                       sph::parseOverride("output.times=[]")})
+                           .particles;
+        coarse_now = c.driver->simulation().state();
+    }
+    const double dxc = double(kCoarseUm) * 1e-6;
+    sph::Scene scene =
+        sph::loadScene(kCases + "dam_break.toml",
+                       {sph::parseOverride("particles.dx=" + std::to_string(dxc / double(k))),
+                        sph::parseOverride("time.relax=0"), sph::parseOverride("output.times=[]")});
+    sph::ParticleSet& fine = scene.particles;
+    {
+        const sph::ParticleSet& cn = coarse_now.particles;
+        // The lattice's columns and rows by rank (its rows are compressed to their hydrostatic
+        // density, so the rows of the two lattices do not nest by height): the fine particle in
+        // column c, row r is in the coarse cell of column c / k, row r / k.
+        const auto ranks = [](const std::vector<double>& v, std::size_t n) {
+            std::vector<double> u(v.begin(), v.begin() + long(n));
+            std::sort(u.begin(), u.end());
+            u.erase(std::unique(u.begin(), u.end()), u.end());
+            std::vector<long> r(n);
+            for (std::size_t i = 0; i < n; ++i)
+                r[i] = long(std::lower_bound(u.begin(), u.end(), v[i]) - u.begin());
+            return std::pair(r, long(u.size()));
+        };
+        const auto [ccol, nccol] = ranks(coarse_start.x, coarse_start.n_fluid);
+        const auto [crow, ncrow] = ranks(coarse_start.y, coarse_start.n_fluid);
+        const auto [fcol, nfcol] = ranks(fine.x, fine.n_fluid);
+        const auto [frow, nfrow] = ranks(fine.y, fine.n_fluid);
+        if (nfcol != k * nccol || nfrow != k * ncrow ||
+            fine.n_fluid != std::size_t(k * k) * coarse_start.n_fluid) {
+            state.SkipWithError("the fine lattice is not the coarse one's k x k refinement");
+            return;
+        }
+        std::map<std::pair<long, long>, std::size_t> parent_of;
+        for (std::size_t p = 0; p < coarse_start.n_fluid; ++p)
+            parent_of[{ccol[p], crow[p]}] = p;
+        for (std::size_t f = 0; f < fine.n_fluid; ++f) {
+            const auto it = parent_of.find({fcol[f] / k, frow[f] / k});
+            if (it == parent_of.end()) {
+                state.SkipWithError("a fine particle outside the coarse lattice");
+                return;
+            }
+            const std::size_t p = it->second;
+            fine.x[f] = cn.x[p] + (fine.x[f] - coarse_start.x[p]);
+            fine.y[f] = cn.y[p] + (fine.y[f] - coarse_start.y[p]);
+            fine.u[f] = cn.u[p];
+            fine.v[f] = cn.v[p];
+            fine.rho[f] = cn.rho[p];
+            fine.lost[f] = cn.lost[p];
+        }
+        for (std::size_t i = fine.n_fluid; i < fine.size(); ++i)
+            fine.lost[i] = fine.lost[i] | fine.gate[i]; // the gate removed, as at t = 0
+    }
+    coarse_start = {};
+    coarse_now = {};
+    if (state.range(2) != 0)
+        sortFluidByCell(fine, 2.0 * scene.solver.h(), scene.domain);
+    sph::run::Driver driver(scene, std::move(scene.particles));
+    sph::Simulation& sim = driver.simulation();
+    for (int s = 0; s < 20; ++s)
+        sim.step();
+    realSteps(state, sim);
+    state.counters["lost"] = double(sim.lostCount());
+    const double n = double(sim.particles().size());
+    state.counters["rss_B/particle"] = double(residentBytes("VmRSS:")) / n;
+    state.counters["peak_B/particle"] = double(residentBytes("VmHWM:")) / n;
+    omp_set_num_threads(omp_get_num_procs());
+}
+BENCHMARK(BM_RealRunRefined)
+    ->ArgsProduct({{1, 2}, {1, 2}, {0, 1}})
+    ->ArgNames({"k", "threads", "sorted"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(realRunSteps(200));
+BENCHMARK(BM_RealRunRefined)
+    ->ArgsProduct({{5}, {1, 2}, {0, 1}})
+    ->ArgNames({"k", "threads", "sorted"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(realRunSteps(100));
+
+/// A moving wall's real run: the piston wave-maker (cases/wavemaker.toml, its relaxation as the
+/// case has it) at dx = range(0) um on range(1) threads, from its state at t = 2 s (the paddle
+/// at full stroke since 1.5 s, the first waves halfway down the flume), stepped 200 times
+/// (realSteps): the paddle's particles placed at every rate evaluation, the boundary grids
+/// re-sorted and the wall pairs rebuilt as the paddle moves. The state at 2 s from
+/// startFromCache's cache.
+void BM_RealRunWavemaker(benchmark::State& state) {
+    omp_set_num_threads(int(state.range(1)));
+    CachedCase c = cachedCase("wavemaker", long(state.range(0)), 2000);
+    realSteps(state, c.driver->simulation());
+    omp_set_num_threads(omp_get_num_procs());
+}
+BENCHMARK(BM_RealRunWavemaker)
+    ->ArgsProduct({{10000, 5000}, {1, 2}})
+    ->ArgNames({"dx_um", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(realRunSteps(200));
 
 /// The fluid neighbour list's build alone (the grid's counting sort, then every particle's
 /// search), on the dam break at dx = range(0) um and range(1) threads, at t = range(2) ms: a

@@ -2,7 +2,10 @@
 # Solver throughput on this machine, the real run first:
 #   1. BM_RealRun: the default dam break from its state at t = 0.3 s (the surge over the obstacle,
 #      both walls loaded), 200 steps at dx = 0.01, 0.005 and 0.0025 m on 1 and 2 threads, with
-#      each phase's share and the list builds per step;
+#      each phase's share and the list builds per step; then the same flow at scale
+#      (BM_RealRunRefined: the state at dx = 0.0025 carried onto the lattices of 170 k and 1 M
+#      particles, each in a process of its own so that its peak memory is its own) and a moving
+#      wall's real run (BM_RealRunWavemaker: the piston wave-maker from t = 2 s);
 #   2. the whole default dam break at dx = 0.005 m as `sphmovie run` runs it (figure, movie, VTK):
 #      the solver's throughput and the wall time from its run.json;
 #   3. the cold start (BM_DamBreak): the first 40 steps after the release at dx = 0.02 ... 0.00125 m
@@ -23,10 +26,19 @@ shift $(( $# > 0 ? 1 : 0 ))
 json=$(mktemp)
 big=$(mktemp)
 real=$(mktemp)
+scale2=$(mktemp)
+scale5=$(mktemp)
+wave=$(mktemp)
 whole=$(mktemp -d)
-trap 'rm -rf "$json" "$big" "$real" "$whole"' EXIT
-"$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRun' --benchmark_format=json \
+trap 'rm -rf "$json" "$big" "$real" "$scale2" "$scale5" "$wave" "$whole"' EXIT
+"$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRun/' --benchmark_format=json \
     --benchmark_out="$real" --benchmark_out_format=json "$@" > /dev/null
+"$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRunRefined/k:2/.*sorted:0' --benchmark_format=json \
+    --benchmark_out="$scale2" --benchmark_out_format=json "$@" > /dev/null
+nice "$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRunRefined/k:5/.*sorted:0' --benchmark_format=json \
+    --benchmark_out="$scale5" --benchmark_out_format=json "$@" > /dev/null
+"$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRunWavemaker' --benchmark_format=json \
+    --benchmark_out="$wave" --benchmark_out_format=json "$@" > /dev/null
 "$BUILD/app/sphmovie" run cases/dam_break.toml --set particles.dx=0.005 -q -o "$whole/run"
 "$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:500/' --benchmark_format=json \
     --benchmark_out="$big" --benchmark_out_format=json "$@" > /dev/null
@@ -34,12 +46,14 @@ trap 'rm -rf "$json" "$big" "$real" "$whole"' EXIT
     --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json "$@" > /dev/null
 PY=python3
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
-"$PY" - "$json" "$big" "$real" "$whole/run/run.json" << 'PYEOF'
+"$PY" - "$json" "$big" "$real" "$whole/run/run.json" "$scale2" "$scale5" "$wave" << 'PYEOF'
 import json, sys
 doc = json.load(open(sys.argv[1]))
 big = json.load(open(sys.argv[2]))["benchmarks"]
 real = json.load(open(sys.argv[3]))
 run = json.load(open(sys.argv[4]))
+scale = [b for f in sys.argv[5:7] for b in json.load(open(f))["benchmarks"]]
+wave = json.load(open(sys.argv[7]))
 
 def shown(benchmarks):
     """A point's median where repetitions gave one, else its single run."""
@@ -63,6 +77,23 @@ for b in shown(real["benchmarks"]):
           f"{b['particle_steps/s'] / 1e6:.2f} | {b['builds/step']:.2f} | {b['share_fluid_forces']:.0%} | "
           f"{b['share_pressure']:.0%} | {b['share_boundary_force']:.0%} | {b['share_neighbours']:.0%} | "
           f"{b['share_integrate']:.0%} | {b['share_guards']:.0%} |")
+print()
+print("The real run at scale and per particle: BM_RealRun's rows, then BM_RealRunRefined (the state at"
+      " dx = 0.0025 and t = 0.3 s carried onto the finer lattice, 20 steps settled, 200 steps timed,"
+      " 100 at 1 M; each size in a process of its own: the peak is its own), then the moving wall's"
+      " BM_RealRunWavemaker (the wave-maker from t = 2 s, 200 steps)")
+print()
+print("| run | dx (m) | threads | particles | ms/step | ns/particle-step | CPU ns/particle-step | builds/step | fluid pairs | neighbours | peak RSS (B/particle) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for name, rows in (("dam break", shown(real["benchmarks"])), ("dam break, refined", shown(scale)),
+                   ("wave-maker", shown(wave["benchmarks"]))):
+    for b in rows:
+        a = args(b)
+        dx = int(a["dx_um"]) * 1e-6 if "dx_um" in a else 0.0025 / int(a["k"])
+        peak = f"{b['peak_B/particle']:.0f}" if "peak_B/particle" in b else ""
+        print(f"| {name} | {dx:g} | {a['threads']} | {b['particles']:.0f} | {b['real_time']:.3g} | "
+              f"{b['real_time'] * 1e6 / b['particles']:.0f} | {b['cpu_time'] * 1e6 / b['particles']:.0f} | "
+              f"{b['builds/step']:.3g} | {b['share_fluid_forces']:.0%} | {b['share_neighbours']:.0%} | {peak} |")
 print()
 n = run["n_fluid"] + run["n_boundary"]
 solver = sum(run["solver_seconds"].values())
