@@ -291,10 +291,10 @@ void sortFluidByCell(sph::ParticleSet& s, double cell, const sph::Bounds& box) {
 /// removed, the clock starts at 0 (nothing in the case depends on it after the release), and
 /// 20 untimed steps let the velocity steps between the cells' blocks and the walls' layers
 /// settle before 200 steps (100 at 1 M particles) are timed on range(1) threads (realSteps;
-/// the peak memory as
-/// BM_DamBreak's, meaningful where the point runs in a process of its own: bench/run.sh runs
-/// the 1 M-particle point so). range(0) = 2: 170 k particles (dx = 1250 um); 5: 1.0 M
-/// (dx = 500 um, as BM_DamBreak's 1 M point); 1: the coarse state itself (45 k particles)
+/// the peak memory as BM_DamBreak's, meaningful where the point runs in a process of its own:
+/// bench/run.sh runs the 170 k and the 1 M points so). range(0) = k = 2: 170 k particles
+/// (dx = 1250 um); 5: 1.0 M (dx = 500 um, as BM_DamBreak's 1 M point); 1: the coarse state
+/// itself (45 k particles)
 /// through the same path. range(2) = 1: the fine particles renumbered by the cells of 2h they
 /// are in before the first step (sortFluidByCell), the flow then scrambling them for the 220
 /// steps: how much of the cost is the order the particles are in memory.
