@@ -47,6 +47,15 @@ nlohmann::json RunRecord::json(const Scene& sc, const RunState& st) const {
             auto& v = j["solver_seconds"][std::string(PhaseTimes::names[p])];
             v = v.get<double>() + prior_.solver[p];
         }
+    if (st.sim && j.contains("thread_wait_seconds")) {
+        double total = 0;
+        for (int p = 0; p < PhaseTimes::Count; ++p) {
+            auto& v = j["thread_wait_seconds"][std::string(PhaseTimes::names[p])];
+            v = v.get<double>() + prior_.solver_wait[p];
+            total += v.get<double>();
+        }
+        j["thread_wait_seconds"]["total"] = total;
+    }
     if (st.outputs && st.files && st.sim) {
         const OutputSink& media = st.outputs->media();
         run::RunCost total = prior_;
@@ -91,6 +100,7 @@ run::RunCost processCost(double wall_s, const Simulation& sim, const Outputs& ou
     run::RunCost c;
     c.wall_s = wall_s;
     c.solver = sim.phaseTimes().seconds;
+    c.solver_wait = sim.phaseTimes().wait;
     addOutputThreadStages(c, out.media().times(), files.ioSeconds());
     c.media[run::RunCost::SolverWaited] = out.worker().waitedSeconds();
     return c;

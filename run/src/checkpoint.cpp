@@ -12,9 +12,11 @@
 namespace sph::run {
 namespace {
 
-// Version 02 adds the run's cost after the case hash; version 01 (no cost) is still read, as a
-// run that cost nothing before its checkpoint.
-constexpr char kMagic[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '2'};
+// Version 02 adds the run's cost after the case hash, version 03 the solver phases' thread waits
+// after it; version 02 (no waits) is still read, as a run whose threads waited for nothing
+// before its checkpoint, and version 01 (no cost) as a run that cost nothing.
+constexpr char kMagic[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '3'};
+constexpr char kMagicV2[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '2'};
 constexpr char kMagicV1[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '1'};
 
 template <class T> void putVec(binary::Writer& w, const std::vector<T>& v) {
@@ -72,8 +74,10 @@ ParticleSet getParticles(binary::Reader& r, const std::string& path) {
 
 RunCost& RunCost::operator+=(const RunCost& o) {
     wall_s += o.wall_s;
-    for (std::size_t p = 0; p < solver.size(); ++p)
+    for (std::size_t p = 0; p < solver.size(); ++p) {
         solver[p] += o.solver[p];
+        solver_wait[p] += o.solver_wait[p];
+    }
     for (std::size_t k = 0; k < media.size(); ++k)
         media[k] += o.media[k];
     return *this;
@@ -100,6 +104,9 @@ void writeCheckpoint(const std::filesystem::path& file, const Checkpoint& c) {
         w.put(v);
     w.put(static_cast<std::uint32_t>(c.cost.media.size()));
     for (double v : c.cost.media)
+        w.put(v);
+    w.put(static_cast<std::uint32_t>(c.cost.solver_wait.size()));
+    for (double v : c.cost.solver_wait)
         w.put(v);
     w.put(s.time);
     w.put(s.last_dt);
@@ -149,7 +156,8 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
     std::ifstream in(file, std::ios::binary);
     std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const bool v1 = data.size() >= 8 && std::memcmp(data.data(), kMagicV1, 8) == 0;
-    if (data.size() < 8 || (!v1 && std::memcmp(data.data(), kMagic, 8) != 0))
+    const bool v2 = data.size() >= 8 && std::memcmp(data.data(), kMagicV2, 8) == 0;
+    if (data.size() < 8 || (!v1 && !v2 && std::memcmp(data.data(), kMagic, 8) != 0))
         throw IoError(file.string() + " is not a sphmovie checkpoint (bad magic)");
     binary::Reader r(std::move(data), file.string());
     (void)r.get<std::uint64_t>();
@@ -168,9 +176,12 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
         };
         counted(c.cost.solver, "solver phase");
         counted(c.cost.media, "output stage");
+        if (!v2)
+            counted(c.cost.solver_wait, "solver phase wait");
         const auto finite = [](double v) { return std::isfinite(v) && v >= 0; };
         if (!finite(c.cost.wall_s) ||
             !std::all_of(c.cost.solver.begin(), c.cost.solver.end(), finite) ||
+            !std::all_of(c.cost.solver_wait.begin(), c.cost.solver_wait.end(), finite) ||
             !std::all_of(c.cost.media.begin(), c.cost.media.end(), finite))
             throw IoError(file.string() + ": damaged checkpoint (a negative or non-finite time)");
     }

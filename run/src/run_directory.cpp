@@ -268,6 +268,16 @@ nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::stri
     for (int p = 0; p < PhaseTimes::Count; ++p)
         phases[std::string(PhaseTimes::names[p])] = sim.phaseTimes().seconds[p];
     j["solver_seconds"] = phases;
+    // The thread-seconds each phase's teams of threads spent idle at their ends (the time
+    // from a thread's finish of its share to the last thread's), and their total.
+    nlohmann::json waits;
+    double wait_total = 0;
+    for (int p = 0; p < PhaseTimes::Count; ++p) {
+        waits[std::string(PhaseTimes::names[p])] = sim.phaseTimes().wait[p];
+        wait_total += sim.phaseTimes().wait[p];
+    }
+    waits["total"] = wait_total;
+    j["thread_wait_seconds"] = waits;
     j["neighbour_builds"] = sim.neighbourBuilds();
     nlohmann::json errors = nlohmann::json::object(), meaning = nlohmann::json::object();
     for (const ErrorMetric& e : errorMetrics(sc, sim.particles(), rows)) {

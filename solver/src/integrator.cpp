@@ -27,13 +27,11 @@ void save(IntegratorScratch& o, const ParticleSet& s, bool energy) {
 
 /// Runs f(i) for every fluid particle still in the flow, shared among the threads.
 template <class F> void forActiveFluid(const ParticleSet& s, F&& f) {
-    const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        if (!s.lost[i])
-            f(i);
-    }
+    forRanges(s.n_fluid, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i)
+            if (!s.lost[i])
+                f(i);
+    });
 }
 
 } // namespace

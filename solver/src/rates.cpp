@@ -177,14 +177,13 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         pressure_.resize(nf);
         p_over_rho2_.resize(nf);
         inv_rho_.resize(nf);
-#pragma omp parallel for schedule(static) if (static_cast <std::ptrdiff_t>(nf) >=                  \
-                                              kParallelMinParticles)
-        for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(nf); ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
-            p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
-            inv_rho_[i] = 1.0 / s.rho[i];
-        }
+        forRanges(nf, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i) {
+                pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
+                p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
+                inv_rho_[i] = 1.0 / s.rho[i];
+            }
+        });
         if (terms_.wall_pressure)
             wallPressures(s, cfg_, wall_pairs_, pressure_, walls_, moving_);
     }

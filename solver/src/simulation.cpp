@@ -5,6 +5,7 @@
 #include "sph/parallel.hpp"
 #include "sph/physics.hpp"
 
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -97,21 +98,30 @@ double Simulation::allowedDt(StepLimit* limit) const {
     const std::uint8_t* lost = state_.lost.data();
     const double *u = state_.u.data(), *v = state_.v.data();
     const double *ax = rates_.ax.data(), *ay = rates_.ay.data();
-    const auto quads = static_cast<std::ptrdiff_t>(n / 4);
-#pragma omp parallel for schedule(static)                                                          \
-    reduction(max                                                                                  \
-              : umax2, amax2) if (static_cast <std::ptrdiff_t>(n) >= kParallelMinParticles)
-    for (std::ptrdiff_t q = 0; q < quads; ++q) {
-        double um[4], am[4];
-        for (std::size_t l = 0; l < 4; ++l) {
-            const std::size_t i = static_cast<std::size_t>(q) * 4 + l;
-            const double uu = u[i] * u[i] + v[i] * v[i], aa = ax[i] * ax[i] + ay[i] * ay[i];
-            um[l] = !lost[i] && uu >= 0.0 ? uu : 0.0; // NaN: 0
-            am[l] = !lost[i] && aa >= 0.0 ? aa : 0.0;
-        }
-        umax2 = std::max(umax2, std::max(std::max(um[0], um[1]), std::max(um[2], um[3])));
-        amax2 = std::max(amax2, std::max(std::max(am[0], am[1]), std::max(am[2], am[3])));
-    }
+    using Maxima = std::array<double, 2>;
+    const Maxima quads = reduceOverRanges(
+        n / 4, Maxima{0.0, 0.0},
+        [&](std::size_t begin, std::size_t end) {
+            double um2 = 0, am2 = 0;
+            for (std::size_t q = begin; q < end; ++q) {
+                double um[4], am[4];
+                for (std::size_t l = 0; l < 4; ++l) {
+                    const std::size_t i = q * 4 + l;
+                    const double uu = u[i] * u[i] + v[i] * v[i], aa = ax[i] * ax[i] + ay[i] * ay[i];
+                    um[l] = !lost[i] && uu >= 0.0 ? uu : 0.0; // NaN: 0
+                    am[l] = !lost[i] && aa >= 0.0 ? aa : 0.0;
+                }
+                um2 = std::max(um2, std::max(std::max(um[0], um[1]), std::max(um[2], um[3])));
+                am2 = std::max(am2, std::max(std::max(am[0], am[1]), std::max(am[2], am[3])));
+            }
+            return Maxima{um2, am2};
+        },
+        [](Maxima a, Maxima b) {
+            return Maxima{std::max(a[0], b[0]), std::max(a[1], b[1])};
+        },
+        minItemsFor(n));
+    umax2 = quads[0];
+    amax2 = quads[1];
     for (std::size_t i = n / 4 * 4; i < n; ++i)
         if (!lost[i]) {
             umax2 = std::max(umax2, u[i] * u[i] + v[i] * v[i]);
@@ -311,24 +321,22 @@ void Simulation::checkGuards() {
                 static_cast<unsigned>(y < c.ymin));
     };
     constexpr std::size_t kBlock = 256;
-    std::size_t first = n;
-    const auto blocks = static_cast<std::ptrdiff_t>((n + kBlock - 1) / kBlock);
-#pragma omp parallel for schedule(static)                                                          \
-    reduction(min                                                                                  \
-              : first) if (static_cast <std::ptrdiff_t>(n) >= kParallelMinParticles)
-    for (std::ptrdiff_t b = 0; b < blocks; ++b) {
-        const std::size_t lo = static_cast<std::size_t>(b) * kBlock;
-        const std::size_t hi = std::min(n, lo + kBlock);
-        unsigned any = 0;
-        for (std::size_t i = lo; i < hi; ++i)
-            any |= fails(i);
-        if (any)
-            for (std::size_t i = lo; i < hi; ++i)
-                if (fails(i)) {
-                    first = std::min(first, i);
-                    break;
-                }
-    }
+    const std::size_t first = reduceOverRanges(
+        (n + kBlock - 1) / kBlock, n,
+        [&](std::size_t block_begin, std::size_t block_end) {
+            for (std::size_t b = block_begin; b < block_end; ++b) {
+                const std::size_t lo = b * kBlock, hi = std::min(n, lo + kBlock);
+                unsigned any = 0;
+                for (std::size_t i = lo; i < hi; ++i)
+                    any |= fails(i);
+                if (any)
+                    for (std::size_t i = lo; i < hi; ++i)
+                        if (fails(i))
+                            return i;
+            }
+            return n;
+        },
+        [](std::size_t a, std::size_t b) { return std::min(a, b); }, minItemsFor(n));
     for (std::size_t i = first; i < n; ++i) {
         if (state_.lost[i])
             continue;

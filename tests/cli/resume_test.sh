@@ -59,7 +59,7 @@ PY
 
 # The resumed run's times total the whole run: the wall time and each solver phase at least what
 # the interrupted part's run.json ($1) said (its solver stopped at the checkpoint, whose cost the
-# resume adds), the solver's sum more. The output stages are not compared stage by stage: the
+# resume adds), the solver's sum more, and each phase's thread wait at least the part's. The output stages are not compared stage by stage: the
 # interrupted process's figure and the end of its movie come after the checkpoint and are made
 # again by the resumed run.
 totals_grow() {
@@ -70,6 +70,8 @@ assert whole["wall_s"] > part["wall_s"], (whole["wall_s"], part["wall_s"])
 assert sum(whole["solver_seconds"].values()) > sum(part["solver_seconds"].values())
 for k, v in part["solver_seconds"].items():
     assert whole["solver_seconds"][k] >= v, (k, whole["solver_seconds"][k], v)
+for k, v in part["thread_wait_seconds"].items():
+    assert whole["thread_wait_seconds"][k] >= v, (k, whole["thread_wait_seconds"][k], v)
 PY
 }
 

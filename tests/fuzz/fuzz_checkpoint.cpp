@@ -1,7 +1,7 @@
 // libFuzzer target: sph::run::readCheckpoint on the bytes (written to a scratch file). A damaged
 // checkpoint must be refused with sph::IoError only; one it accepts must hold consistent arrays,
 // and writing it back must give the same bytes (the format stores every field and refuses
-// trailing bytes; a version-01 file comes back as version 02 and then stays so), so a resume
+// trailing bytes; a version-01 or -02 file comes back as version 03 and then stays so), so a resume
 // never starts from a state the file did not say.
 #include "fuzz_support.hpp"
 #include "sph/error.hpp"
@@ -39,12 +39,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     };
     run::writeCheckpoint(again, c);
     const std::string bytes = bytesOf(again);
-    // A version-01 file is written back as version 02 (with a zero cost): that file must read
-    // back to the same bytes again; a version-02 file must be written back as it was.
-    if (size >= 8 && std::memcmp(data, "SPHCHK01", 8) == 0) {
+    // A version-01 or -02 file is written back as version 03 (with a zero cost or zero waits):
+    // that file must read back to the same bytes again; a version-03 file must be written back
+    // as it was.
+    if (size >= 8 &&
+        (std::memcmp(data, "SPHCHK01", 8) == 0 || std::memcmp(data, "SPHCHK02", 8) == 0)) {
         run::writeCheckpoint(again, run::readCheckpoint(again));
         if (bytesOf(again) != bytes)
-            fuzz::finding("a version-01 checkpoint written as version 02 does not read back");
+            fuzz::finding("an older checkpoint written as version 03 does not read back");
     } else if (bytes.size() != size ||
                bytes.compare(0, size, reinterpret_cast<const char*>(data), size)) {
         fuzz::finding("writeCheckpoint(readCheckpoint(bytes)) is not the same bytes");

@@ -79,9 +79,10 @@ TEST(Checkpoint, DamagedFilesAreRefused) {
     }
 }
 
-// The run's cost travels with its state (version 02), so a resumed run's run.json can total the
-// whole run; a version-01 checkpoint (no cost: the same file without that block) still reads,
-// as a run that cost nothing before it. A negative time is a damaged file.
+// The run's cost travels with its state (version 03), so a resumed run's run.json can total the
+// whole run; a version-02 checkpoint (no thread waits: the same file without their block) still
+// reads, as a run whose threads waited for nothing, and a version-01 one (no cost at all) as a
+// run that cost nothing before it. A negative time is a damaged file.
 TEST(Checkpoint, CarriesTheRunsCost) {
     const sph::Scene sc = smallDam(0.02);
     sph::run::Driver d(sc);
@@ -92,24 +93,41 @@ TEST(Checkpoint, CarriesTheRunsCost) {
         c.cost.solver[p] = 0.25 * double(p + 1);
     for (std::size_t k = 0; k < c.cost.media.size(); ++k)
         c.cost.media[k] = 1.0 + double(k);
+    for (std::size_t p = 0; p < c.cost.solver_wait.size(); ++p)
+        c.cost.solver_wait[p] = 0.125 * double(p + 1);
     const fs::path file = fs::temp_directory_path() / "sph_checkpoint_cost.sphchk";
     sph::run::writeCheckpoint(file, c);
     const auto back = sph::run::readCheckpoint(file);
     EXPECT_EQ(back.cost.wall_s, 12.5);
     EXPECT_EQ(back.cost.solver, c.cost.solver);
     EXPECT_EQ(back.cost.media, c.cost.media);
+    EXPECT_EQ(back.cost.solver_wait, c.cost.solver_wait);
 
     sph::run::RunCost sum = c.cost;
     sum += c.cost;
     EXPECT_EQ(sum.wall_s, 25.0);
     EXPECT_EQ(sum.media[5], 12.0);
+    EXPECT_EQ(sum.solver_wait[7], 2.0);
 
-    // Version 01: magic ...01 and no cost block after the case hash's string.
     std::ifstream in(file, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), {});
     const std::size_t after_sha = bytes.find("sha") + 3;
-    const std::size_t block = 8 + 4 + 8 * c.cost.solver.size() + 4 + 8 * c.cost.media.size();
-    std::string v1 = bytes.substr(0, after_sha) + bytes.substr(after_sha + block);
+    const std::size_t block2 = 8 + 4 + 8 * c.cost.solver.size() + 4 + 8 * c.cost.media.size();
+    const std::size_t waits = 4 + 8 * c.cost.solver_wait.size();
+    // Version 02: magic ...02 and no waits after the output stages.
+    std::string v2 = bytes.substr(0, after_sha + block2) + bytes.substr(after_sha + block2 + waits);
+    v2[7] = '2';
+    const fs::path older = fs::temp_directory_path() / "sph_checkpoint_v2.sphchk";
+    std::ofstream(older, std::ios::binary) << v2;
+    const auto from_v2 = sph::run::readCheckpoint(older);
+    EXPECT_EQ(from_v2.cost.wall_s, 12.5);
+    EXPECT_EQ(from_v2.cost.solver, c.cost.solver);
+    EXPECT_EQ(from_v2.cost.media, c.cost.media);
+    EXPECT_EQ(from_v2.cost.solver_wait, (std::array<double, sph::PhaseTimes::Count>{}));
+    EXPECT_EQ(from_v2.state.steps, d.simulation().steps());
+
+    // Version 01: magic ...01 and no cost block after the case hash's string.
+    std::string v1 = bytes.substr(0, after_sha) + bytes.substr(after_sha + block2 + waits);
     v1[7] = '1';
     const fs::path old = fs::temp_directory_path() / "sph_checkpoint_v1.sphchk";
     std::ofstream(old, std::ios::binary) << v1;

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <numeric>
+#include <omp.h>
 
 #include <gtest/gtest.h>
 
@@ -135,6 +136,30 @@ TEST(PhaseTimes, EveryPhaseIsTimedOnceAndShepardOnlyWhenOn) {
         EXPECT_LE(sum, wall);
         EXPECT_EQ(sim.terms().shepard, interval > 0);
     }
+}
+
+// A phase's thread wait is, for each team of its threads, the time from a thread's finish to the
+// last one's: none with one thread; with two, more than none in the fluid pair loop (always
+// shared; both threads finishing in the same nanosecond in each of 10 steps is not to be
+// expected) and at most the phase's own time for each thread but the last to finish.
+TEST(PhaseTimes, ThreadWaitIsWithinThePhasesTime) {
+    const int threads0 = omp_get_max_threads();
+    for (const int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        sph::Simulation sim(config(), lattice(1000.0), {-0.1, -0.1, 0.2, 0.2});
+        for (int k = 0; k < 10; ++k)
+            sim.step();
+        const sph::PhaseTimes& t = sim.phaseTimes();
+        for (int p = 0; p < sph::PhaseTimes::Count; ++p) {
+            if (threads == 1)
+                EXPECT_EQ(t.wait[p], 0.0) << sph::PhaseTimes::names[p];
+            EXPECT_GE(t.wait[p], 0.0) << sph::PhaseTimes::names[p];
+            EXPECT_LE(t.wait[p], (threads - 1) * t.seconds[p]) << sph::PhaseTimes::names[p];
+        }
+        if (threads == 2)
+            EXPECT_GT(t.wait[sph::PhaseTimes::FluidForces], 0.0);
+    }
+    omp_set_num_threads(threads0);
 }
 
 } // namespace

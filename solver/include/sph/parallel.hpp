@@ -1,9 +1,16 @@
 #pragma once
 // When a loop over the particles is worth a team of threads, and the vector instructions its
 // body may be compiled for.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <omp.h>
+#include <utility>
+
+#include "sph/phase_timer.hpp"
 
 namespace sph {
 
@@ -20,31 +27,86 @@ namespace sph {
 /// minima and counts.
 inline constexpr std::ptrdiff_t kParallelMinParticles = 1024;
 
+/// The `min_particles` argument for a loop over items of several particles each (blocks, groups
+/// of four) that `particles` particles make: shared among threads when the particles are.
+inline std::ptrdiff_t minItemsFor(std::size_t particles) {
+    return static_cast<std::ptrdiff_t>(particles) >= kParallelMinParticles
+               ? 0
+               : std::numeric_limits<std::ptrdiff_t>::max();
+}
+
+namespace detail {
+
+inline std::int64_t nowNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
+
+/// Runs body(t, nt) on each thread t of a team of nt, one team when `parallel` and more than one
+/// thread is to be had, else body(0, 1) on the calling thread. Each thread reads the clock once
+/// when its body returns; the team's wait, the sum over its threads of the time from a thread's
+/// finish to the last thread's finish (when the region ends), is added to team_wait_seconds
+/// (phase_timer.hpp).
+template <class B> void team(bool parallel, B&& body) {
+    if (!parallel || omp_in_parallel() || omp_get_max_threads() < 2) {
+        body(std::size_t{0}, std::size_t{1});
+        return;
+    }
+    std::atomic<std::int64_t> last{0}, sum{0};
+    std::int64_t threads = 1;
+#pragma omp parallel
+    {
+        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        body(t, nt);
+        const std::int64_t done = nowNs();
+        sum.fetch_add(done, std::memory_order_relaxed);
+        std::int64_t seen = last.load(std::memory_order_relaxed);
+        while (seen < done && !last.compare_exchange_weak(seen, done, std::memory_order_relaxed)) {
+        }
+        if (t == 0)
+            threads = static_cast<std::int64_t>(nt);
+    }
+    if (threads > 1)
+        team_wait_seconds += 1e-9 * static_cast<double>(threads * last.load() - sum.load());
+}
+
+} // namespace detail
+
 /// Runs f(begin, end) over [0, n), one contiguous range per thread (all of it on the calling
 /// thread below `min_particles`: kParallelMinParticles for element-wise loop bodies, 0 for the
 /// pair loops, which always share their work).
 template <class F>
 void forRanges(std::size_t n, F&& f, std::ptrdiff_t min_particles = kParallelMinParticles) {
-#pragma omp parallel if (static_cast <std::ptrdiff_t>(n) >= min_particles)
-    {
-        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-        const auto t = static_cast<std::size_t>(omp_get_thread_num());
-        f(n * t / nt, n * (t + 1) / nt);
-    }
+    detail::team(static_cast<std::ptrdiff_t>(n) >= min_particles,
+                 [&](std::size_t t, std::size_t nt) { f(n * t / nt, n * (t + 1) / nt); });
+}
+
+/// forRanges for an f that returns a T: the values of the threads' ranges combined by
+/// `combine(a, b)` (`identity` for none). For a combination such as a minimum or a maximum,
+/// whose result does not depend on how the values are grouped, the result is the same whatever
+/// the threads' shares.
+template <class T, class F, class C>
+T reduceOverRanges(std::size_t n, T identity, F&& f, C&& combine,
+                   std::ptrdiff_t min_particles = kParallelMinParticles) {
+    T result = identity;
+    detail::team(static_cast<std::ptrdiff_t>(n) >= min_particles,
+                 [&](std::size_t t, std::size_t nt) {
+                     const T mine = f(n * t / nt, n * (t + 1) / nt);
+#pragma omp critical(sph_reduce_over_ranges)
+                     result = combine(result, mine);
+                 });
+    return result;
 }
 
 /// forRanges for an f that returns a double: the smallest value any thread's range returned
 /// (infinity for none), a minimum, so the same whatever the threads' shares.
 template <class F>
 double minOverRanges(std::size_t n, F&& f, std::ptrdiff_t min_particles = kParallelMinParticles) {
-    double lowest = std::numeric_limits<double>::infinity();
-#pragma omp parallel if (static_cast <std::ptrdiff_t>(n) >= min_particles) reduction(min : lowest)
-    {
-        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-        const auto t = static_cast<std::size_t>(omp_get_thread_num());
-        lowest = f(n * t / nt, n * (t + 1) / nt);
-    }
-    return lowest;
+    return reduceOverRanges(
+        n, std::numeric_limits<double>::infinity(), std::forward<F>(f),
+        [](double a, double b) { return std::min(a, b); }, min_particles);
 }
 
 } // namespace sph

@@ -14,9 +14,10 @@
 namespace sph::run {
 
 /// What a run's processes cost up to a checkpoint, so that a resumed run's run.json totals the
-/// whole run: wall time, the solver's phases and the output stages (draw, png, encode, figure,
-/// snapshot_io, solver_waited, in run.json's media_seconds order). The work a killed process did
-/// after its last checkpoint is not in it: the resumed run does that work again and counts it.
+/// whole run: wall time, the solver's phases (their times and their threads' waits) and the output
+/// stages (draw, png, encode, figure, snapshot_io, solver_waited, in run.json's media_seconds
+/// order). The work a killed process did after its last checkpoint is not in it: the resumed run
+/// does that work again and counts it.
 struct RunCost {
     /// The output stages, in run.json's media_seconds order, and their names there.
     enum Stage : std::size_t { Draw, Png, Encode, Figure, SnapshotIo, SolverWaited, kMediaStages };
@@ -24,6 +25,7 @@ struct RunCost {
         "draw", "png", "encode", "figure", "snapshot_io", "solver_waited"};
     double wall_s = 0;
     std::array<double, PhaseTimes::Count> solver{};
+    std::array<double, PhaseTimes::Count> solver_wait{}; ///< the phases' thread waits
     std::array<double, kMediaStages> media{};
     RunCost& operator+=(const RunCost& o);
 };
