@@ -25,46 +25,55 @@ void save(IntegratorScratch& o, const ParticleSet& s, bool energy) {
         o.e.assign(s.e.begin(), s.e.begin() + n);
 }
 
-/// Runs f(i) for every fluid particle still in the flow, shared among the threads.
-template <class F> void forActiveFluid(const ParticleSet& s, F&& f) {
+/// Runs f(i) for every fluid particle still in the flow, shared among the threads, and `then`
+/// over each thread's range after it.
+template <class F> void forActiveFluid(const ParticleSet& s, F&& f, const RangeFunction& then) {
     forRanges(s.n_fluid, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i)
             if (!s.lost[i])
                 f(i);
+        if (then)
+            then(begin, end);
     });
 }
 
 } // namespace
 
 void predictorHalfStep(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
-                       IntegratorScratch& o) {
+                       IntegratorScratch& o, const RangeFunction& then) {
     const bool energy = terms.energy, xsph = terms.xsph;
     save(o, s, energy);
     const double hdt = 0.5 * dt;
-    forActiveFluid(s, [&](std::size_t i) {
-        s.x[i] = o.x[i] + hdt * (o.u[i] + (xsph ? r.xu[i] : 0.0));
-        s.y[i] = o.y[i] + hdt * (o.v[i] + (xsph ? r.xv[i] : 0.0));
-        s.u[i] = o.u[i] + hdt * r.ax[i];
-        s.v[i] = o.v[i] + hdt * r.ay[i];
-        s.rho[i] = o.rho[i] + hdt * r.drho[i];
-        if (energy)
-            s.e[i] = o.e[i] + hdt * r.de[i];
-    });
+    forActiveFluid(
+        s,
+        [&](std::size_t i) {
+            s.x[i] = o.x[i] + hdt * (o.u[i] + (xsph ? r.xu[i] : 0.0));
+            s.y[i] = o.y[i] + hdt * (o.v[i] + (xsph ? r.xv[i] : 0.0));
+            s.u[i] = o.u[i] + hdt * r.ax[i];
+            s.v[i] = o.v[i] + hdt * r.ay[i];
+            s.rho[i] = o.rho[i] + hdt * r.drho[i];
+            if (energy)
+                s.e[i] = o.e[i] + hdt * r.de[i];
+        },
+        then);
 }
 
 void correctorFullStep(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
-                       const IntegratorScratch& o) {
+                       const IntegratorScratch& o, const RangeFunction& then) {
     const bool energy = terms.energy, xsph = terms.xsph;
     const double hdt = 0.5 * dt;
-    forActiveFluid(s, [&](std::size_t i) {
-        s.u[i] = o.u[i] + dt * r.ax[i];
-        s.v[i] = o.v[i] + dt * r.ay[i];
-        s.x[i] = o.x[i] + hdt * (o.u[i] + s.u[i]) + (xsph ? dt * r.xu[i] : 0.0);
-        s.y[i] = o.y[i] + hdt * (o.v[i] + s.v[i]) + (xsph ? dt * r.xv[i] : 0.0);
-        s.rho[i] = o.rho[i] + dt * r.drho[i];
-        if (energy)
-            s.e[i] = o.e[i] + dt * r.de[i];
-    });
+    forActiveFluid(
+        s,
+        [&](std::size_t i) {
+            s.u[i] = o.u[i] + dt * r.ax[i];
+            s.v[i] = o.v[i] + dt * r.ay[i];
+            s.x[i] = o.x[i] + hdt * (o.u[i] + s.u[i]) + (xsph ? dt * r.xu[i] : 0.0);
+            s.y[i] = o.y[i] + hdt * (o.v[i] + s.v[i]) + (xsph ? dt * r.xv[i] : 0.0);
+            s.rho[i] = o.rho[i] + dt * r.drho[i];
+            if (energy)
+                s.e[i] = o.e[i] + dt * r.de[i];
+        },
+        then);
 }
 
 namespace {
@@ -132,7 +141,7 @@ template <class F> void forTiles(std::size_t n, F&& f) {
 } // namespace
 
 void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
-                       IntegratorScratch& half) {
+                       IntegratorScratch& half, const RangeFunction& then) {
     const std::size_t n = s.n_fluid;
     const bool energy = terms.energy, xsph = terms.xsph;
     // The half-step velocity, density and energy (positions are not kept: leapfrog needs no
@@ -163,11 +172,13 @@ void leapfrogKickDrift(ParticleSet& s, const Rates& r, double dt, const ActiveTe
         addScaledUnlessLost(b, e, lost, s.rho.data(), dt, r.drho.data());
         if (energy)
             addScaledUnlessLost(b, e, lost, s.e.data(), dt, r.de.data());
+        if (then)
+            then(b, e);
     });
 }
 
 void leapfrogKick(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& terms,
-                  const IntegratorScratch& half) {
+                  const IntegratorScratch& half, const RangeFunction& then) {
     const double hdt = 0.5 * dt;
     const std::uint8_t* lost = s.lost.data();
     forTiles(s.n_fluid, [&](std::size_t b, std::size_t e) {
@@ -176,21 +187,24 @@ void leapfrogKick(ParticleSet& s, const Rates& r, double dt, const ActiveTerms& 
         scaledSumUnlessLost(b, e, lost, s.rho.data(), half.rho.data(), hdt, r.drho.data());
         if (terms.energy)
             scaledSumUnlessLost(b, e, lost, s.e.data(), half.e.data(), hdt, r.de.data());
+        if (then)
+            then(b, e);
     });
 }
 
 void integratorStage(IntegratorType type, int stage, ParticleSet& s, const Rates& r, double dt,
-                     const ActiveTerms& terms, IntegratorScratch& scratch) {
+                     const ActiveTerms& terms, IntegratorScratch& scratch,
+                     const RangeFunction& then) {
     if (type == IntegratorType::Leapfrog) {
         if (stage == 0)
-            leapfrogKickDrift(s, r, dt, terms, scratch);
+            leapfrogKickDrift(s, r, dt, terms, scratch, then);
         else
-            leapfrogKick(s, r, dt, terms, scratch);
+            leapfrogKick(s, r, dt, terms, scratch, then);
     } else {
         if (stage == 0)
-            predictorHalfStep(s, r, dt, terms, scratch);
+            predictorHalfStep(s, r, dt, terms, scratch, then);
         else
-            correctorFullStep(s, r, dt, terms, scratch);
+            correctorFullStep(s, r, dt, terms, scratch, then);
     }
 }
 

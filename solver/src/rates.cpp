@@ -154,7 +154,22 @@ bool RateEvaluator::moveBoundary(const ParticleSet& s, std::size_t lost, bool re
     return rebuilt;
 }
 
-void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times) {
+std::function<void(std::size_t, std::size_t)> RateEvaluator::pressurePass(const ParticleSet& s) {
+    const std::size_t nf = s.n_fluid;
+    pressure_.resize(nf);
+    p_over_rho2_.resize(nf);
+    inv_rho_.resize(nf);
+    return [this, &s](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
+            p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
+            inv_rho_[i] = 1.0 / s.rho[i];
+        }
+    };
+}
+
+void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times,
+                             bool pressures_done) {
     const std::size_t nf = s.n_fluid;
     {
         PhaseTimer t(times, PhaseTimes::Neighbours);
@@ -174,16 +189,8 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     }
     {
         PhaseTimer t(times, PhaseTimes::Pressure);
-        pressure_.resize(nf);
-        p_over_rho2_.resize(nf);
-        inv_rho_.resize(nf);
-        forRanges(nf, [&](std::size_t begin, std::size_t end) {
-            for (std::size_t i = begin; i < end; ++i) {
-                pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
-                p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
-                inv_rho_[i] = 1.0 / s.rho[i];
-            }
-        });
+        if (!pressures_done)
+            forRanges(nf, pressurePass(s));
         if (terms_.wall_pressure)
             wallPressures(s, cfg_, wall_pairs_, pressure_, walls_, moving_);
     }

@@ -6,6 +6,7 @@
 #include "sph/physics.hpp"
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -210,10 +211,31 @@ void Simulation::step(double t_limit) {
                                            "criterion) is far too small",
                                            kMaxSteps, time_, dt, stepLimitName(lim)));
     const double t_new = lands ? t_limit : time_ + dt;
+    // The guards' scan runs in the last stage's loop when nothing changes the fluid after it
+    // (Shepard, shifting); the first failing particle of any range, as an atomic minimum.
+    const bool scan_in_stage =
+        !terms_.shifting && !(terms_.shepard && (steps_ + 1) % cfg_.physics.shepard_interval == 0);
+    std::atomic<std::size_t> first_failing{state_.n_fluid};
+    const auto scan = [&](std::size_t begin, std::size_t end) {
+        const std::size_t i = firstFailing(begin, end);
+        std::size_t seen = first_failing.load(std::memory_order_relaxed);
+        while (i < seen && !first_failing.compare_exchange_weak(seen, i)) {
+        }
+    };
     for (int stage = 0; stage < kIntegratorStages; ++stage) {
         {
             PhaseTimer t(&times_, PhaseTimes::Integrate);
-            integratorStage(scheme, stage, state_, rates_, dt, terms_, scratch_);
+            // The stage before an evaluation runs the evaluation's pressure pass in its own loop.
+            RangeFunction then;
+            if (ratesAfterStage(scheme, stage))
+                then = evaluator_.pressurePass(state_);
+            if (scan_in_stage && stage == kIntegratorStages - 1)
+                then = then ? RangeFunction([&, pressures = then](std::size_t b, std::size_t e) {
+                    pressures(b, e);
+                    scan(b, e);
+                })
+                            : RangeFunction(scan);
+            integratorStage(scheme, stage, state_, rates_, dt, terms_, scratch_, then);
             // The bodies where they are at the time of the rates: the step's end, or its middle
             // after the predictor's half step.
             if (!bodies_.empty() && ratesAfterStage(scheme, stage))
@@ -222,7 +244,7 @@ void Simulation::step(double t_limit) {
                                : t_new);
         }
         if (ratesAfterStage(scheme, stage))
-            evaluator_.evaluate(state_, rates_, &times_);
+            evaluator_.evaluate(state_, rates_, &times_, true);
     }
     time_ = t_new;
     ++steps_;
@@ -243,7 +265,7 @@ void Simulation::step(double t_limit) {
     // guards: NaN/inf, density range, particles leaving the domain.
     {
         PhaseTimer t(&times_, PhaseTimes::Guards);
-        checkGuards();
+        checkGuards(scan_in_stage ? first_failing.load() : kScanHere);
     }
 }
 
@@ -285,7 +307,40 @@ void Simulation::finishRelaxation(bool relaxed) {
     evaluator_.evaluate(state_, rates_, &times_);
 }
 
-void Simulation::checkGuards() {
+std::size_t Simulation::firstFailing(std::size_t begin, std::size_t end) const {
+    // The checks of checkGuards for every particle of a block of them evaluated and or-ed,
+    // without a branch (the compiler vectorises it), and only a block where one fails looked at
+    // particle by particle.
+    const Bounds& c = containment_;
+    const std::uint8_t* lost = state_.lost.data();
+    const double *px = state_.x.data(), *py = state_.y.data(), *pu = state_.u.data(),
+                 *pv = state_.v.data(), *prho = state_.rho.data();
+    const double rho0 = cfg_.physics.rho0, guard = cfg_.physics.density_guard;
+    const auto fails = [=](std::size_t i) {
+        const double x = px[i], y = py[i], r = prho[i];
+        // Finite: x - x is 0 for a finite x, NaN for an infinite or NaN one.
+        const double all = (x - x) + (y - y) + (pu[i] - pu[i]) + (pv[i] - pv[i]) + (r - r);
+        return static_cast<unsigned>(lost[i] == 0) &
+               (static_cast<unsigned>(!(all == 0.0)) |
+                static_cast<unsigned>(std::abs(r / rho0 - 1.0) > guard) |
+                static_cast<unsigned>(x < c.xmin) | static_cast<unsigned>(x > c.xmax) |
+                static_cast<unsigned>(y < c.ymin));
+    };
+    constexpr std::size_t kBlock = 256;
+    for (std::size_t lo = begin; lo < end; lo += kBlock) {
+        const std::size_t hi = std::min(end, lo + kBlock);
+        unsigned any = 0;
+        for (std::size_t i = lo; i < hi; ++i)
+            any |= fails(i);
+        if (any)
+            for (std::size_t i = lo; i < hi; ++i)
+                if (fails(i))
+                    return i;
+    }
+    return state_.n_fluid;
+}
+
+void Simulation::checkGuards(std::size_t first) {
     const PhysicsParams& ph = cfg_.physics;
     const std::size_t n = state_.n_fluid;
     // The three checks, each written once: every value finite, the density within the guard,
@@ -300,43 +355,14 @@ void Simulation::checkGuards() {
     const auto beyond = [&](std::size_t i) {
         return state_.x[i] < c.xmin || state_.x[i] > c.xmax || state_.y[i] < c.ymin;
     };
-    // A parallel scan finds the first particle that fails one of them; the particles before it
-    // pass them all, so the serial loop starts there, with the same outcome and messages as
-    // from particle 0. (The minimum index is the same whatever the threads' shares.) The scan
-    // takes blocks of particles, each first with every check of every particle evaluated and
-    // or-ed, without a branch (the compiler vectorises it), and only a block where one fails
-    // particle by particle.
-    const std::uint8_t* lost = state_.lost.data();
-    const double *px = state_.x.data(), *py = state_.y.data(), *pu = state_.u.data(),
-                 *pv = state_.v.data(), *prho = state_.rho.data();
-    const double rho0 = ph.rho0, guard = ph.density_guard;
-    const auto fails = [=](std::size_t i) {
-        const double x = px[i], y = py[i], r = prho[i];
-        // Finite: x - x is 0 for a finite x, NaN for an infinite or NaN one.
-        const double all = (x - x) + (y - y) + (pu[i] - pu[i]) + (pv[i] - pv[i]) + (r - r);
-        return static_cast<unsigned>(lost[i] == 0) &
-               (static_cast<unsigned>(!(all == 0.0)) |
-                static_cast<unsigned>(std::abs(r / rho0 - 1.0) > guard) |
-                static_cast<unsigned>(x < c.xmin) | static_cast<unsigned>(x > c.xmax) |
-                static_cast<unsigned>(y < c.ymin));
-    };
-    constexpr std::size_t kBlock = 256;
-    const std::size_t first = reduceOverRanges(
-        (n + kBlock - 1) / kBlock, n,
-        [&](std::size_t block_begin, std::size_t block_end) {
-            for (std::size_t b = block_begin; b < block_end; ++b) {
-                const std::size_t lo = b * kBlock, hi = std::min(n, lo + kBlock);
-                unsigned any = 0;
-                for (std::size_t i = lo; i < hi; ++i)
-                    any |= fails(i);
-                if (any)
-                    for (std::size_t i = lo; i < hi; ++i)
-                        if (fails(i))
-                            return i;
-            }
-            return n;
-        },
-        [](std::size_t a, std::size_t b) { return std::min(a, b); }, minItemsFor(n));
+    // A parallel scan (firstFailing, here or in the step's last update stage) finds the first
+    // particle that fails one of them; the particles before it pass them all, so the serial loop
+    // starts there, with the same outcome and messages as from particle 0. (The minimum index is
+    // the same whatever the threads' shares.)
+    if (first == kScanHere)
+        first = reduceOverRanges(
+            n, n, [&](std::size_t begin, std::size_t end) { return firstFailing(begin, end); },
+            [](std::size_t a, std::size_t b) { return std::min(a, b); });
     for (std::size_t i = first; i < n; ++i) {
         if (state_.lost[i])
             continue;

@@ -11,6 +11,7 @@
 #include "sph/params.hpp"
 #include "sph/particles.hpp"
 
+#include <cstddef>
 #include <functional>
 #include <vector>
 
@@ -18,6 +19,13 @@ namespace sph {
 
 /// Computes the rates of the fluid particles of a state.
 using RateFunction = std::function<void(const ParticleSet&, Rates&)>;
+
+/// A pass over the fluid particles [begin, end) that an update stage runs over each range once
+/// it has updated it, in the stage's own loop (one parallel region for both): an element-wise
+/// pass that reads the stage's new values, such as the pressures from the new densities
+/// (RateEvaluator::pressurePass), gives the same values as after the stage and costs no team of
+/// threads of its own. Empty: none.
+using RangeFunction = std::function<void(std::size_t begin, std::size_t end)>;
 
 /// Storage a step needs besides the state (the start-of-step or half-step values), owned by the
 /// caller so that steps allocate nothing and share no hidden state.
@@ -32,26 +40,28 @@ inline constexpr int kIntegratorStages = 2;
 /// x' = x + dt (u½ + XSPH correction), and the state the rates are then evaluated at: velocity
 /// and density predicted to the new time, u + dt a and rho + dt drho.
 void leapfrogKickDrift(ParticleSet& s, const Rates& rates, double dt, const ActiveTerms& terms,
-                       IntegratorScratch& half);
+                       IntegratorScratch& half, const RangeFunction& then = {});
 /// Leapfrog, stage 1, with the rates at the predicted state: u' = u½ + dt/2 a',
 /// rho' = rho½ + dt/2 drho'.
 void leapfrogKick(ParticleSet& s, const Rates& rates, double dt, const ActiveTerms& terms,
-                  const IntegratorScratch& half);
+                  const IntegratorScratch& half, const RangeFunction& then = {});
 
 /// Monaghan's predictor-corrector (midpoint) scheme, stage 0: saves the state in `start` and
 /// moves to the half state x* = x + dt/2 (u + XSPH correction), u* = u + dt/2 a,
 /// rho* = rho + dt/2 drho.
 void predictorHalfStep(ParticleSet& s, const Rates& rates, double dt, const ActiveTerms& terms,
-                       IntegratorScratch& start);
+                       IntegratorScratch& start, const RangeFunction& then = {});
 /// Predictor-corrector, stage 1, with the rates at the half state: u' = u + dt a*,
 /// x' = x + dt (u + u')/2 (+ dt XSPH correction), rho' = rho + dt drho*. The rates at the new
 /// state follow (for the next step and the step-size choice).
 void correctorFullStep(ParticleSet& s, const Rates& rates, double dt, const ActiveTerms& terms,
-                       const IntegratorScratch& start);
+                       const IntegratorScratch& start, const RangeFunction& then = {});
 
-/// Update stage `stage` (0 or 1) of a step of `type`.
+/// Update stage `stage` (0 or 1) of a step of `type`, with `then` run over each range of fluid
+/// particles once the stage has updated it (every fluid particle, lost ones included).
 void integratorStage(IntegratorType type, int stage, ParticleSet& s, const Rates& rates, double dt,
-                     const ActiveTerms& terms, IntegratorScratch& scratch);
+                     const ActiveTerms& terms, IntegratorScratch& scratch,
+                     const RangeFunction& then = {});
 
 /// Whether the rates are evaluated after update stage `stage` of `type`.
 inline bool ratesAfterStage(IntegratorType type, int stage) {

@@ -14,7 +14,9 @@
 #include "sph/phase_timer.hpp"
 #include "sph/wall_pairs.hpp"
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace sph {
@@ -47,7 +49,16 @@ public:
     std::vector<double>& boundaryAccelerationY() { return boundary_ay_; }
 
     /// Fills `out` for the fluid particles of `s`. Lost particles get zero rates.
-    void evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times = nullptr);
+    /// `pressures_done`: pressurePass(s) has been run over every fluid particle of `s` as it is
+    /// now, so the evaluation starts from the wall pressures.
+    void evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times = nullptr,
+                  bool pressures_done = false);
+
+    /// evaluate()'s element-wise first pass, each fluid particle's pressure (the equation of
+    /// state), P/rho^2 and 1/rho from its density, as a function over ranges [begin, end) of
+    /// the fluid particles of `s`, for the integrator stage before an evaluation to run in its
+    /// own loop (integratorStage's `then`): the same values in one parallel region fewer.
+    std::function<void(std::size_t, std::size_t)> pressurePass(const ParticleSet& s);
 
     /// Shepard re-initialisation of the fluid density from the current positions:
     /// rho_i = sum_j m W_ij / sum_j (m / rho_j) W_ij over fluid neighbours, self included.

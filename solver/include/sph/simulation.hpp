@@ -58,12 +58,12 @@ public:
     double allowedDt(StepLimit* limit = nullptr) const;
 
     /// One step that does not pass t_limit (and lands on it exactly when it would), as timed
-    /// phases (phaseTimes()): integrate (step size and the integrator's update stages),
-    /// neighbours, pressure, fluid_forces and boundary_force (each rate evaluation between
-    /// stages), shepard (every physics.shepard_interval steps, when on), shifting (when on),
-    /// guards.
-    /// Throws InstabilityError when a guard trips, or when the step is too small to change
-    /// time() (t + dt == t: the loops stepping to a time would never end).
+    /// phases (phaseTimes()): integrate (step size and the integrator's update stages, with the
+    /// fluid's pressures from the new densities), neighbours, pressure (the wall pressures),
+    /// fluid_forces and boundary_force (each rate evaluation between stages), shepard (every
+    /// physics.shepard_interval steps, when on), shifting (when on), guards. Throws
+    /// InstabilityError when a guard trips, or when the step is too small to change time() (t + dt
+    /// == t: the loops stepping to a time would never end).
     void step(double t_limit = std::numeric_limits<double>::infinity());
 
     /// Steps until time() == t_target exactly (the last step is shortened to land on it).
@@ -135,7 +135,12 @@ public:
 
 private:
     double stepSize(double t_limit, StepLimit& limit, bool& lands) const;
-    void checkGuards();
+    /// The guards from the first particle that may fail them (firstFailing over every fluid
+    /// particle), or from kScanHere: after that scan.
+    void checkGuards(std::size_t first);
+    static constexpr std::size_t kScanHere = std::numeric_limits<std::size_t>::max();
+    /// The first fluid particle of [begin, end) that fails a guard, or n_fluid for none.
+    std::size_t firstFailing(std::size_t begin, std::size_t end) const;
     /// Why a step of `dt` (limited by `lim`) cannot advance time(), and what to change.
     std::string stalledMessage(double dt, StepLimit lim) const;
     void dampVelocities(double tau);
