@@ -11,16 +11,18 @@
 
 namespace sph {
 
-/// Neighbours per block of the pair loops (fluid pairs and wall terms), and the multiple of
-/// neighbours the fluid loop's vector pass runs over (the widest vector of list indices, 8 x 32
-/// bits with AVX2).
-inline constexpr std::size_t kPairBlock = 64, kPairVector = 8;
+/// Neighbours per block of the wall terms' pair loop, and the neighbours per vector of the
+/// fluid loop in AVX2 intrinsics (which reads on into the list's padding to a whole vector).
+inline constexpr std::size_t kPairBlock = 64, kPairVector = 4;
 static_assert(kPairBlock % kPairVector == 0 && kPairVector <= NeighbourList::kListPadding);
 
 /// Writes every fluid particle's rates into `out` (sized for them): the fluid pairs' sums plus
-/// gravity, the terms of `terms` only; zero for a lost particle. `p_over_rho2` and `inv_rho` are
-/// P/rho^2 and 1/rho of every fluid particle. With the default terms (energy and XSPH off) on a
-/// CPU with AVX2 the loop written in AVX2 intrinsics runs, with the same bits.
+/// gravity, the terms of `terms` only; zero for a lost particle. Each pair is evaluated once
+/// (NeighbourList::forwardBegin) and its terms added to both particles, in an order fixed by
+/// the positions: the same bits for any thread count. `p_over_rho2` and `inv_rho` are P/rho^2
+/// and 1/rho of every fluid particle. With the default terms (energy and XSPH off) on a CPU with
+/// AVX2 the loop written in AVX2 intrinsics runs: the same pair terms, summed in another order
+/// than the portable loop's (other bits in the last places).
 void fluidPairRates(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
                     const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
                     const std::vector<double>& inv_rho, Rates& out);

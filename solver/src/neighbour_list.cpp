@@ -152,9 +152,12 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
     xs_.resize(grid_.sorted().size());
     ys_.resize(grid_.sorted().size());
     count_.assign(n, 0);
+    forward_.assign(n, 0);
     first_.resize(n);
+    rank_.assign(n, 0);
     double* __restrict xs = xs_.data();
     double* __restrict ys = ys_.data();
+    std::uint32_t* __restrict rank = rank_.data();
     // One search per particle: each thread appends the lists of its own contiguous range of
     // particles to its own buffer, which then stays the storage of those lists. A particle's
     // list is in grid order whatever the thread count, so the sums over it are too.
@@ -165,6 +168,7 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             const auto k = static_cast<std::size_t>(kk);
             xs[k] = x[sorted[k]];
             ys[k] = y[sorted[k]];
+            rank[sorted[k]] = static_cast<std::uint32_t>(k);
         }
         const auto nt = static_cast<std::size_t>(omp_get_num_threads());
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
@@ -208,6 +212,8 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             const double xi = x[i], yi = y[i];
             std::uint32_t* out = part.data() + used;
             std::size_t c = 0;
+            const auto self = static_cast<std::uint32_t>(i);
+            const std::uint32_t at = rank[i];
             // (The same test, on the same values, as a search through x, y.)
             grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
                 // Room for every candidate of the run (the first build's count is exact: it
@@ -218,8 +224,16 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
                     part.resize(std::max(part.size() + part.size() / 2, need));
                     out = part.data() + used;
                 }
-                c = searchRun(xi, yi, static_cast<std::uint32_t>(i), xs, ys, sorted, b, e, reach2,
-                              out, c);
+                const std::size_t c0 = c;
+                c = searchRun(xi, yi, self, xs, ys, sorted, b, e, reach2, out, c);
+                if (b <= at && at < e) {
+                    // The run of i's own cell row: its entries before i end where the ranks
+                    // pass i's (they increase along the run).
+                    forward_[i] = static_cast<std::uint32_t>(
+                        std::partition_point(out + c0, out + c,
+                                             [&](std::uint32_t j) { return rank[j] < at; }) -
+                        out);
+                }
             });
             count_[i] = static_cast<std::uint32_t>(c);
             used += c;

@@ -133,10 +133,10 @@ void wallPressuresFor(const ParticleSet& s, const SolverConfig& cfg, const WallP
 /// The wall particles' share of each fluid particle's pressure and continuity sums: the same
 /// pair terms as between fluid particles (momentumPair with pressurePair, continuityPair), with
 /// the wall's mass rho_w V_w, at rest. Added to `out`; wallRange does particles [begin, end).
-/// A particle's wall pairs (WallPairs, in the wall grid's order) are walked like its list in
-/// fluidRange: in blocks, the terms of every pair into arrays (vectorised), then the sums in
-/// order. A pair beyond the support gets F = 0 in the terms' pass, so its terms are zeros, and
-/// the sums are those of adding the pairs within the support one by one (see fluidRange).
+/// A particle's wall pairs (WallPairs, in the wall grid's order) are walked in blocks: the
+/// terms of every pair into arrays (vectorised), then the sums in order. A pair beyond the
+/// support gets F = 0 in the terms' pass, so its terms are zeros, and the sums are those of
+/// adding the pairs within the support one by one (see fluid_pairs.cpp's fluidRowAvx2).
 template <class Kernel, bool kMoving>
 SPH_ISA_CLONES void
 wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel& k,

@@ -8,10 +8,18 @@
 //   sums differ only in the order of their additions (some 30 terms, mostly of one sign, so
 //   their rounding differs by a few 1e-16 of the largest). It fails when a pair beyond the
 //   support adds anything that is not a zero, or a term or factor is wrong.
-// - bits: the same terms for the pairs within the support (r^2 < (2h)^2), added one by one in
-//   the list's order, exactly as the fast loop's expressions: equal bit for bit. It fails when
-//   the loop's vectorised passes or its treatment of the pairs beyond the support (F = 0 there,
-//   no select in the sums) change any result, even in its last bit.
+// - rounding: the same terms for the pairs within the support (r^2 < (2h)^2), each formed by
+//   the pair functions from i's side and added one by one in i's list order, with the final
+//   factors as fluid_pairs.cpp forms them. The loop evaluates each pair once and adds j's term
+//   (the same bits as j's side would form it) to j, so both sums hold the same n terms in
+//   another order. Recursive summation of n terms in any order is within gamma_{n-1} A of the
+//   exact sum (A = sum of |terms|, gamma_k = k u / (1 - k u) <= n u, u = 2^-53), so the two
+//   within 2 n u A; the shared factors (at most three roundings more on each side, on values
+//   below M = factors x A, + g for ay) add 6 u M: particle by particle the results must agree
+//   to 2 (n + 3) u M. That is some 1e-14 of M, where a missing, doubled or wrong-signed pair
+//   term is of the order of M / n: it fails when the loop leaves out or repeats a pair, adds
+//   j's term with the wrong sign or to the wrong particle, or drops a term at a lane or list end.
+// - threads: 1 and 3 threads give the same bits (the loop's row phases fix every sum's order).
 #include "sph/case_settings.hpp"
 #include "sph/kernel.hpp"
 #include "sph/physics.hpp"
@@ -21,6 +29,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <omp.h>
 #include <random>
 #include <vector>
 
@@ -90,39 +100,53 @@ template <class Kernel> Direct directSums(const sph::ParticleSet& s, const sph::
     return d;
 }
 
-/// The fast loop's sums, written out: the pairs within the support in the list's order, each
-/// term and each final factor as fluid_pairs.cpp's fluidRange forms them.
+/// The pairs within the support in i's list order, each term and each final factor as
+/// fluid_pairs.cpp forms them, and (`bound`) each result's rounding tolerance 2 (n + 3) u M
+/// (see the file's comment).
 template <class Kernel>
 Direct listOrderSums(const sph::ParticleSet& s, const sph::SolverConfig& cfg,
-                     const sph::NeighbourList& nbrs) {
+                     const sph::NeighbourList& nbrs, Direct& bound) {
     const sph::PhysicsParams& ph = cfg.physics;
     const Kernel k(cfg.h());
     const double m = cfg.mass(), h = cfg.h(), support2 = k.support() * k.support();
     const double diffusion_coef = ph.delta * h * ph.c0;
     const double hydro_grad = sph::hydrostaticDensityGradient(ph);
+    const double u = std::numeric_limits<double>::epsilon() / 2;
     const std::size_t n = s.n_fluid;
     Direct d(n);
+    bound = Direct(n);
     const auto por2 = [&](std::size_t i) { return pOverRho2(s, ph, i); };
     for (std::size_t i = 0; i < n; ++i) {
         double ax = 0, ay = 0, div = 0, diff = 0, heat = 0, xs_u = 0, xs_v = 0;
+        Direct a_sum(1); // sums of |term|
+        double a_div = 0, a_diff = 0;
+        std::size_t terms = 0;
         nbrs.forEach(i, [&](std::size_t j) {
             const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
             const double r2 = dx * dx + dy * dy;
             if (!(r2 < support2))
                 return;
+            ++terms;
             const double r = std::sqrt(r2);
             const sph::FluidPair p = pairOf(s, i, j, dx, dy, r2, sph::kernelGradientFactor(k, r));
             div += sph::continuityPair(p);
+            a_div += std::abs(sph::continuityPair(p));
             const double pij = sph::artificialViscosity(p, h, ph.c0, ph.alpha, ph.beta);
             const double coef = sph::pressurePair(por2(i), por2(j)) + pij;
             heat += sph::energyPair(p, pij);
+            a_sum.de[0] += std::abs(sph::energyPair(p, pij));
             const Eigen::Vector2d a = sph::momentumPair(p, coef);
             ax += a.x();
             ay += a.y();
+            a_sum.ax[0] += std::abs(a.x());
+            a_sum.ay[0] += std::abs(a.y());
             const Eigen::Vector2d c = sph::xsphPair(p, k.W(r));
             xs_u += c.x();
             xs_v += c.y();
+            a_sum.xu[0] += std::abs(c.x());
+            a_sum.xv[0] += std::abs(c.y());
             diff += sph::densityDiffusionPair(p, hydro_grad);
+            a_diff += std::abs(sph::densityDiffusionPair(p, hydro_grad));
         });
         d.ax[i] = m * ax + 0.0;
         d.ay[i] = (m * ay - ph.gravity) + 0.0;
@@ -132,8 +156,24 @@ Direct listOrderSums(const sph::ParticleSet& s, const sph::SolverConfig& cfg,
         d.de[i] = m * (por2(i) * s.rho[i] * div + heat);
         d.xu[i] = ph.xsph * m * xs_u;
         d.xv[i] = ph.xsph * m * xs_v;
+        const double tol = 2.0 * double(terms + 3) * u;
+        bound.ax[i] = tol * m * a_sum.ax[0];
+        bound.ay[i] = tol * (m * a_sum.ay[0] + ph.gravity);
+        bound.drho[i] = tol * (s.rho[i] * m * a_div + diffusion_coef * m * a_diff);
+        bound.de[i] = tol * m * (std::abs(por2(i) * s.rho[i]) * a_div + a_sum.de[0]);
+        bound.xu[i] = tol * std::abs(ph.xsph) * m * a_sum.xu[0];
+        bound.xv[i] = tol * std::abs(ph.xsph) * m * a_sum.xv[0];
     }
     return d;
+}
+
+/// got[i] within bound[i] of want[i], every particle.
+void expectWithinRounding(const std::vector<double>& got, const std::vector<double>& want,
+                          const std::vector<double>& bound, const char* what) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    for (std::size_t i = 0; i < want.size(); ++i)
+        ASSERT_LE(std::abs(got[i] - want[i]), bound[i])
+            << what << " of particle " << i << ": " << got[i] << " against " << want[i];
 }
 
 void expectBitwise(const std::vector<double>& got, const std::vector<double>& want,
@@ -206,18 +246,33 @@ template <class Kernel> void checkAgainstDirectSums(sph::KernelType kernel, bool
         expectClose(r.ax, d.ax, "ax");
         expectClose(r.ay, d.ay, "ay");
         expectClose(r.drho, d.drho, "drho");
-        const Direct l = listOrderSums<Kernel>(s, cfg, ev.fluidNeighbours());
-        expectBitwise(r.ax, l.ax, "ax");
-        expectBitwise(r.ay, l.ay, "ay");
-        expectBitwise(r.drho, l.drho, "drho");
+        Direct bound(0);
+        const Direct l = listOrderSums<Kernel>(s, cfg, ev.fluidNeighbours(), bound);
+        expectWithinRounding(r.ax, l.ax, bound.ax, "ax");
+        expectWithinRounding(r.ay, l.ay, bound.ay, "ay");
+        expectWithinRounding(r.drho, l.drho, bound.drho, "drho");
         if (all_terms) {
             expectClose(r.de, d.de, "de");
             expectClose(r.xu, d.xu, "xu");
             expectClose(r.xv, d.xv, "xv");
-            expectBitwise(r.de, l.de, "de");
-            expectBitwise(r.xu, l.xu, "xu");
-            expectBitwise(r.xv, l.xv, "xv");
+            expectWithinRounding(r.de, l.de, bound.de, "de");
+            expectWithinRounding(r.xu, l.xu, bound.xu, "xu");
+            expectWithinRounding(r.xv, l.xv, bound.xv, "xv");
         }
+        // The same bits on 1 and on 3 threads (3: rows handed out unevenly).
+        const int threads = omp_get_max_threads();
+        for (const int t : {1, 3}) {
+            omp_set_num_threads(t);
+            sph::Rates rt;
+            ev.evaluate(s, rt);
+            expectBitwise(rt.ax, r.ax, "ax");
+            expectBitwise(rt.ay, r.ay, "ay");
+            expectBitwise(rt.drho, r.drho, "drho");
+            expectBitwise(rt.de, r.de, "de");
+            expectBitwise(rt.xu, r.xu, "xu");
+            expectBitwise(rt.xv, r.xv, "xv");
+        }
+        omp_set_num_threads(threads);
     }
 }
 

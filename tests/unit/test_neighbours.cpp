@@ -150,8 +150,9 @@ TEST(NeighbourList, CoversEveryPairWhileValid) {
 // The sums over a list are taken in its order, so the order is part of the results' bits: a
 // particle's list must be its grid candidates within reach, in the grid's order (reference: the
 // grid walked one candidate at a time with the same test, dx^2 + dy^2 < (radius + skin)^2),
-// whatever the thread count and with skipped particles; and a list restored from state() must
-// be the same list.
+// whatever the thread count and with skipped particles; its forward part (forwardBegin) must
+// hold exactly the neighbours after the particle in the grid's order; and a list restored from
+// state() must be the same list.
 TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> ux(0.0, 1.0), uy(0.0, 0.5);
@@ -179,10 +180,30 @@ TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
     }
     EXPECT_GT(entries, 10 * n); // about 18 within reach per particle: the test is not empty
 
+    // forwardBegin: the entries before it come before i in the grid's order, those from it on
+    // after i (the grid's order, sorted(), walked to find each particle's place).
+    std::vector<std::size_t> place(n, n);
+    for (std::size_t k = 0; k < list.grid().sorted().size(); ++k)
+        place[list.grid().sorted()[k]] = k;
+    std::size_t forward = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (skip[i])
+            continue;
+        ASSERT_LE(list.forwardBegin(i), list.count(i)) << "particle " << i;
+        for (std::size_t k = 0; k < list.count(i); ++k)
+            ASSERT_EQ(place[list.list(i)[k]] > place[i], k >= list.forwardBegin(i))
+                << "particle " << i << ", entry " << k;
+        forward += list.count(i) - list.forwardBegin(i);
+    }
+    EXPECT_EQ(2 * forward, entries); // each pair once forward
+
     sph::NeighbourList restored;
     restored.restore(list.state(), radius, skin, box);
     for (std::size_t i = 0; i < n; ++i) {
         ASSERT_EQ(restored.count(i), list.count(i)) << "particle " << i;
+        if (!skip[i]) {
+            ASSERT_EQ(restored.forwardBegin(i), list.forwardBegin(i)) << "particle " << i;
+        }
         for (std::size_t k = 0; k < list.count(i); ++k)
             ASSERT_EQ(restored.list(i)[k], list.list(i)[k]) << "particle " << i << ", entry " << k;
     }

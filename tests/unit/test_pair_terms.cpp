@@ -35,15 +35,7 @@ sph::FluidPair approachingPair(double rho_i = 1000.0, double rho_j = 1000.0) {
 
 /// The same pair seen from j: r_ji = -r_ij, u_ji = -u_ij, densities exchanged.
 sph::FluidPair swapped(const sph::FluidPair& p) {
-    return {.dx = -p.dx,
-            .dy = -p.dy,
-            .r2 = p.r2,
-            .F = p.F,
-            .du = -p.du,
-            .dv = -p.dv,
-            .rho_i = p.rho_j,
-            .rho_j = p.rho_i,
-            .inv_rho_j = 1.0 / p.rho_i};
+    return sph::reversedPair(p, 1.0 / p.rho_i);
 }
 
 TEST(KernelGradientFactor, IsTheDerivativeOfEquation4OverR) {

@@ -65,6 +65,9 @@ public:
     }
     /// The particles in the grid, grouped by cell (row by row), in index order within a cell.
     const std::vector<std::uint32_t>& sorted() const { return sorted_; }
+    /// Rows of cells (along y); row r's particles are sorted()[rowBegin(r) .. rowBegin(r + 1)).
+    int rows() const { return ny_; }
+    std::uint32_t rowBegin(int row) const { return start_[static_cast<std::size_t>(row) * nx_]; }
 
 private:
     int cellX(double px) const {

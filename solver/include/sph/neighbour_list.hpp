@@ -51,6 +51,14 @@ public:
     /// Particle i's neighbours, in the order forEach visits them: list(i)[0 .. count(i)).
     const std::uint32_t* list(std::size_t i) const { return first_[i]; }
     std::size_t count(std::size_t i) const { return count_[i]; }
+    /// Where particle i's forward neighbours begin: list(i)[forwardBegin(i) .. count(i)) are
+    /// those after i in the grid's order (a list is in that order), each pair (i, j) is there
+    /// once, in the list of whichever of the two comes first. They lie in i's row of cells or
+    /// the next (grid().rowBegin).
+    std::size_t forwardBegin(std::size_t i) const { return forward_[i]; }
+    /// Each particle's place in the grid's order at the last build: grid().sorted()[ranks()[i]]
+    /// = i for a particle in the grid, 0 for a skipped one.
+    const std::vector<std::uint32_t>& ranks() const { return rank_; }
 
     /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
     /// radius up to radius + skin / 2 around current positions while the list is valid.
@@ -92,10 +100,12 @@ private:
     NeighbourGrid grid_;
     /// The lists live in one buffer per building thread (each holds a contiguous range of
     /// particles); particle i's are first_[i][0 .. count_[i]). No copy into one array: the
-    /// buffers are the list, so it costs its entries once (4 bytes each) plus 12 per particle.
+    /// buffers are the list, so it costs its entries once (4 bytes each) plus 20 per particle.
     std::vector<std::vector<std::uint32_t>> parts_;
     std::vector<const std::uint32_t*> first_;
-    std::vector<std::uint32_t> count_;
+    std::vector<std::uint32_t> count_, forward_;
+    /// The particles' places in the grid's order at the last build (rank_[sorted()[k]] = k).
+    std::vector<std::uint32_t> rank_;
     /// The positions at the last build, in grid order (xs_[k] = x[grid_.sorted()[k]]): the
     /// build's searches read them as runs of consecutive values, and update() compares them
     /// with the current positions.

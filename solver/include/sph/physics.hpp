@@ -90,6 +90,21 @@ struct FluidPair {
     double uDotGradW() const { return uDotR() * F; }
 };
 
+/// The pair (j, i) of the pair (i, j): r_ji = -r_ij, u_ji = -u_ij (exact negations), the
+/// densities exchanged; `inv_rho_i` = 1 / rho_i. The pair terms on it are j's terms from i, the
+/// same bits as on the pair formed from j's side (F and u_ij . r_ij are the same for both).
+inline FluidPair reversedPair(const FluidPair& p, double inv_rho_i) {
+    return {.dx = -p.dx,
+            .dy = -p.dy,
+            .r2 = p.r2,
+            .F = p.F,
+            .du = -p.du,
+            .dv = -p.dv,
+            .rho_i = p.rho_j,
+            .rho_j = p.rho_i,
+            .inv_rho_j = inv_rho_i};
+}
+
 /// Kernel gradient factor F = W'(r) / r (1/m^4) of the M4 spline, eq. (4), or the Wendland
 /// kernel. W'(r) vanishes linearly at r = 0, so F stays finite as r -> 0; two coinciding
 /// particles (r == 0) have no direction and get F = 0, hence no pair force.
