@@ -84,6 +84,35 @@ void Simulation::moveBodies(double t) {
     }
 }
 
+Simulation::Maxima Simulation::stepMaxima(std::size_t begin, std::size_t end) const {
+    // Four at a time, a lost particle's values and a NaN (which std::max one at a time passes
+    // over) as 0, without a branch: the compiler vectorises it.
+    const std::uint8_t* lost = state_.lost.data();
+    const double *u = state_.u.data(), *v = state_.v.data();
+    const double *ax = rates_.ax.data(), *ay = rates_.ay.data();
+    const auto one = [&](std::size_t i, double& um, double& am) {
+        const double uu = u[i] * u[i] + v[i] * v[i], aa = ax[i] * ax[i] + ay[i] * ay[i];
+        um = !lost[i] && uu >= 0.0 ? uu : 0.0; // NaN: 0
+        am = !lost[i] && aa >= 0.0 ? aa : 0.0;
+    };
+    double umax2 = 0, amax2 = 0;
+    std::size_t i = begin;
+    for (; i + 4 <= end; i += 4) {
+        double um[4], am[4];
+        for (std::size_t l = 0; l < 4; ++l)
+            one(i + l, um[l], am[l]);
+        umax2 = std::max(umax2, std::max(std::max(um[0], um[1]), std::max(um[2], um[3])));
+        amax2 = std::max(amax2, std::max(std::max(am[0], am[1]), std::max(am[2], am[3])));
+    }
+    for (; i < end; ++i) {
+        double um = 0, am = 0;
+        one(i, um, am);
+        umax2 = std::max(umax2, um);
+        amax2 = std::max(amax2, am);
+    }
+    return {umax2, amax2};
+}
+
 double Simulation::allowedDt(StepLimit* limit) const {
     if (!cfg_.time.adaptive) {
         if (limit)
@@ -92,42 +121,17 @@ double Simulation::allowedDt(StepLimit* limit) const {
     }
     const double h = cfg_.h();
     // Maxima of values >= 0, the same whatever the threads' shares and in whatever order they
-    // are taken. Four at a time, a lost particle's values and a NaN (which std::max one at a
-    // time passes over) as 0, without a branch: the compiler vectorises it.
-    double umax2 = 0, amax2 = 0;
-    const std::size_t n = state_.n_fluid;
-    const std::uint8_t* lost = state_.lost.data();
-    const double *u = state_.u.data(), *v = state_.v.data();
-    const double *ax = rates_.ax.data(), *ay = rates_.ay.data();
-    using Maxima = std::array<double, 2>;
-    const Maxima quads = reduceOverRanges(
-        n / 4, Maxima{0.0, 0.0},
-        [&](std::size_t begin, std::size_t end) {
-            double um2 = 0, am2 = 0;
-            for (std::size_t q = begin; q < end; ++q) {
-                double um[4], am[4];
-                for (std::size_t l = 0; l < 4; ++l) {
-                    const std::size_t i = q * 4 + l;
-                    const double uu = u[i] * u[i] + v[i] * v[i], aa = ax[i] * ax[i] + ay[i] * ay[i];
-                    um[l] = !lost[i] && uu >= 0.0 ? uu : 0.0; // NaN: 0
-                    am[l] = !lost[i] && aa >= 0.0 ? aa : 0.0;
-                }
-                um2 = std::max(um2, std::max(std::max(um[0], um[1]), std::max(um[2], um[3])));
-                am2 = std::max(am2, std::max(std::max(am[0], am[1]), std::max(am[2], am[3])));
-            }
-            return Maxima{um2, am2};
-        },
-        [](Maxima a, Maxima b) {
-            return Maxima{std::max(a[0], b[0]), std::max(a[1], b[1])};
-        },
-        minItemsFor(n));
-    umax2 = quads[0];
-    amax2 = quads[1];
-    for (std::size_t i = n / 4 * 4; i < n; ++i)
-        if (!lost[i]) {
-            umax2 = std::max(umax2, u[i] * u[i] + v[i] * v[i]);
-            amax2 = std::max(amax2, ax[i] * ax[i] + ay[i] * ay[i]);
-        }
+    // are taken: those the last step's kick took when nothing has changed the state since.
+    const Maxima m =
+        maxima_valid_
+            ? maxima_
+            : reduceOverRanges(
+                  state_.n_fluid, Maxima{0.0, 0.0},
+                  [&](std::size_t begin, std::size_t end) { return stepMaxima(begin, end); },
+                  [](Maxima a, Maxima b) {
+                      return Maxima{std::max(a[0], b[0]), std::max(a[1], b[1])};
+                  });
+    const double umax2 = m[0], amax2 = m[1];
     double dt = cfg_.time.cfl * h / (cfg_.physics.c0 + std::sqrt(umax2));
     StepLimit lim = StepLimit::Cfl;
     if (amax2 > 0) {
@@ -211,15 +215,31 @@ void Simulation::step(double t_limit) {
                                            "criterion) is far too small",
                                            kMaxSteps, time_, dt, stepLimitName(lim)));
     const double t_new = lands ? t_limit : time_ + dt;
+    maxima_valid_ = false;
     // The guards' scan runs in the last stage's loop when nothing changes the fluid after it
-    // (Shepard, shifting); the first failing particle of any range, as an atomic minimum.
+    // (Shepard, shifting); the first failing particle of any range, as an atomic minimum. With
+    // leapfrog, whose last stage is followed by no rate evaluation, the same loop takes the next
+    // step size's maxima, which hold when the guards then change nothing.
     const bool scan_in_stage =
         !terms_.shifting && !(terms_.shepard && (steps_ + 1) % cfg_.physics.shepard_interval == 0);
+    const bool maxima_in_stage =
+        scan_in_stage && scheme == IntegratorType::Leapfrog && cfg_.time.adaptive;
     std::atomic<std::size_t> first_failing{state_.n_fluid};
+    std::atomic<double> umax2{0.0}, amax2{0.0};
+    const auto raise = [](std::atomic<double>& to, double v) {
+        double seen = to.load(std::memory_order_relaxed);
+        while (v > seen && !to.compare_exchange_weak(seen, v)) {
+        }
+    };
     const auto scan = [&](std::size_t begin, std::size_t end) {
         const std::size_t i = firstFailing(begin, end);
         std::size_t seen = first_failing.load(std::memory_order_relaxed);
         while (i < seen && !first_failing.compare_exchange_weak(seen, i)) {
+        }
+        if (maxima_in_stage) {
+            const Maxima m = stepMaxima(begin, end);
+            raise(umax2, m[0]);
+            raise(amax2, m[1]);
         }
     };
     for (int stage = 0; stage < kIntegratorStages; ++stage) {
@@ -267,9 +287,14 @@ void Simulation::step(double t_limit) {
         PhaseTimer t(&times_, PhaseTimes::Guards);
         checkGuards(scan_in_stage ? first_failing.load() : kScanHere);
     }
+    if (maxima_in_stage && first_failing.load() == state_.n_fluid) {
+        maxima_ = {umax2.load(), amax2.load()};
+        maxima_valid_ = true;
+    }
 }
 
 void Simulation::dampVelocities(double tau) {
+    maxima_valid_ = false;
     const double damp = std::exp(-last_dt_ / tau);
     for (std::size_t i = 0; i < state_.n_fluid; ++i) {
         state_.u[i] *= damp;
@@ -278,6 +303,7 @@ void Simulation::dampVelocities(double tau) {
 }
 
 void Simulation::finishRelaxation(bool relaxed) {
+    maxima_valid_ = false;
     const std::size_t nf = state_.n_fluid;
     if (relaxed) {
         relax_steps_ = steps_;
@@ -470,6 +496,7 @@ SimulationState Simulation::state() const {
 }
 
 void Simulation::restore(const SimulationState& st) {
+    maxima_valid_ = false;
     if (st.particles.size() != state_.size() || st.particles.n_fluid != state_.n_fluid)
         throw IoError(fmt::format("the checkpoint holds {} particles ({} fluid), the case {} ({}): "
                                   "it belongs to another case or resolution",

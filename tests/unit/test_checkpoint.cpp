@@ -57,6 +57,24 @@ TEST(Checkpoint, RestoredRunContinuesBitwise) {
     EXPECT_EQ(whole.simulation().steps(), second.simulation().steps());
 }
 
+// After a leapfrog step the next step size comes from the maxima the step's kick took; a
+// simulation restored from that state computes them afresh from its particles and rates: the
+// same step, to the bit, limited by the same criterion.
+TEST(Checkpoint, RestoredStepSizeIsTheSteppedOne) {
+    const sph::Scene sc = smallDam(0.05);
+    sph::run::Driver first(sc);
+    first.run();
+    sph::Scene taken_sc = smallDam(0.1);
+    sph::run::Driver second(taken_sc, std::move(taken_sc.particles));
+    second.resumeFrom(first.simulation().state());
+    sph::StepLimit stepped = sph::StepLimit::Fixed, restored = sph::StepLimit::Fixed;
+    const double dt = first.simulation().allowedDt(&stepped);
+    const double dt_restored = second.simulation().allowedDt(&restored);
+    EXPECT_EQ(std::memcmp(&dt, &dt_restored, sizeof dt), 0) << dt << " " << dt_restored;
+    EXPECT_EQ(stepped, restored);
+    EXPECT_NE(stepped, sph::StepLimit::Fixed);
+}
+
 TEST(Checkpoint, DamagedFilesAreRefused) {
     const fs::path file = fs::temp_directory_path() / "sph_checkpoint_bad.sphchk";
     EXPECT_THROW(sph::run::readCheckpoint(file.string() + ".missing"), sph::IoError);

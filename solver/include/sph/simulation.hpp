@@ -139,6 +139,14 @@ private:
     /// particle), or from kScanHere: after that scan.
     void checkGuards(std::size_t first);
     static constexpr std::size_t kScanHere = std::numeric_limits<std::size_t>::max();
+    /// The largest squared speed and acceleration of the fluid particles [begin, end) in the
+    /// flow (allowedDt's maxima; a NaN as 0).
+    using Maxima = std::array<double, 2>;
+    Maxima stepMaxima(std::size_t begin, std::size_t end) const;
+    /// allowedDt's maxima as the last step's kick took them, while valid: nothing has changed
+    /// the particles or the rates since.
+    Maxima maxima_{};
+    bool maxima_valid_ = false;
     /// The first fluid particle of [begin, end) that fails a guard, or n_fluid for none.
     std::size_t firstFailing(std::size_t begin, std::size_t end) const;
     /// Why a step of `dt` (limited by `lim`) cannot advance time(), and what to change.
