@@ -19,13 +19,17 @@ constexpr std::size_t kChunk = 128;
 
 /// Runs f(begin, end) over [0, n) in chunks of kChunk, each chunk given to the next free thread
 /// (the wall particles away from the water have no work, so equal shares would not balance).
+/// One team (detail::team counts its threads' waits), the chunks shared by `omp for` without
+/// a barrier of its own, so that a thread's wait for the others is the team's.
 template <class F> void forChunks(std::size_t n, F&& f) {
     const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
-#pragma omp parallel for schedule(dynamic)
-    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-        const auto begin = static_cast<std::size_t>(c) * kChunk;
-        f(begin, std::min(n, begin + kChunk));
-    }
+    detail::team(true, [&](std::size_t, std::size_t) {
+#pragma omp for schedule(dynamic) nowait
+        for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+            const auto begin = static_cast<std::size_t>(c) * kChunk;
+            f(begin, std::min(n, begin + kChunk));
+        }
+    });
 }
 
 /// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0. Returns
