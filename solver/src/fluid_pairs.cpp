@@ -47,7 +47,7 @@ struct PairSums {
 
 /// Fluid-fluid pair sums of the particles sorted[k_begin .. k_end) (one row of grid cells), in
 /// the grid's order, each pair once: particle i walks its forward neighbours j (those after it
-/// in the grid's order, NeighbourList::forwardBegin), adds the pair's terms of physics.hpp
+/// in the grid's order: its NeighbourList), adds the pair's terms of physics.hpp
 /// (continuity eq. 1, momentum eq. 2/8 with artificial viscosity, density diffusion, energy
 /// eq. 3, XSPH) to its own sums and j's terms from i to j's entries of `out`, then its own
 /// sums to its entries. Momentum and XSPH are antisymmetric (j's term is minus i's, exactly),
@@ -77,7 +77,7 @@ SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
         double ax = 0, ay = 0, div = 0, diff = 0, visc_heat = 0, xs_u = 0, xs_v = 0;
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
-        for (std::size_t e = nbrs.forwardBegin(i); e < count; ++e) {
+        for (std::size_t e = 0; e < count; ++e) {
             const std::uint32_t j = list[e];
             const double dx = xi - x[j], dy = yi - y[j];
             const double r2 = dx * dx + dy * dy;
@@ -248,7 +248,7 @@ fluidRowAvx2(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* so
         __m256d ax = zero, ay = zero, div = zero, diff = zero;
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
-        for (std::size_t e = nbrs.forwardBegin(i); e < count; e += 4) { // on into the padding
+        for (std::size_t e = 0; e < count; e += 4) { // on into the padding
             const std::uint32_t* j = list + e;
             const std::uint32_t q0 = rank[j[0]], q1 = rank[j[1]], q2 = rank[j[2]], q3 = rank[j[3]];
             __m256d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j, unused;

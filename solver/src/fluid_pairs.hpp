@@ -18,10 +18,10 @@ static_assert(kPairBlock % kPairVector == 0 && kPairVector <= NeighbourList::kLi
 
 /// Writes every fluid particle's rates into `out` (sized for them): the fluid pairs' sums plus
 /// gravity, the terms of `terms` only; zero for a lost particle. Each pair is evaluated once
-/// (NeighbourList::forwardBegin) and its terms added to both particles, in an order fixed by
-/// the positions: the same bits for any thread count. `p_over_rho2` and `inv_rho` are P/rho^2
-/// and 1/rho of every fluid particle. With the default terms (energy and XSPH off) on a CPU with
-/// AVX2 the loop written in AVX2 intrinsics runs: the same pair terms, summed in another order
+/// (over the forward lists of NeighbourList) and its terms added to both particles, in an order
+/// fixed by the positions: the same bits for any thread count. `p_over_rho2` and `inv_rho` are
+/// P/rho^2 and 1/rho of every fluid particle. With the default terms (energy and XSPH off) on a CPU
+/// with AVX2 the loop written in AVX2 intrinsics runs: the same pair terms, summed in another order
 /// than the portable loop's (other bits in the last places).
 void fluidPairRates(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
                     const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,

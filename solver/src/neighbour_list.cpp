@@ -152,7 +152,6 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
     xs_.resize(grid_.sorted().size());
     ys_.resize(grid_.sorted().size());
     count_.assign(n, 0);
-    forward_.assign(n, 0);
     first_.resize(n);
     rank_.assign(n, 0);
     double* __restrict xs = xs_.data();
@@ -191,7 +190,7 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
                 if (skip && skip[i])
                     continue;
                 const double xi = x[i], yi = y[i];
-                grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
+                grid_.forEachForwardRun(xi, yi, rank[i], [&](std::uint32_t b, std::uint32_t e) {
                     if (scratch.size() < e - b + kSearchOverwrite)
                         scratch.resize(e - b + kSearchOverwrite);
                     want += searchRun(xi, yi, static_cast<std::uint32_t>(i), xs, ys, sorted, b, e,
@@ -213,9 +212,8 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             std::uint32_t* out = part.data() + used;
             std::size_t c = 0;
             const auto self = static_cast<std::uint32_t>(i);
-            const std::uint32_t at = rank[i];
             // (The same test, on the same values, as a search through x, y.)
-            grid_.forEachCandidateRun(xi, yi, [&](std::uint32_t b, std::uint32_t e) {
+            grid_.forEachForwardRun(xi, yi, rank[i], [&](std::uint32_t b, std::uint32_t e) {
                 // Room for every candidate of the run (the first build's count is exact: it
                 // needs no check).
                 static_assert(kSearchOverwrite <= kListPadding);
@@ -224,16 +222,7 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
                     part.resize(std::max(part.size() + part.size() / 2, need));
                     out = part.data() + used;
                 }
-                const std::size_t c0 = c;
                 c = searchRun(xi, yi, self, xs, ys, sorted, b, e, reach2, out, c);
-                if (b <= at && at < e) {
-                    // The run of i's own cell row: its entries before i end where the ranks
-                    // pass i's (they increase along the run).
-                    forward_[i] = static_cast<std::uint32_t>(
-                        std::partition_point(out + c0, out + c,
-                                             [&](std::uint32_t j) { return rank[j] < at; }) -
-                        out);
-                }
             });
             count_[i] = static_cast<std::uint32_t>(c);
             used += c;
@@ -255,7 +244,34 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
     radius_ = radius;
     skin_ = skin;
     valid_ = true;
+    full_valid_ = false;
     ++builds_;
+}
+
+const NeighbourList::Full& NeighbourList::full() const {
+    if (full_valid_)
+        return full_;
+    // Particle j's entries: the particles i whose forward lists hold j, walked in the grid's
+    // order (so in that order, and all placed before j is reached), then j's forward list.
+    const std::size_t n = valid_ ? n_ : 0;
+    std::vector<std::size_t>& begin = full_.begin_;
+    begin.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        begin[i + 1] += count_[i];
+        for (std::size_t k = 0; k < count_[i]; ++k)
+            ++begin[first_[i][k] + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        begin[i + 1] += begin[i];
+    full_.entries_.resize(begin[n]);
+    std::vector<std::size_t> fill(begin.begin(), begin.end() - 1);
+    for (const std::uint32_t i : grid_.sorted()) {
+        for (std::size_t k = 0; k < count_[i]; ++k)
+            full_.entries_[fill[first_[i][k]]++] = i;
+        std::copy_n(first_[i], count_[i], full_.entries_.begin() + fill[i]);
+    }
+    full_valid_ = true;
+    return full_;
 }
 
 } // namespace sph

@@ -9,7 +9,7 @@ namespace sph {
 namespace {
 
 template <class Kernel>
-void shepardFilter(ParticleSet& s, const SolverConfig& cfg, const NeighbourList& nbrs,
+void shepardFilter(ParticleSet& s, const SolverConfig& cfg, const NeighbourList::Full& nbrs,
                    std::vector<double>& out) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support(), w0 = k.W(0.0);
@@ -42,9 +42,9 @@ void shepardFilter(ParticleSet& s, const SolverConfig& cfg, const NeighbourList&
 
 void RateEvaluator::shepard(ParticleSet& s) {
     if (cfg_.physics.kernel == KernelType::CubicSpline)
-        shepardFilter<CubicSplineKernel>(s, cfg_, fluid_list_, scratch_);
+        shepardFilter<CubicSplineKernel>(s, cfg_, fluid_list_.full(), scratch_);
     else
-        shepardFilter<WendlandC2Kernel>(s, cfg_, fluid_list_, scratch_);
+        shepardFilter<WendlandC2Kernel>(s, cfg_, fluid_list_.full(), scratch_);
 }
 
 } // namespace sph

@@ -16,7 +16,7 @@ namespace {
 /// matrix L^-1 = [[a, b], [b, c]] = -sum_j F r_ij r_ij^T V_j, its smallest eigenvalue lambda, and
 /// the shifting gradient g = sum_j [1 + R (W_ij / W(dx))^4] F r_ij V_j.
 template <class Kernel>
-void shiftingSums(const ParticleSet& s, const SolverConfig& cfg, const NeighbourList& nbrs,
+void shiftingSums(const ParticleSet& s, const SolverConfig& cfg, const NeighbourList::Full& nbrs,
                   const NeighbourGrid& wall_grid, const std::vector<double>& volume,
                   std::vector<std::uint8_t>& near_wall, std::vector<double>& lambda,
                   std::vector<double> (&linv)[3], std::vector<double>& gx,
@@ -65,7 +65,7 @@ void shiftingSums(const ParticleSet& s, const SolverConfig& cfg, const Neighbour
 /// (renormalised by L_i), then the free-surface rule and the limit (shiftDisplacement).
 template <class Kernel>
 void shiftingDisplacements(const ParticleSet& s, const SolverConfig& cfg, double dt,
-                           const NeighbourList& nbrs, const std::vector<double>& volume,
+                           const NeighbourList::Full& nbrs, const std::vector<double>& volume,
                            const std::vector<std::uint8_t>& near_wall,
                            const std::vector<double>& lambda, const std::vector<double> (&linv)[3],
                            const std::vector<double>& gx, const std::vector<double>& gy,
@@ -137,15 +137,16 @@ void Shifter::apply(ParticleSet& s, double dt, const NeighbourList& nbrs,
 #pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::ptrdiff_t ii = 0; ii < n; ++ii)
         volume_[static_cast<std::size_t>(ii)] = m / s.rho[static_cast<std::size_t>(ii)];
+    const NeighbourList::Full& full = nbrs.full(); // before the parallel loops
     if (cfg_.physics.kernel == KernelType::CubicSpline) {
-        shiftingSums<CubicSplineKernel>(s, cfg_, nbrs, wall_grid, volume_, near_wall_, lambda_,
+        shiftingSums<CubicSplineKernel>(s, cfg_, full, wall_grid, volume_, near_wall_, lambda_,
                                         linv_, gx_, gy_);
-        shiftingDisplacements<CubicSplineKernel>(s, cfg_, dt, nbrs, volume_, near_wall_, lambda_,
+        shiftingDisplacements<CubicSplineKernel>(s, cfg_, dt, full, volume_, near_wall_, lambda_,
                                                  linv_, gx_, gy_, dx_, dy_);
     } else {
-        shiftingSums<WendlandC2Kernel>(s, cfg_, nbrs, wall_grid, volume_, near_wall_, lambda_,
+        shiftingSums<WendlandC2Kernel>(s, cfg_, full, wall_grid, volume_, near_wall_, lambda_,
                                        linv_, gx_, gy_);
-        shiftingDisplacements<WendlandC2Kernel>(s, cfg_, dt, nbrs, volume_, near_wall_, lambda_,
+        shiftingDisplacements<WendlandC2Kernel>(s, cfg_, dt, full, volume_, near_wall_, lambda_,
                                                 linv_, gx_, gy_, dx_, dy_);
     }
     // The move, after every shift is known (the sums read the neighbours' old positions).

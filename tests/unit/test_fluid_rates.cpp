@@ -121,7 +121,7 @@ Direct listOrderSums(const sph::ParticleSet& s, const sph::SolverConfig& cfg,
         Direct a_sum(1); // sums of |term|
         double a_div = 0, a_diff = 0;
         std::size_t terms = 0;
-        nbrs.forEach(i, [&](std::size_t j) {
+        nbrs.full().forEach(i, [&](std::size_t j) {
             const double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
             const double r2 = dx * dx + dy * dy;
             if (!(r2 < support2))
@@ -238,7 +238,7 @@ template <class Kernel> void checkAgainstDirectSums(sph::KernelType kernel, bool
         // The lists hold pairs beyond the support, which the sums must leave out.
         std::size_t beyond = 0;
         for (std::size_t i = 0; i < s.n_fluid; ++i)
-            ev.fluidNeighbours().forEach(i, [&](std::size_t j) {
+            ev.fluidNeighbours().full().forEach(i, [&](std::size_t j) {
                 beyond += std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]) >= 2.0 * h;
             });
         ASSERT_GT(beyond, 100u);

@@ -135,7 +135,7 @@ TEST(NeighbourList, CoversEveryPairWhileValid) {
             << "round " << round;
         for (std::size_t i = 0; i < n; ++i) {
             std::set<std::size_t> in_list;
-            list.forEach(i, [&](std::size_t j) {
+            list.full().forEach(i, [&](std::size_t j) {
                 if (std::hypot(x[i] - x[j], y[i] - y[j]) < radius)
                     in_list.insert(j);
             });
@@ -150,9 +150,9 @@ TEST(NeighbourList, CoversEveryPairWhileValid) {
 // The sums over a list are taken in its order, so the order is part of the results' bits: a
 // particle's list must be its grid candidates within reach, in the grid's order (reference: the
 // grid walked one candidate at a time with the same test, dx^2 + dy^2 < (radius + skin)^2),
-// whatever the thread count and with skipped particles; its forward part (forwardBegin) must
-// hold exactly the neighbours after the particle in the grid's order; and a list restored from
-// state() must be the same list.
+// whatever the thread count and with skipped particles (the full lists, full()); the forward
+// lists (list(i)) must hold exactly the neighbours after the particle in the grid's order; and a
+// list restored from state() must be the same list.
 TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> ux(0.0, 1.0), uy(0.0, 0.5);
@@ -172,7 +172,7 @@ TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
     std::size_t entries = 0;
     for (std::size_t i = 0; i < n; ++i) {
         std::vector<std::size_t> got;
-        list.forEach(i, [&](std::size_t j) { got.push_back(j); });
+        list.full().forEach(i, [&](std::size_t j) { got.push_back(j); });
         ASSERT_EQ(got,
                   skip[i] ? std::vector<std::size_t>{} : gridWithin(list.grid(), x, y, i, reach2))
             << "particle " << i;
@@ -180,30 +180,23 @@ TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
     }
     EXPECT_GT(entries, 10 * n); // about 18 within reach per particle: the test is not empty
 
-    // forwardBegin: the entries before it come before i in the grid's order, those from it on
-    // after i (the grid's order, sorted(), walked to find each particle's place).
+    // The forward lists: each entry after i in the grid's order (the grid's order, sorted(),
+    // walked to find each particle's place), and (with the full lists above) each pair once.
     std::vector<std::size_t> place(n, n);
     for (std::size_t k = 0; k < list.grid().sorted().size(); ++k)
         place[list.grid().sorted()[k]] = k;
     std::size_t forward = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        if (skip[i])
-            continue;
-        ASSERT_LE(list.forwardBegin(i), list.count(i)) << "particle " << i;
         for (std::size_t k = 0; k < list.count(i); ++k)
-            ASSERT_EQ(place[list.list(i)[k]] > place[i], k >= list.forwardBegin(i))
-                << "particle " << i << ", entry " << k;
-        forward += list.count(i) - list.forwardBegin(i);
+            ASSERT_GT(place[list.list(i)[k]], place[i]) << "particle " << i << ", entry " << k;
+        forward += list.count(i);
     }
-    EXPECT_EQ(2 * forward, entries); // each pair once forward
+    EXPECT_EQ(2 * forward, entries);
 
     sph::NeighbourList restored;
     restored.restore(list.state(), radius, skin, box);
     for (std::size_t i = 0; i < n; ++i) {
         ASSERT_EQ(restored.count(i), list.count(i)) << "particle " << i;
-        if (!skip[i]) {
-            ASSERT_EQ(restored.forwardBegin(i), list.forwardBegin(i)) << "particle " << i;
-        }
         for (std::size_t k = 0; k < list.count(i); ++k)
             ASSERT_EQ(restored.list(i)[k], list.list(i)[k]) << "particle " << i << ", entry " << k;
     }
@@ -234,14 +227,14 @@ TEST(NeighbourList, HoldsItsEntriesWithLittleSlack) {
     auto expectExact = [&](const sph::NeighbourList& list) {
         for (std::size_t i = 0; i < n; ++i) {
             std::vector<std::size_t> got;
-            list.forEach(i, [&](std::size_t j) { got.push_back(j); });
+            list.full().forEach(i, [&](std::size_t j) { got.push_back(j); });
             ASSERT_EQ(got, gridWithin(list.grid(), x, y, i, reach2)) << "particle " << i;
         }
     };
     sph::NeighbourList list;
     list.build(x.data(), y.data(), n, nullptr, 0, radius, skin, box);
     const std::size_t first = entriesOf(list);
-    ASSERT_GT(first, 10 * n);
+    ASSERT_GT(first, 5 * n); // about 8 forward neighbours a particle
     // Each building thread's buffer: its lists, one entry a search may write past them, the
     // padding.
     const std::size_t per_buffer = 1 + sph::NeighbourList::kListPadding;
@@ -270,7 +263,7 @@ TEST(NeighbourList, DroppingAParticleRebuilds) {
     skip[1] = 1;
     EXPECT_TRUE(list.update(x.data(), y.data(), 3, skip.data(), 1, 0.05, 0.01, {0, 0, 1, 1}));
     std::vector<std::size_t> seen;
-    list.forEach(0, [&](std::size_t j) { seen.push_back(j); });
+    list.full().forEach(0, [&](std::size_t j) { seen.push_back(j); });
     EXPECT_EQ(seen, (std::vector<std::size_t>{2}));
 }
 

@@ -55,6 +55,21 @@ public:
             f(start_[row + x_lo], start_[row + x_hi + 1]);
         }
     }
+    /// The candidates after the particle of place `rank` in sorted() (at (px, py), in the grid),
+    /// as runs of the grid order: the rest of its own row of the 3x3 block from the next place
+    /// on, then the row above. Every candidate before it comes in the runs of the particles
+    /// before it, so each pair is in one run of one of the two.
+    template <class F>
+    void forEachForwardRun(double px, double py, std::uint32_t rank, F&& f) const {
+        const int cx = cellX(px), cy = cellY(py);
+        const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
+        const std::size_t row = static_cast<std::size_t>(cy) * nx_;
+        f(rank + 1, start_[row + x_hi + 1]);
+        if (cy + 1 < ny_) {
+            const std::size_t next = row + nx_;
+            f(start_[next + x_lo], start_[next + x_hi + 1]);
+        }
+    }
     /// How many candidates forEachCandidate(px, py, f) visits: the room a search around the
     /// point needs.
     std::size_t candidateCount(double px, double py) const {

@@ -1,6 +1,7 @@
 #pragma once
 // Verlet neighbour list over a cell grid: for each particle, the others within radius + skin at
-// the time of the last build, in grid order. It stays valid until some particle has moved more
+// the time of the last build that come after it in grid order (each pair once; full() has both
+// ways). It stays valid until some particle has moved more
 // than skin / 2 (then no pair can have come within `radius` unseen) or a particle has been
 // dropped; update() rebuilds only then. The pair loops then walk a short list that is mostly
 // within range instead of nine cells that mostly are not.
@@ -39,26 +40,38 @@ public:
     bool update(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                 std::size_t skipped, double radius, double skin, const Bounds& box);
 
-    template <class F> void forEach(std::size_t i, F&& f) const {
-        const std::uint32_t* list = first_[i];
-        for (std::uint32_t k = 0; k < count_[i]; ++k)
-            f(static_cast<std::size_t>(list[k]));
-    }
     /// Entries past the end of a list that may be read: list(i)[count(i) .. count(i) +
     /// kListPadding) are valid particle indices (the next particle's list, or particle 0), so a
     /// vector loop may run a whole vector past the end and ignore what it read there.
     static constexpr std::size_t kListPadding = 16;
-    /// Particle i's neighbours, in the order forEach visits them: list(i)[0 .. count(i)).
+    /// Particle i's forward neighbours, list(i)[0 .. count(i)): those after it in the grid's
+    /// order, in that order. Each pair is in the list of whichever of the two comes first; a
+    /// forward neighbour lies in i's row of cells or the next (grid().rowBegin).
     const std::uint32_t* list(std::size_t i) const { return first_[i]; }
     std::size_t count(std::size_t i) const { return count_[i]; }
-    /// Where particle i's forward neighbours begin: list(i)[forwardBegin(i) .. count(i)) are
-    /// those after i in the grid's order (a list is in that order), each pair (i, j) is there
-    /// once, in the list of whichever of the two comes first. They lie in i's row of cells or
-    /// the next (grid().rowBegin).
-    std::size_t forwardBegin(std::size_t i) const { return forward_[i]; }
     /// Each particle's place in the grid's order at the last build: grid().sorted()[ranks()[i]]
     /// = i for a particle in the grid, 0 for a skipped one.
     const std::vector<std::uint32_t>& ranks() const { return rank_; }
+
+    /// Every particle's neighbours both ways: those before it in the grid's order, then its
+    /// forward ones, each in the grid's order (the list a search of the 3x3 cells gives).
+    class Full {
+    public:
+        template <class F> void forEach(std::size_t i, F&& f) const {
+            for (std::size_t k = begin_[i]; k < begin_[i + 1]; ++k)
+                f(static_cast<std::size_t>(entries_[k]));
+        }
+        std::size_t count(std::size_t i) const { return begin_[i + 1] - begin_[i]; }
+
+    private:
+        friend class NeighbourList;
+        std::vector<std::size_t> begin_;
+        std::vector<std::uint32_t> entries_;
+    };
+    /// The full lists, made from the forward ones at the first call after a build (twice the
+    /// entries: only the passes that need them, Shepard and shifting, pay for them). Not to be
+    /// called from threads running at once.
+    const Full& full() const;
 
     /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
     /// radius up to radius + skin / 2 around current positions while the list is valid.
@@ -71,7 +84,8 @@ public:
     const std::vector<double>& gridY() const { return ys_; }
     std::size_t builds() const { return builds_; }
     /// List entries the buffers hold room for (their capacity; 4 bytes each): the entries of
-    /// all lists, plus the padding, plus the slack kept for the next build.
+    /// all forward lists, plus the padding, plus the slack kept for the next build (the full
+    /// lists not counted).
     std::size_t heldEntries() const {
         std::size_t held = 0;
         for (const auto& part : parts_)
@@ -100,10 +114,10 @@ private:
     NeighbourGrid grid_;
     /// The lists live in one buffer per building thread (each holds a contiguous range of
     /// particles); particle i's are first_[i][0 .. count_[i]). No copy into one array: the
-    /// buffers are the list, so it costs its entries once (4 bytes each) plus 20 per particle.
+    /// buffers are the list, so it costs its entries once (4 bytes each) plus 16 per particle.
     std::vector<std::vector<std::uint32_t>> parts_;
     std::vector<const std::uint32_t*> first_;
-    std::vector<std::uint32_t> count_, forward_;
+    std::vector<std::uint32_t> count_;
     /// The particles' places in the grid's order at the last build (rank_[sorted()[k]] = k).
     std::vector<std::uint32_t> rank_;
     /// The positions at the last build, in grid order (xs_[k] = x[grid_.sorted()[k]]): the
@@ -114,6 +128,8 @@ private:
     std::size_t n_ = 0, skipped_ = 0, builds_ = 0;
     double radius_ = 0, skin_ = 0;
     bool valid_ = false;
+    mutable Full full_;
+    mutable bool full_valid_ = false;
 };
 
 } // namespace sph
