@@ -10,18 +10,46 @@
 set -uo pipefail
 EXE=$1 PROBE=$2 CASE=$3 OUT=$4
 rm -rf "$OUT" && mkdir -p "$OUT"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# On failure, the evidence goes with the message (ctest --output-on-failure prints it): every
+# run.json, the interrupted parts' copies and the captured stderr.
+fail() {
+    echo "FAIL: $*" >&2
+    for f in "$OUT"/*/run.json "$OUT"/*_part.json "$OUT"/*.err; do
+        [ -f "$f" ] && { echo "--- $f" >&2; cat "$f" >&2; }
+    done
+    exit 1
+}
 ARGS=(--set time.relax=0.1 --set time.end=0.3 -q -j 1)
 status() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['status'])" "$1/run.json"; }
-# Waits until metrics.csv has more than $2 rows (one every 0.01 s) (so the run is past t = 0 and, from 7 rows on, past
-# its first checkpoint at 0.05 s), then sends signal $3 to pid $4.
+# Waits while process $4 runs until metrics.csv has more than $2 rows (one every 0.01 s) (so the
+# run is past t = 0 and, from 7 rows on, past its first checkpoint at 0.05 s) and, when $5 is
+# given, until that file exists, then sends signal $3 to the process. A periodic checkpoint is
+# written by the output thread, which may be several frames behind the rows, so a SIGKILL waits
+# for the file itself. No time limit but ctest's: a loaded machine only makes this slower.
 signal_after_rows() {
-    local dir=$1 rows=$2 sig=$3 pid=$4
-    for _ in $(seq 600); do
-        [ -f "$dir/metrics.csv" ] && [ "$(wc -l < "$dir/metrics.csv")" -gt "$rows" ] && break
+    local dir=$1 rows=$2 sig=$3 pid=$4 file=${5:-}
+    while kill -0 "$pid" 2> /dev/null; do
+        [ -f "$dir/metrics.csv" ] && [ "$(wc -l < "$dir/metrics.csv")" -gt "$rows" ] &&
+            { [ -z "$file" ] || [ -e "$dir/$file" ]; } && break
         sleep 0.05
     done
-    kill "-$sig" "$pid"
+    kill "-$sig" "$pid" 2> /dev/null || true
+}
+# Runs the case into $1 in the background and stops it with signal $3 after $2 rows (arguments
+# after $3: the run's own); stderr in $1.err; sets rc. A signal that arrives after the run's last
+# step finds nothing to stop (the run completes, exit 0, as it should): then the run is done
+# again, signalled at half the rows, so that the checks below see an interrupted run.
+interrupt_run() {
+    local dir=$1 rows=$2 sig=$3 pid
+    shift 3
+    for _ in 1 2 3; do
+        "$EXE" run "$@" -o "$dir" 2> "$dir.err" & pid=$!
+        signal_after_rows "$dir" "$rows" "$sig" $pid; wait $pid; rc=$?
+        [ $rc = 0 ] && [ "$(status "$dir")" = completed ] || return 0
+        echo "note: $sig arrived after the last step of $dir; again at $((rows / 2)) rows" >&2
+        rows=$((rows / 2))
+        rm -rf "$dir"
+    done
 }
 same_as_whole() {
     local dir=$1 ref=${2:-$OUT/whole}
@@ -57,21 +85,47 @@ assert "pid" not in resumed and "interrupted_by" not in resumed
 PY
 }
 
-# The resumed run's times total the whole run: the wall time and each solver phase at least what
-# the interrupted part's run.json ($1) said (its solver stopped at the checkpoint, whose cost the
-# resume adds), the solver's sum more, and each phase's thread wait at least the part's. The output stages are not compared stage by stage: the
-# interrupted process's figure and the end of its movie come after the checkpoint and are made
-# again by the resumed run.
+# The resumed run's times total the whole run, compared with the interrupted part's checkpoint
+# ($1, copied before the resume; FORMATS.md, "Checkpoint"), whose cost the resume adds: its
+# run.json's wall_s more than the checkpoint's wall time (each process's times start before its
+# solver steps), each solver phase and each phase's thread wait at least the checkpoint's, the
+# solver's sum more. The interrupted process's own run.json ($2) agrees with its checkpoint on
+# the solver (it stopped stepping at the checkpoint) and its wall time is at least the
+# checkpoint's; it is not compared with the resumed run's wall time, since it holds what the
+# process did after its checkpoint (the queued frames, the end of its movie, its figure), made
+# again by the resumed run and counted once. For the same reason the output stages are not
+# compared stage by stage.
 totals_grow() {
-    python3 - "$1" "$2/run.json" <<'PY' || fail "$2: run.json's times are not the whole run's"
-import json, sys
-part, whole = (json.load(open(f)) for f in sys.argv[1:])
-assert whole["wall_s"] > part["wall_s"], (whole["wall_s"], part["wall_s"])
-assert sum(whole["solver_seconds"].values()) > sum(part["solver_seconds"].values())
-for k, v in part["solver_seconds"].items():
-    assert whole["solver_seconds"][k] >= v, (k, whole["solver_seconds"][k], v)
-for k, v in part["thread_wait_seconds"].items():
-    assert whole["thread_wait_seconds"][k] >= v, (k, whole["thread_wait_seconds"][k], v)
+    python3 - "$1" "$2" "$3/run.json" <<'PY' || fail "$3: run.json's times are not the whole run's"
+import json, struct, sys
+names = ("neighbours", "pressure", "fluid_forces", "boundary_force", "integrate", "guards",
+         "shepard", "shifting")
+b = open(sys.argv[1], "rb").read()
+assert b[:8] == b"SPHCHK03", b[:8]
+at = 16 + struct.unpack_from("<Q", b, 8)[0]
+def f64s(n):
+    global at
+    v = struct.unpack_from(f"<{n}d", b, at)
+    at += 8 * n
+    return v
+def counted():
+    global at
+    n = struct.unpack_from("<I", b, at)[0]
+    at += 4
+    return f64s(n)
+ck_wall = f64s(1)[0]
+ck_solver = dict(zip(names, counted(), strict=True))
+counted()  # output stages
+ck_wait = dict(zip(names, counted(), strict=True))
+part, whole = (json.load(open(f)) for f in sys.argv[2:])
+assert part["solver_seconds"] == ck_solver, (part["solver_seconds"], ck_solver)
+assert {k: part["thread_wait_seconds"][k] for k in names} == ck_wait, (part["thread_wait_seconds"], ck_wait)
+assert part["wall_s"] >= ck_wall, (part["wall_s"], ck_wall)
+assert whole["wall_s"] > ck_wall, (whole["wall_s"], ck_wall)
+assert sum(whole["solver_seconds"].values()) > sum(ck_solver.values())
+for k in names:
+    assert whole["solver_seconds"][k] >= ck_solver[k], (k, whole["solver_seconds"][k], ck_solver[k])
+    assert whole["thread_wait_seconds"][k] >= ck_wait[k], (k, whole["thread_wait_seconds"][k], ck_wait[k])
 PY
 }
 
@@ -80,8 +134,7 @@ frames=$(grep -c ',1,[01]$' "$OUT/whole/snapshots/index.csv")
 "$PROBE" "$OUT/whole/movie.mp4" | grep -q "^frames $frames " || fail "whole movie does not hold its $frames frames"
 
 # SIGINT: stops at the end of the step, movie finished, checkpoint, exit 130, then resume.
-"$EXE" run "$CASE" -o "$OUT/int" "${ARGS[@]}" 2> "$OUT/int.err" & pid=$!
-signal_after_rows "$OUT/int" 24 INT $pid; wait $pid; rc=$?
+interrupt_run "$OUT/int" 24 INT "$CASE" "${ARGS[@]}"
 [ $rc = 130 ] || fail "SIGINT: exit $rc, expected 130"
 [ "$(status "$OUT/int")" = interrupted ] || fail "SIGINT: run.json status $(status "$OUT/int")"
 grep -q 'continue with: sphmovie run --resume' "$OUT/int.err" || fail "no resume hint: $(cat "$OUT/int.err")"
@@ -92,23 +145,24 @@ grep -q 'continue with: sphmovie run --resume' "$OUT/int.err" || fail "no resume
 n=$(grep -c ',1,[01]$' "$OUT/int/snapshots/index.csv")
 "$PROBE" "$OUT/int/movie.mp4" | grep -q "^frames $n " || fail "interrupted movie does not play its $n frames"
 cp "$OUT/int/run.json" "$OUT/int_part.json"
+cp "$OUT/int/checkpoint.sphchk" "$OUT/int_part.sphchk"
 "$EXE" run --resume "$OUT/int" -q || fail "resume after SIGINT exit $?"
 same_as_whole "$OUT/int"
-totals_grow "$OUT/int_part.json" "$OUT/int"
+totals_grow "$OUT/int_part.sphchk" "$OUT/int_part.json" "$OUT/int"
 
 # SIGTERM: exit 143, resumable the same way.
-"$EXE" run "$CASE" -o "$OUT/term" "${ARGS[@]}" 2> /dev/null & pid=$!
-signal_after_rows "$OUT/term" 12 TERM $pid; wait $pid; rc=$?
+interrupt_run "$OUT/term" 12 TERM "$CASE" "${ARGS[@]}"
 [ $rc = 143 ] || fail "SIGTERM: exit $rc, expected 143"
 cp "$OUT/term/run.json" "$OUT/term_part.json"
+cp "$OUT/term/checkpoint.sphchk" "$OUT/term_part.sphchk"
 "$EXE" run --resume "$OUT/term" -q || fail "resume after SIGTERM exit $?"
 same_as_whole "$OUT/term"
-totals_grow "$OUT/term_part.json" "$OUT/term"
+totals_grow "$OUT/term_part.sphchk" "$OUT/term_part.json" "$OUT/term"
 
 # SIGKILL: nothing runs at exit; the resume starts from the last periodic checkpoint and drops
 # what was written after it.
 "$EXE" run "$CASE" -o "$OUT/kill" "${ARGS[@]}" & pid=$!
-signal_after_rows "$OUT/kill" 15 KILL $pid; wait $pid 2> /dev/null
+signal_after_rows "$OUT/kill" 15 KILL $pid checkpoint.sphchk; wait $pid 2> /dev/null
 [ "$(status "$OUT/kill")" = running ] || fail "SIGKILL: run.json should still say running"
 [ ! -e "$OUT/kill/movie.mp4" ] || fail "SIGKILL: a movie under its final name"
 "$EXE" run "$CASE" -o "$OUT/kill" "${ARGS[@]}" 2> "$OUT/rerun_kill.err"; rc=$?
@@ -150,8 +204,7 @@ MARGS=(--set particles.dx=0.02 --set time.relax=0.02 --set time.end=0.3 --set ou
        --set wall.0.motion.ramp=0.05 --set "wall.0.motion.acceleration=[3.0,0.0]" -q -j 1)
 "$EXE" run "$MCASE" -o "$OUT/mwhole" "${MARGS[@]}" || fail "moving walls: uninterrupted run exit $?"
 [ "$(ls "$OUT/mwhole/vtk" | grep -c _boundary.vtp)" -gt 10 ] || fail "moving walls: a boundary block per snapshot expected"
-"$EXE" run "$MCASE" -o "$OUT/mint" "${MARGS[@]}" 2> /dev/null & pid=$!
-signal_after_rows "$OUT/mint" 15 INT $pid; wait $pid; rc=$?
+interrupt_run "$OUT/mint" 15 INT "$MCASE" "${MARGS[@]}"
 [ $rc = 130 ] || fail "moving walls: SIGINT: exit $rc, expected 130"
 "$EXE" run --resume "$OUT/mint" -q || fail "moving walls: resume exit $?"
 same_as_whole "$OUT/mint" "$OUT/mwhole"
