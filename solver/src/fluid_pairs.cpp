@@ -143,11 +143,6 @@ SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
 // of physics.hpp write them, no FMA, std::max(x, 0.0) as max(0, x) and the selects as masks), so
 // each term is the same bits; the sums take them in another order (four partial sums for i).
 
-/// Four values a[j[0..3]].
-__attribute__((target("avx2"))) inline __m256d gather4(const double* a, const std::uint32_t* j) {
-    return _mm256_set_pd(a[j[3]], a[j[2]], a[j[1]], a[j[0]]);
-}
-
 /// The factor every pair's gradientFactor starts with: sigma / h (spline), -5 sigma / h^2
 /// (Wendland), as the scalar forms multiply it out.
 inline double gradientLead(const CubicSplineKernel& k) {

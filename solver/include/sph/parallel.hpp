@@ -35,6 +35,19 @@ inline std::ptrdiff_t minItemsFor(std::size_t particles) {
                : std::numeric_limits<std::ptrdiff_t>::max();
 }
 
+/// Atomic maximum and minimum: `to` becomes v when v is larger (smaller). Relaxed: the values
+/// are read after the region that raises them has ended.
+template <class T> void atomicMax(std::atomic<T>& to, T v) {
+    T seen = to.load(std::memory_order_relaxed);
+    while (v > seen && !to.compare_exchange_weak(seen, v, std::memory_order_relaxed)) {
+    }
+}
+template <class T> void atomicMin(std::atomic<T>& to, T v) {
+    T seen = to.load(std::memory_order_relaxed);
+    while (v < seen && !to.compare_exchange_weak(seen, v, std::memory_order_relaxed)) {
+    }
+}
+
 namespace detail {
 
 inline std::int64_t nowNs() {
@@ -62,9 +75,7 @@ template <class B> void team(bool parallel, B&& body) {
         body(t, nt);
         const std::int64_t done = nowNs();
         sum.fetch_add(done, std::memory_order_relaxed);
-        std::int64_t seen = last.load(std::memory_order_relaxed);
-        while (seen < done && !last.compare_exchange_weak(seen, done, std::memory_order_relaxed)) {
-        }
+        atomicMax(last, done);
         if (t == 0)
             threads = static_cast<std::int64_t>(nt);
     }
