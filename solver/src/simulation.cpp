@@ -226,20 +226,12 @@ void Simulation::step(double t_limit) {
         scan_in_stage && scheme == IntegratorType::Leapfrog && cfg_.time.adaptive;
     std::atomic<std::size_t> first_failing{state_.n_fluid};
     std::atomic<double> umax2{0.0}, amax2{0.0};
-    const auto raise = [](std::atomic<double>& to, double v) {
-        double seen = to.load(std::memory_order_relaxed);
-        while (v > seen && !to.compare_exchange_weak(seen, v)) {
-        }
-    };
     const auto scan = [&](std::size_t begin, std::size_t end) {
-        const std::size_t i = firstFailing(begin, end);
-        std::size_t seen = first_failing.load(std::memory_order_relaxed);
-        while (i < seen && !first_failing.compare_exchange_weak(seen, i)) {
-        }
+        atomicMin(first_failing, firstFailing(begin, end));
         if (maxima_in_stage) {
             const Maxima m = stepMaxima(begin, end);
-            raise(umax2, m[0]);
-            raise(amax2, m[1]);
+            atomicMax(umax2, m[0]);
+            atomicMax(amax2, m[1]);
         }
     };
     for (int stage = 0; stage < kIntegratorStages; ++stage) {
@@ -333,24 +325,43 @@ void Simulation::finishRelaxation(bool relaxed) {
     evaluator_.evaluate(state_, rates_, &times_);
 }
 
-std::size_t Simulation::firstFailing(std::size_t begin, std::size_t end) const {
-    // The checks of checkGuards for every particle of a block of them evaluated and or-ed,
-    // without a branch (the compiler vectorises it), and only a block where one fails looked at
-    // particle by particle.
-    const Bounds& c = containment_;
-    const std::uint8_t* lost = state_.lost.data();
-    const double *px = state_.x.data(), *py = state_.y.data(), *pu = state_.u.data(),
-                 *pv = state_.v.data(), *prho = state_.rho.data();
-    const double rho0 = cfg_.physics.rho0, guard = cfg_.physics.density_guard;
-    const auto fails = [=](std::size_t i) {
-        const double x = px[i], y = py[i], r = prho[i];
+namespace {
+
+/// The three guards of a fluid particle, each written once and without a branch (so that a scan
+/// over many particles vectorises): every value finite, the density within the guard, the
+/// position inside the walls' particle lines. failed(i) has a bit set for each that particle i
+/// fails (its lost flag not read).
+struct Guards {
+    enum : unsigned { kNotFinite = 1, kDensity = 2, kBeyond = 4 };
+    const double *x, *y, *u, *v, *rho;
+    double rho0, guard;
+    Bounds c;
+
+    Guards(const ParticleSet& s, const PhysicsParams& ph, const Bounds& containment)
+        : x(s.x.data()), y(s.y.data()), u(s.u.data()), v(s.v.data()), rho(s.rho.data()),
+          rho0(ph.rho0), guard(ph.density_guard), c(containment) {}
+
+    unsigned failed(std::size_t i) const {
+        const double xi = x[i], yi = y[i], r = rho[i];
         // Finite: x - x is 0 for a finite x, NaN for an infinite or NaN one.
-        const double all = (x - x) + (y - y) + (pu[i] - pu[i]) + (pv[i] - pv[i]) + (r - r);
-        return static_cast<unsigned>(lost[i] == 0) &
-               (static_cast<unsigned>(!(all == 0.0)) |
-                static_cast<unsigned>(std::abs(r / rho0 - 1.0) > guard) |
-                static_cast<unsigned>(x < c.xmin) | static_cast<unsigned>(x > c.xmax) |
-                static_cast<unsigned>(y < c.ymin));
+        const double all = (xi - xi) + (yi - yi) + (u[i] - u[i]) + (v[i] - v[i]) + (r - r);
+        return (static_cast<unsigned>(!(all == 0.0)) * kNotFinite) |
+               (static_cast<unsigned>(std::abs(r / rho0 - 1.0) > guard) * kDensity) |
+               ((static_cast<unsigned>(xi < c.xmin) | static_cast<unsigned>(xi > c.xmax) |
+                 static_cast<unsigned>(yi < c.ymin)) *
+                kBeyond);
+    }
+};
+
+} // namespace
+
+std::size_t Simulation::firstFailing(std::size_t begin, std::size_t end) const {
+    // The guards of every particle of a block evaluated and or-ed, without a branch (the compiler
+    // vectorises it), and only a block where one fails looked at particle by particle.
+    const Guards g(state_, cfg_.physics, containment_);
+    const std::uint8_t* lost = state_.lost.data();
+    const auto fails = [&](std::size_t i) {
+        return static_cast<unsigned>(lost[i] == 0) & static_cast<unsigned>(g.failed(i) != 0);
     };
     constexpr std::size_t kBlock = 256;
     for (std::size_t lo = begin; lo < end; lo += kBlock) {
@@ -369,18 +380,9 @@ std::size_t Simulation::firstFailing(std::size_t begin, std::size_t end) const {
 void Simulation::checkGuards(std::size_t first) {
     const PhysicsParams& ph = cfg_.physics;
     const std::size_t n = state_.n_fluid;
-    // The three checks, each written once: every value finite, the density within the guard,
-    // the position inside the walls' particle lines.
+    // The checks are Guards' (the scan's); the messages name the first one a particle fails.
     const Bounds& c = containment_;
-    const auto finite = [&](std::size_t i) {
-        return std::isfinite(state_.x[i]) && std::isfinite(state_.y[i]) &&
-               std::isfinite(state_.u[i]) && std::isfinite(state_.v[i]) &&
-               std::isfinite(state_.rho[i]);
-    };
-    const auto deviation = [&](std::size_t i) { return state_.rho[i] / ph.rho0 - 1.0; };
-    const auto beyond = [&](std::size_t i) {
-        return state_.x[i] < c.xmin || state_.x[i] > c.xmax || state_.y[i] < c.ymin;
-    };
+    const Guards g(state_, ph, c);
     // A parallel scan (firstFailing, here or in the step's last update stage) finds the first
     // particle that fails one of them; the particles before it pass them all, so the serial loop
     // starts there, with the same outcome and messages as from particle 0. (The minimum index is
@@ -392,7 +394,8 @@ void Simulation::checkGuards(std::size_t first) {
     for (std::size_t i = first; i < n; ++i) {
         if (state_.lost[i])
             continue;
-        if (!finite(i)) {
+        const unsigned failed = g.failed(i);
+        if (failed & Guards::kNotFinite) {
             const double vals[5] = {state_.x[i], state_.y[i], state_.u[i], state_.v[i],
                                     state_.rho[i]};
             static constexpr const char* names[5] = {"x", "y", "u", "v", "density"};
@@ -405,16 +408,15 @@ void Simulation::checkGuards(std::size_t first) {
                 "or physics.delta > 0.",
                 steps_, time_, i, names[q], vals[q], last_dt_, stepLimitName(last_limit_)));
         }
-        const double dev = deviation(i);
-        if (std::abs(dev) > ph.density_guard)
+        if (failed & Guards::kDensity)
             throw InstabilityError(fmt::format(
                 "unstable at step {}, t = {:.6f} s: fluid particle {} at ({:.4f}, {:.4f}) m has "
                 "density {:.1f} kg/m^3 (|rho/rho0 - 1| = {:.3f} > physics.density_guard = {}). "
                 "Try a larger physics.c0, physics.delta > 0, a larger physics.alpha or a smaller "
                 "time.cfl.",
-                steps_, time_, i, state_.x[i], state_.y[i], state_.rho[i], std::abs(dev),
-                ph.density_guard));
-        if (beyond(i)) {
+                steps_, time_, i, state_.x[i], state_.y[i], state_.rho[i],
+                std::abs(state_.rho[i] / ph.rho0 - 1.0), ph.density_guard));
+        if (failed & Guards::kBeyond) {
             state_.lost[i] = 1;
             ++lost_count_;
             const double speed = std::hypot(state_.u[i], state_.v[i]);
