@@ -41,25 +41,27 @@ nlohmann::json RunRecord::json(const Scene& sc, const RunState& st) const {
     j.update(origin_);
     if (st.status == "running")
         j["pid"] = static_cast<long>(getpid());
-    // The times are the whole run's: this process's added to what the run cost before it.
-    if (st.sim && j.contains("solver_seconds"))
-        for (int p = 0; p < PhaseTimes::Count; ++p) {
-            auto& v = j["solver_seconds"][std::string(PhaseTimes::names[p])];
-            v = v.get<double>() + prior_.solver[p];
-        }
-    if (st.sim && j.contains("thread_wait_seconds")) {
-        double total = 0;
-        for (int p = 0; p < PhaseTimes::Count; ++p) {
-            auto& v = j["thread_wait_seconds"][std::string(PhaseTimes::names[p])];
-            v = v.get<double>() + prior_.solver_wait[p];
-            total += v.get<double>();
-        }
-        j["thread_wait_seconds"]["total"] = total;
-    }
-    if (st.outputs && st.files && st.sim) {
-        const OutputSink& media = st.outputs->media();
-        run::RunCost total = prior_;
+    // The times are the whole run's: this process's added to what the run cost before it, in
+    // one RunCost total for the solver's phases, their waits and the media stages alike.
+    run::RunCost total = prior_;
+    const bool with_media = st.outputs && st.files && st.sim;
+    if (with_media)
         total += processCost(st.wall_s, *st.sim, *st.outputs, *st.files);
+    else if (st.sim)
+        total += solverCost(*st.sim);
+    if (st.sim && j.contains("solver_seconds"))
+        for (int p = 0; p < PhaseTimes::Count; ++p)
+            j["solver_seconds"][std::string(PhaseTimes::names[p])] = total.solver[p];
+    if (st.sim && j.contains("thread_wait_seconds")) {
+        double sum = 0;
+        for (int p = 0; p < PhaseTimes::Count; ++p) {
+            j["thread_wait_seconds"][std::string(PhaseTimes::names[p])] = total.solver_wait[p];
+            sum += total.solver_wait[p];
+        }
+        j["thread_wait_seconds"]["total"] = sum;
+    }
+    if (with_media) {
+        const OutputSink& media = st.outputs->media();
         using S = run::RunCost::Stage;
         const auto& m = total.media;
         j["wall_s"] = total.wall_s;
@@ -95,12 +97,17 @@ void addOutputThreadStages(run::RunCost& cost, const SinkTimes& media, double sn
     cost.media[S::SnapshotIo] += snapshot_io;
 }
 
-run::RunCost processCost(double wall_s, const Simulation& sim, const Outputs& out,
-                         const run::RunDirectoryWriter& files) {
+run::RunCost solverCost(const Simulation& sim) {
     run::RunCost c;
-    c.wall_s = wall_s;
     c.solver = sim.phaseTimes().seconds;
     c.solver_wait = sim.phaseTimes().wait;
+    return c;
+}
+
+run::RunCost processCost(double wall_s, const Simulation& sim, const Outputs& out,
+                         const run::RunDirectoryWriter& files) {
+    run::RunCost c = solverCost(sim);
+    c.wall_s = wall_s;
     addOutputThreadStages(c, out.media().times(), files.ioSeconds());
     c.media[run::RunCost::SolverWaited] = out.worker().waitedSeconds();
     return c;

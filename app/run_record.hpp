@@ -66,6 +66,9 @@ private:
 /// files' I/O to `cost`: read on the output thread, which updates them.
 void addOutputThreadStages(run::RunCost& cost, const SinkTimes& media, double snapshot_io);
 
+/// This process's solver part of a run's cost: the simulation's phase times and their waits.
+run::RunCost solverCost(const Simulation& sim);
+
 /// This process's part of a run's cost: its wall time `wall_s`, the simulation's phase times and
 /// the outputs' stages (media times and snapshot I/O, the solver's wait for the output thread).
 run::RunCost processCost(double wall_s, const Simulation& sim, const Outputs& out,
