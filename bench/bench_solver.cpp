@@ -1,9 +1,11 @@
 // Solver cost: one full time step of each shipped case at the paper's resolution, one rate
 // evaluation, and the particle-layout question (one array per coordinate vs an array of
 // Eigen::Vector2d) on the same neighbour loop.
+#include "fluid_pairs.hpp"
 #include "sph/kernel.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/neighbour_list.hpp"
+#include "sph/physics.hpp"
 #include "sph/rates.hpp"
 #include "sph/run/checkpoint.hpp"
 #include "sph/run/driver.hpp"
@@ -479,6 +481,56 @@ void BM_RatePhases(benchmark::State& state) {
 BENCHMARK(BM_RatePhases)
     ->ArgsProduct({{10000, 5000}, {1, 2}})
     ->ArgNames({"dx_um", "threads"})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
+/// The fluid pairs alone (the fluid_forces phase's loop, fluidPairRates) in each of the loops
+/// that can run the default terms, range(0) = 0: the portable loop, 1: AVX2, 2: AVX-512 (skipped
+/// where the CPU lacks it), on one thread, on BM_RealRun's state (the dam break at dx = 0.005 m,
+/// t = 0.3 s, from its cache): the same particles and lists evaluated again and again, the
+/// pressures computed once. For A/B comparisons of the loops within one process.
+void BM_PairLoop(benchmark::State& state) {
+    constexpr sph::PairLoop kLoops[] = {sph::PairLoop::Portable, sph::PairLoop::Avx2,
+                                        sph::PairLoop::Avx512};
+    if (!sph::choosePairLoop(kLoops[state.range(0)])) {
+        state.SkipWithError("this CPU cannot run the loop");
+        return;
+    }
+    omp_set_num_threads(1);
+    CachedCase c = cachedCase("dam_break", 5000, 300, {"time.relax=0"});
+    const sph::Simulation& sim = c.driver->simulation();
+    const sph::ParticleSet& s = sim.particles();
+    const sph::SolverConfig& cfg = sim.config();
+    sph::NeighbourList list;
+    const double h = cfg.h();
+    list.build(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
+               sph::kNeighbourSkin * h, sim.domain());
+    std::vector<double> p_over_rho2(s.n_fluid), inv_rho(s.n_fluid);
+    for (std::size_t i = 0; i < s.n_fluid; ++i) {
+        p_over_rho2[i] =
+            sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], cfg.physics), s.rho[i]);
+        inv_rho[i] = 1.0 / s.rho[i];
+    }
+    sph::Rates rates;
+    rates.resize(s.n_fluid, false, false);
+    const sph::ActiveTerms terms = sph::activeTerms(cfg.physics);
+    for (auto _ : state) {
+        sph::fluidPairRates(s, cfg, terms, list, p_over_rho2, inv_rho, rates);
+        benchmark::ClobberMemory();
+    }
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < s.n_fluid; ++i)
+        pairs += list.count(i);
+    state.counters["particles"] = double(s.n_fluid);
+    state.counters["ns/pair"] =
+        benchmark::Counter(double(pairs) * double(state.iterations()),
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    sph::choosePairLoop(std::nullopt);
+    omp_set_num_threads(omp_get_num_procs());
+}
+BENCHMARK(BM_PairLoop)
+    ->DenseRange(0, 2)
+    ->ArgName("loop")
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 

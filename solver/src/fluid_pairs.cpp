@@ -174,13 +174,6 @@ __attribute__((target("avx2"))) inline __m256d gradientFactor4(__m256d r, __m256
     return _mm256_and_pd(_mm256_cmp_pd(r, zero, _CMP_GT_OQ), f); // r > 0 ? f : 0
 }
 
-/// The sum of a vector's four values, (a0 + a1) + (a2 + a3).
-__attribute__((target("avx2"))) inline double sum4(__m256d a) {
-    alignas(32) double l[4];
-    _mm256_store_pd(l, a);
-    return (l[0] + l[1]) + (l[2] + l[3]);
-}
-
 /// A particle's values that its neighbours' pair terms read, in one cache line (a record per
 /// particle in the grid's order): two vector loads instead of seven gathers.
 struct alignas(64) PairRecord {
@@ -208,10 +201,131 @@ __attribute__((target("avx2"))) inline void addTo(RecordSums& sums, __m256d add)
     _mm256_store_pd(&sums.ax, _mm256_add_pd(_mm256_load_pd(&sums.ax), add));
 }
 
+/// The AVX2 loop's constants, four lanes each (fluidRowAvx2's names).
+struct PairConstants4 {
+    __m256d inv_h, lead, support2, half, minus2, vh, eps_h2, alpha_c, beta, hydro_grad;
+};
+template <class Kernel>
+__attribute__((target("avx2"), always_inline)) inline PairConstants4
+pairConstants4(const SolverConfig& cfg, const Kernel& kernel) {
+    const PhysicsParams& ph = cfg.physics;
+    const double h = cfg.h();
+    return {_mm256_set1_pd(kernel.inv_h),
+            _mm256_set1_pd(gradientLead(kernel)),
+            _mm256_set1_pd(kernel.support() * kernel.support()),
+            _mm256_set1_pd(0.5),
+            _mm256_set1_pd(-2.0),
+            _mm256_set1_pd(h),
+            _mm256_set1_pd(0.01 * h * h),
+            _mm256_set1_pd(-ph.alpha * ph.c0),
+            _mm256_set1_pd(ph.beta),
+            _mm256_set1_pd(hydrostaticDensityGradient(ph))};
+}
+
+/// Particle i's values (four copies each) and its four partial sums of each quantity.
+struct Centre4 {
+    __m256d xi, yi, ui, vi, rho_i, p_i, inv_rho_i;
+    __m256d ax, ay, div, diff;
+};
+__attribute__((target("avx2"), always_inline)) inline Centre4 centre4(const PairRecord& ri) {
+    const __m256d zero = _mm256_setzero_pd();
+    return {_mm256_set1_pd(ri.x),
+            _mm256_set1_pd(ri.y),
+            _mm256_set1_pd(ri.u),
+            _mm256_set1_pd(ri.v),
+            _mm256_set1_pd(ri.rho),
+            _mm256_set1_pd(ri.p_over_rho2),
+            _mm256_set1_pd(ri.inv_rho),
+            zero,
+            zero,
+            zero,
+            zero};
+}
+
+/// The pairs of i with the four neighbours j[0 .. 4) of its list, `lanes` (> 0) of them in the
+/// list (the others its padding): their terms added to i's partial sums (lane l's to partial
+/// sum l) and to the sums of the neighbours in the list, one after the other; the padding's
+/// lanes add theirs to `sink` (without a branch on where the list ends).
+template <class Kernel, bool kViscosity, bool kDiffusion>
+__attribute__((target("avx2"), always_inline)) inline void
+pairStep4(const PairConstants4& c, Centre4& ci, const std::uint32_t* j, std::size_t lanes,
+          const std::uint32_t* rank, const PairRecord* rec, RecordSums* acc, RecordSums* sink) {
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d sign = _mm256_set1_pd(-0.0);
+    const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
+    const std::uint32_t q0 = rank[j[0]], q1 = rank[j[1]], q2 = rank[j[2]], q3 = rank[j[3]];
+    __m256d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j, unused;
+    transpose4(_mm256_load_pd(&rec[q0].x), _mm256_load_pd(&rec[q1].x), _mm256_load_pd(&rec[q2].x),
+               _mm256_load_pd(&rec[q3].x), x_j, y_j, u_j, v_j);
+    transpose4(_mm256_load_pd(&rec[q0].rho), _mm256_load_pd(&rec[q1].rho),
+               _mm256_load_pd(&rec[q2].rho), _mm256_load_pd(&rec[q3].rho), rho_j, inv_rho_j, p_j,
+               unused);
+    const __m256d in_list = _mm256_castsi256_pd(
+        _mm256_cmpgt_epi64(_mm256_set1_epi64x(static_cast<long long>(lanes)), lane));
+    const __m256d dx = _mm256_sub_pd(ci.xi, x_j);
+    const __m256d dy = _mm256_sub_pd(ci.yi, y_j);
+    const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+    const __m256d r = _mm256_sqrt_pd(r2);
+    const __m256d F =
+        _mm256_and_pd(_mm256_and_pd(in_list, _mm256_cmp_pd(r2, c.support2, _CMP_LT_OQ)),
+                      gradientFactor4<Kernel>(r, c.inv_h, c.lead));
+    const __m256d du = _mm256_sub_pd(ci.ui, u_j);
+    const __m256d dv = _mm256_sub_pd(ci.vi, v_j);
+    const __m256d vr = _mm256_add_pd(_mm256_mul_pd(du, dx), _mm256_mul_pd(dv, dy));
+    // continuityPair: (vr F) / rho_j for i, (vr F) / rho_i for j.
+    const __m256d vrF = _mm256_mul_pd(vr, F);
+    ci.div = _mm256_add_pd(ci.div, _mm256_mul_pd(vrF, inv_rho_j));
+    const __m256d b_div = _mm256_mul_pd(vrF, ci.inv_rho_i);
+    __m256d coef = _mm256_add_pd(ci.p_i, p_j);
+    if constexpr (kViscosity) {
+        const __m256d approach = _mm256_and_pd(_mm256_cmp_pd(vr, zero, _CMP_LT_OQ), vr);
+        const __m256d rho_bar = _mm256_mul_pd(c.half, _mm256_add_pd(ci.rho_i, rho_j));
+        const __m256d mu_over_rho = _mm256_div_pd(
+            _mm256_mul_pd(c.vh, approach), _mm256_mul_pd(_mm256_add_pd(r2, c.eps_h2), rho_bar));
+        const __m256d pij = _mm256_mul_pd(
+            mu_over_rho,
+            _mm256_add_pd(c.alpha_c, _mm256_mul_pd(c.beta, _mm256_mul_pd(mu_over_rho, rho_bar))));
+        coef = _mm256_add_pd(coef, pij);
+    }
+    // momentumPair: -(coef F) r_ij for i; for j, (coef F) r_ij (r_ji = -r_ij). Adding -t is
+    // subtracting t.
+    const __m256d cF = _mm256_mul_pd(coef, F);
+    const __m256d b_ax = _mm256_mul_pd(cF, dx), b_ay = _mm256_mul_pd(cF, dy);
+    ci.ax = _mm256_sub_pd(ci.ax, b_ax);
+    ci.ay = _mm256_sub_pd(ci.ay, b_ay);
+    __m256d b_diff = zero;
+    if constexpr (kDiffusion) {
+        // densityDiffusionPair: (-2 D_ij F) / rho_j for i, D_ij = rho_j - rho_i - G dy; for j,
+        // D_ji = -D_ij exactly, so (-2 D_ji F) / rho_i = -((-2 D_ij F) / rho_i).
+        const __m256d drho_dynamic =
+            _mm256_sub_pd(_mm256_sub_pd(rho_j, ci.rho_i), _mm256_mul_pd(c.hydro_grad, dy));
+        const __m256d d2F = _mm256_mul_pd(_mm256_mul_pd(c.minus2, drho_dynamic), F);
+        ci.diff = _mm256_add_pd(ci.diff, _mm256_mul_pd(d2F, inv_rho_j));
+        b_diff = _mm256_xor_pd(_mm256_mul_pd(d2F, ci.inv_rho_i), sign);
+    }
+    // j's terms from i, neighbour by neighbour.
+    __m256d s0, s1, s2, s3;
+    transpose4(b_ax, b_ay, b_div, b_diff, s0, s1, s2, s3);
+    addTo(acc[q0], s0);
+    addTo(lanes > 1 ? acc[q1] : *sink, s1);
+    addTo(lanes > 2 ? acc[q2] : *sink, s2);
+    addTo(lanes > 3 ? acc[q3] : *sink, s3);
+}
+
+/// i's sums added to its record's: each the sum of its four partial sums a, (a0 + a1) +
+/// (a2 + a3), formed for the four at once (two horizontal additions give the pairs' sums).
+__attribute__((target("avx2"), always_inline)) inline void addCentre(RecordSums& sums,
+                                                                     const Centre4& ci) {
+    const __m256d p = _mm256_hadd_pd(ci.ax, ci.ay);    // ax0+ax1, ay0+ay1, ax2+ax3, ay2+ay3
+    const __m256d q = _mm256_hadd_pd(ci.div, ci.diff); // the same for div and diff
+    addTo(sums,
+          _mm256_add_pd(_mm256_permute2f128_pd(p, q, 0x20), _mm256_permute2f128_pd(p, q, 0x31)));
+}
+
 /// fluidRow for the default terms on the records of the particles of ranks [k_begin, k_end)
-/// (one row of grid cells), four forward neighbours to a vector: i's sums are four partial sums
-/// (summed by sum4 at the end of its list), j's terms from i are added to j's sums one
-/// neighbour at a time (a vector of its four sums). A lane past the end of the list (the
+/// (one row of grid cells), four forward neighbours to a vector (pairStep4): i's sums are four
+/// partial sums (summed by addCentre at the end of its list), j's terms from i are added to j's
+/// sums one neighbour at a time (a vector of its four sums). A lane past the end of the list (the
 /// list's padding) or beyond the kernel's support gets F = 0, so each of its terms is a zero
 /// (+0 or -0: every term is a product with F, of finite values; the density guard keeps 1/rho
 /// and P/rho^2 finite); a sum that starts at +0 can never be -0 (in round-to-nearest, x + y is
@@ -222,100 +336,242 @@ __attribute__((target("avx2"))) void
 fluidRowAvx2(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* sorted,
              const std::uint32_t* rank, const PairRecord* rec, const SolverConfig& cfg,
              const Kernel& kernel, const NeighbourList& nbrs, RecordSums* acc) {
-    const PhysicsParams& ph = cfg.physics;
-    const double h = cfg.h();
-    const __m256d inv_h = _mm256_set1_pd(kernel.inv_h), lead = _mm256_set1_pd(gradientLead(kernel));
-    const __m256d zero = _mm256_setzero_pd();
-    const __m256d support2 = _mm256_set1_pd(kernel.support() * kernel.support());
-    const __m256d sign = _mm256_set1_pd(-0.0);
-    const __m256d half = _mm256_set1_pd(0.5), minus2 = _mm256_set1_pd(-2.0);
-    const __m256d vh = _mm256_set1_pd(h), eps_h2 = _mm256_set1_pd(0.01 * h * h);
-    const __m256d alpha_c = _mm256_set1_pd(-ph.alpha * ph.c0), beta = _mm256_set1_pd(ph.beta);
-    const __m256d hydro_grad = _mm256_set1_pd(hydrostaticDensityGradient(ph));
-    const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
+    const PairConstants4 c = pairConstants4(cfg, kernel);
+    RecordSums sink{}; // where the padding's lanes add their terms
     for (std::uint32_t k = k_begin; k < k_end; ++k) {
         const std::size_t i = sorted[k];
-        const PairRecord& ri = rec[k];
-        const __m256d xi = _mm256_set1_pd(ri.x), yi = _mm256_set1_pd(ri.y);
-        const __m256d ui = _mm256_set1_pd(ri.u), vi = _mm256_set1_pd(ri.v);
-        const __m256d rho_i = _mm256_set1_pd(ri.rho), p_i = _mm256_set1_pd(ri.p_over_rho2);
-        const __m256d inv_rho_i = _mm256_set1_pd(ri.inv_rho);
-        __m256d ax = zero, ay = zero, div = zero, diff = zero;
+        Centre4 ci = centre4(rec[k]);
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
-        for (std::size_t e = 0; e < count; e += 4) { // on into the padding
-            const std::uint32_t* j = list + e;
-            const std::uint32_t q0 = rank[j[0]], q1 = rank[j[1]], q2 = rank[j[2]], q3 = rank[j[3]];
-            __m256d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j, unused;
-            transpose4(_mm256_load_pd(&rec[q0].x), _mm256_load_pd(&rec[q1].x),
-                       _mm256_load_pd(&rec[q2].x), _mm256_load_pd(&rec[q3].x), x_j, y_j, u_j, v_j);
-            transpose4(_mm256_load_pd(&rec[q0].rho), _mm256_load_pd(&rec[q1].rho),
-                       _mm256_load_pd(&rec[q2].rho), _mm256_load_pd(&rec[q3].rho), rho_j, inv_rho_j,
-                       p_j, unused);
-            const __m256d in_list = _mm256_castsi256_pd(
-                _mm256_cmpgt_epi64(_mm256_set1_epi64x(static_cast<long long>(count - e)), lane));
-            const __m256d dx = _mm256_sub_pd(xi, x_j);
-            const __m256d dy = _mm256_sub_pd(yi, y_j);
-            const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
-            const __m256d r = _mm256_sqrt_pd(r2);
-            const __m256d F =
-                _mm256_and_pd(_mm256_and_pd(in_list, _mm256_cmp_pd(r2, support2, _CMP_LT_OQ)),
-                              gradientFactor4<Kernel>(r, inv_h, lead));
-            const __m256d du = _mm256_sub_pd(ui, u_j);
-            const __m256d dv = _mm256_sub_pd(vi, v_j);
-            const __m256d vr = _mm256_add_pd(_mm256_mul_pd(du, dx), _mm256_mul_pd(dv, dy));
-            // continuityPair: (vr F) / rho_j for i, (vr F) / rho_i for j.
-            const __m256d vrF = _mm256_mul_pd(vr, F);
-            div = _mm256_add_pd(div, _mm256_mul_pd(vrF, inv_rho_j));
-            const __m256d b_div = _mm256_mul_pd(vrF, inv_rho_i);
-            __m256d coef = _mm256_add_pd(p_i, p_j);
-            if constexpr (kViscosity) {
-                const __m256d approach = _mm256_and_pd(_mm256_cmp_pd(vr, zero, _CMP_LT_OQ), vr);
-                const __m256d rho_bar = _mm256_mul_pd(half, _mm256_add_pd(rho_i, rho_j));
-                const __m256d mu_over_rho = _mm256_div_pd(
-                    _mm256_mul_pd(vh, approach), _mm256_mul_pd(_mm256_add_pd(r2, eps_h2), rho_bar));
-                const __m256d pij = _mm256_mul_pd(
-                    mu_over_rho,
-                    _mm256_add_pd(alpha_c,
-                                  _mm256_mul_pd(beta, _mm256_mul_pd(mu_over_rho, rho_bar))));
-                coef = _mm256_add_pd(coef, pij);
-            }
-            // momentumPair: -(coef F) r_ij for i; for j, (coef F) r_ij (r_ji = -r_ij). Adding
-            // -t is subtracting t.
-            const __m256d cF = _mm256_mul_pd(coef, F);
-            const __m256d b_ax = _mm256_mul_pd(cF, dx), b_ay = _mm256_mul_pd(cF, dy);
-            ax = _mm256_sub_pd(ax, b_ax);
-            ay = _mm256_sub_pd(ay, b_ay);
-            __m256d b_diff = zero;
-            if constexpr (kDiffusion) {
-                // densityDiffusionPair: (-2 D_ij F) / rho_j for i, D_ij = rho_j - rho_i - G dy;
-                // for j, D_ji = -D_ij exactly, so (-2 D_ji F) / rho_i = -((-2 D_ij F) / rho_i).
-                const __m256d drho_dynamic =
-                    _mm256_sub_pd(_mm256_sub_pd(rho_j, rho_i), _mm256_mul_pd(hydro_grad, dy));
-                const __m256d d2F = _mm256_mul_pd(_mm256_mul_pd(minus2, drho_dynamic), F);
-                diff = _mm256_add_pd(diff, _mm256_mul_pd(d2F, inv_rho_j));
-                b_diff = _mm256_xor_pd(_mm256_mul_pd(d2F, inv_rho_i), sign);
-            }
-            // j's terms from i, neighbour by neighbour.
-            __m256d s0, s1, s2, s3;
-            transpose4(b_ax, b_ay, b_div, b_diff, s0, s1, s2, s3);
-            const std::size_t lanes = count - e;
-            addTo(acc[q0], s0);
-            if (lanes > 1)
-                addTo(acc[q1], s1);
-            if (lanes > 2)
-                addTo(acc[q2], s2);
-            if (lanes > 3)
-                addTo(acc[q3], s3);
-        }
-        addTo(acc[k], _mm256_setr_pd(sum4(ax), sum4(ay), sum4(div), sum4(diff)));
+        for (std::size_t e = 0; e < count; e += 4) // on into the padding
+            pairStep4<Kernel, kViscosity, kDiffusion>(c, ci, list + e, count - e, rank, rec, acc,
+                                                      &sink);
+        addCentre(acc[k], ci);
     }
 }
+
+// The same loop in AVX-512, eight pairs to a vector: each lane's terms are pairStep4's (the
+// same operations on the same operands: the selects as masks, max(0, x) as max(0, x)) and i's
+// sums the same four partial sums, to which an eight-pair step adds its low half (neighbours
+// e .. e + 3) and then its high half (e + 4 .. e + 7), as two four-pair steps would: the same
+// bits as fluidRowAvx2.
+#define SPH_AVX512 "avx2,avx512f,avx512dq,avx512vl"
+// GCC 12's AVX-512 intrinsics start their results from a self-initialised "undefined" vector,
+// which -Wuninitialized takes for a use of an uninitialised value (GCC bug 105593).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+/// The 8 x 8 transpose of eight records (c_k[l] = r_l[k]) but for its last column (the
+/// records' unused slot): unpacks of pairs, then two rounds of 128-bit lane shuffles.
+__attribute__((target(SPH_AVX512), always_inline)) inline void
+transpose8(const __m512d (&r)[8], __m512d& c0, __m512d& c1, __m512d& c2, __m512d& c3, __m512d& c4,
+           __m512d& c5, __m512d& c6) {
+    const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);
+    const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
+    const __m512d t4 = _mm512_unpacklo_pd(r[4], r[5]), t5 = _mm512_unpackhi_pd(r[4], r[5]);
+    const __m512d t6 = _mm512_unpacklo_pd(r[6], r[7]), t7 = _mm512_unpackhi_pd(r[6], r[7]);
+    // 128-bit lanes 0 and 2 of a and of b (fields 0 and 4, or 1 and 5), or 1 and 3 (2 and 6,
+    // or 3 and 7).
+    constexpr int kEven = 0x88, kOdd = 0xdd;
+    const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, kEven),
+                  u1 = _mm512_shuffle_f64x2(t1, t3, kEven);
+    const __m512d u2 = _mm512_shuffle_f64x2(t0, t2, kOdd), u3 = _mm512_shuffle_f64x2(t1, t3, kOdd);
+    const __m512d u4 = _mm512_shuffle_f64x2(t4, t6, kEven),
+                  u5 = _mm512_shuffle_f64x2(t5, t7, kEven);
+    const __m512d u6 = _mm512_shuffle_f64x2(t4, t6, kOdd), u7 = _mm512_shuffle_f64x2(t5, t7, kOdd);
+    c0 = _mm512_shuffle_f64x2(u0, u4, kEven);
+    c1 = _mm512_shuffle_f64x2(u1, u5, kEven);
+    c2 = _mm512_shuffle_f64x2(u2, u6, kEven);
+    c3 = _mm512_shuffle_f64x2(u3, u7, kEven);
+    c4 = _mm512_shuffle_f64x2(u0, u4, kOdd);
+    c5 = _mm512_shuffle_f64x2(u1, u5, kOdd);
+    c6 = _mm512_shuffle_f64x2(u2, u6, kOdd);
+}
+
+/// gradientFactor4 for eight distances.
+template <class Kernel>
+__attribute__((target(SPH_AVX512), always_inline)) inline __m512d
+gradientFactor8(__m512d r, __m512d inv_h, __m512d lead) {
+    const __m512d zero = _mm512_setzero_pd();
+    __m512d f;
+    if constexpr (std::is_same_v<Kernel, CubicSplineKernel>) {
+        const __m512d q = _mm512_mul_pd(r, inv_h);
+        const __m512d t = _mm512_max_pd(zero, _mm512_sub_pd(_mm512_set1_pd(Kernel::kSupport), q));
+        const __m512d a = _mm512_max_pd(zero, _mm512_sub_pd(_mm512_set1_pd(Kernel::kKnot), q));
+        const __m512d a2 = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(3.0), a), a);
+        const __m512d t2 = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(3.0 * Kernel::kC), t), t);
+        f = _mm512_div_pd(_mm512_mul_pd(lead, _mm512_sub_pd(a2, t2)), r);
+    } else {
+        const __m512d sq =
+            _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(Kernel::kInvSupport), r), inv_h);
+        const __m512d t = _mm512_max_pd(zero, _mm512_sub_pd(_mm512_set1_pd(1.0), sq));
+        f = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(lead, t), t), t);
+    }
+    return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(r, zero, _CMP_GT_OQ), f); // r > 0 ? f : 0
+}
+
+/// PairConstants4's, eight lanes each.
+struct PairConstants8 {
+    __m512d inv_h, lead, support2, half, minus2, vh, eps_h2, alpha_c, beta, hydro_grad;
+};
+__attribute__((target(SPH_AVX512), always_inline)) inline PairConstants8
+pairConstants8(const PairConstants4& c) {
+    return {_mm512_broadcast_f64x4(c.inv_h),    _mm512_broadcast_f64x4(c.lead),
+            _mm512_broadcast_f64x4(c.support2), _mm512_broadcast_f64x4(c.half),
+            _mm512_broadcast_f64x4(c.minus2),   _mm512_broadcast_f64x4(c.vh),
+            _mm512_broadcast_f64x4(c.eps_h2),   _mm512_broadcast_f64x4(c.alpha_c),
+            _mm512_broadcast_f64x4(c.beta),     _mm512_broadcast_f64x4(c.hydro_grad)};
+}
+
+/// sums += the low or high four values of `add`.
+__attribute__((target(SPH_AVX512), always_inline)) inline void addLow(RecordSums& sums,
+                                                                      __m512d add) {
+    addTo(sums, _mm512_castpd512_pd256(add));
+}
+__attribute__((target(SPH_AVX512), always_inline)) inline void addHigh(RecordSums& sums,
+                                                                       __m512d add) {
+    addTo(sums, _mm512_extractf64x4_pd(add, 1));
+}
+
+/// pairStep4 for the eight neighbours j[0 .. 8), `lanes` (> 4) of them in the list; i's
+/// partial sums take the low half's terms, then the high half's.
+template <class Kernel, bool kViscosity, bool kDiffusion>
+__attribute__((target(SPH_AVX512), always_inline)) inline void
+pairStep8(const PairConstants8& c, Centre4& ci, const std::uint32_t* j, std::size_t lanes,
+          const std::uint32_t* rank, const PairRecord* rec, RecordSums* acc, RecordSums* sink) {
+    const __m512d zero = _mm512_setzero_pd();
+    std::uint32_t q[8];
+    __m512d r[8];
+    for (int l = 0; l < 8; ++l) {
+        q[l] = rank[j[l]];
+        r[l] = _mm512_load_pd(&rec[q[l]].x);
+    }
+    __m512d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j;
+    transpose8(r, x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j);
+    const __mmask8 in_list = lanes >= 8 ? 0xff : static_cast<__mmask8>((1u << lanes) - 1);
+    const __m512d xi = _mm512_broadcast_f64x4(ci.xi), yi = _mm512_broadcast_f64x4(ci.yi);
+    const __m512d ui = _mm512_broadcast_f64x4(ci.ui), vi = _mm512_broadcast_f64x4(ci.vi);
+    const __m512d rho_i = _mm512_broadcast_f64x4(ci.rho_i);
+    const __m512d p_i = _mm512_broadcast_f64x4(ci.p_i);
+    const __m512d inv_rho_i = _mm512_broadcast_f64x4(ci.inv_rho_i);
+    const __m512d dx = _mm512_sub_pd(xi, x_j);
+    const __m512d dy = _mm512_sub_pd(yi, y_j);
+    const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+    const __m512d rr = _mm512_sqrt_pd(r2);
+    const __m512d F = _mm512_maskz_mov_pd(in_list & _mm512_cmp_pd_mask(r2, c.support2, _CMP_LT_OQ),
+                                          gradientFactor8<Kernel>(rr, c.inv_h, c.lead));
+    const __m512d du = _mm512_sub_pd(ui, u_j);
+    const __m512d dv = _mm512_sub_pd(vi, v_j);
+    const __m512d vr = _mm512_add_pd(_mm512_mul_pd(du, dx), _mm512_mul_pd(dv, dy));
+    const __m512d vrF = _mm512_mul_pd(vr, F);
+    const __m512d a_div = _mm512_mul_pd(vrF, inv_rho_j);
+    const __m512d b_div = _mm512_mul_pd(vrF, inv_rho_i);
+    __m512d coef = _mm512_add_pd(p_i, p_j);
+    if constexpr (kViscosity) {
+        const __m512d approach = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(vr, zero, _CMP_LT_OQ), vr);
+        const __m512d rho_bar = _mm512_mul_pd(c.half, _mm512_add_pd(rho_i, rho_j));
+        const __m512d mu_over_rho = _mm512_div_pd(
+            _mm512_mul_pd(c.vh, approach), _mm512_mul_pd(_mm512_add_pd(r2, c.eps_h2), rho_bar));
+        const __m512d pij = _mm512_mul_pd(
+            mu_over_rho,
+            _mm512_add_pd(c.alpha_c, _mm512_mul_pd(c.beta, _mm512_mul_pd(mu_over_rho, rho_bar))));
+        coef = _mm512_add_pd(coef, pij);
+    }
+    const __m512d cF = _mm512_mul_pd(coef, F);
+    const __m512d b_ax = _mm512_mul_pd(cF, dx), b_ay = _mm512_mul_pd(cF, dy);
+    __m512d a_diff = zero, b_diff = zero;
+    if constexpr (kDiffusion) {
+        const __m512d drho_dynamic =
+            _mm512_sub_pd(_mm512_sub_pd(rho_j, rho_i), _mm512_mul_pd(c.hydro_grad, dy));
+        const __m512d d2F = _mm512_mul_pd(_mm512_mul_pd(c.minus2, drho_dynamic), F);
+        a_diff = _mm512_mul_pd(d2F, inv_rho_j);
+        b_diff = _mm512_xor_pd(_mm512_mul_pd(d2F, inv_rho_i), _mm512_set1_pd(-0.0));
+    }
+    // i's partial sums: the low half, then the high half.
+    ci.ax = _mm256_sub_pd(_mm256_sub_pd(ci.ax, _mm512_castpd512_pd256(b_ax)),
+                          _mm512_extractf64x4_pd(b_ax, 1));
+    ci.ay = _mm256_sub_pd(_mm256_sub_pd(ci.ay, _mm512_castpd512_pd256(b_ay)),
+                          _mm512_extractf64x4_pd(b_ay, 1));
+    ci.div = _mm256_add_pd(_mm256_add_pd(ci.div, _mm512_castpd512_pd256(a_div)),
+                           _mm512_extractf64x4_pd(a_div, 1));
+    if constexpr (kDiffusion)
+        ci.diff = _mm256_add_pd(_mm256_add_pd(ci.diff, _mm512_castpd512_pd256(a_diff)),
+                                _mm512_extractf64x4_pd(a_diff, 1));
+    // j's terms from i, neighbour by neighbour: w_l holds neighbour l's four sums in its low
+    // half and neighbour l + 2's in its high half (l = 0, 1, 4, 5).
+    const __m512d s0 = _mm512_unpacklo_pd(b_ax, b_ay), s1 = _mm512_unpackhi_pd(b_ax, b_ay);
+    const __m512d s2 = _mm512_unpacklo_pd(b_div, b_diff), s3 = _mm512_unpackhi_pd(b_div, b_diff);
+    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+    const __m512i hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    const __m512d w0 = _mm512_permutex2var_pd(s0, lo, s2), w1 = _mm512_permutex2var_pd(s1, lo, s3);
+    const __m512d w4 = _mm512_permutex2var_pd(s0, hi, s2), w5 = _mm512_permutex2var_pd(s1, hi, s3);
+    addLow(acc[q[0]], w0);
+    addLow(acc[q[1]], w1);
+    addHigh(acc[q[2]], w0);
+    addHigh(acc[q[3]], w1);
+    addLow(acc[q[4]], w4);
+    addLow(lanes > 5 ? acc[q[5]] : *sink, w5);
+    addHigh(lanes > 6 ? acc[q[6]] : *sink, w4);
+    addHigh(lanes > 7 ? acc[q[7]] : *sink, w5);
+}
+
+/// fluidRowAvx2 eight neighbours to a step: a list's last one to four neighbours take a
+/// four-pair step (pairStep4, as fluidRowAvx2's), the others eight-pair steps (pairStep8, the
+/// last reading no further into the padding than fluidRowAvx2 does).
+template <class Kernel, bool kViscosity, bool kDiffusion>
+__attribute__((target(SPH_AVX512))) void
+fluidRowAvx512(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* sorted,
+               const std::uint32_t* rank, const PairRecord* rec, const SolverConfig& cfg,
+               const Kernel& kernel, const NeighbourList& nbrs, RecordSums* acc) {
+    const PairConstants4 c4 = pairConstants4(cfg, kernel);
+    const PairConstants8 c8 = pairConstants8(c4);
+    RecordSums sink{}; // where the padding's lanes add their terms
+    for (std::uint32_t k = k_begin; k < k_end; ++k) {
+        const std::size_t i = sorted[k];
+        Centre4 ci = centre4(rec[k]);
+        const std::uint32_t* list = nbrs.list(i);
+        const std::size_t count = nbrs.count(i);
+        std::size_t e = 0;
+        for (; e + 4 < count; e += 8)
+            pairStep8<Kernel, kViscosity, kDiffusion>(c8, ci, list + e, count - e, rank, rec, acc,
+                                                      &sink);
+        if (e < count)
+            pairStep4<Kernel, kViscosity, kDiffusion>(c4, ci, list + e, count - e, rank, rec, acc,
+                                                      &sink);
+        addCentre(acc[k], ci);
+    }
+}
+
+#pragma GCC diagnostic pop
 
 // __builtin_cpu_init first: this initialiser may run before the one that fills in the CPU's
 // features.
 const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+const bool kHaveAvx512 = kHaveAvx2 && __builtin_cpu_supports("avx512f") &&
+                         __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
 #endif
+
+/// Whether this build and CPU can run `loop`.
+bool canRun(PairLoop loop) {
+#ifdef SPH_FLUID_AVX2
+    return loop == PairLoop::Portable || (loop == PairLoop::Avx2 && kHaveAvx2) ||
+           (loop == PairLoop::Avx512 && kHaveAvx512);
+#else
+    return loop == PairLoop::Portable;
+#endif
+}
+
+/// The widest loop this build and CPU can run.
+PairLoop widestPairLoop() {
+    for (const PairLoop loop : {PairLoop::Avx512, PairLoop::Avx2})
+        if (canRun(loop))
+            return loop;
+    return PairLoop::Portable;
+}
+
+/// The loop the default terms run (widestPairLoop unless choosePairLoop has set another).
+PairLoop g_pair_loop = widestPairLoop();
 
 /// The pair sums of every fluid particle, each pair evaluated once, into `out`, then the rates.
 /// The grid's rows of cells are `reach` tall, so a particle's forward neighbours lie in its own
@@ -401,12 +657,13 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
 #ifdef SPH_FLUID_AVX2
 /// The default terms' pair sums of every fluid particle on a CPU with AVX2 (fluidInteractions
 /// for the others): the records in the grid's order first, then the rows in fluidInteractions'
-/// two phases, then the rates (zero for a lost particle) from the sums. `rec`, `acc`: scratch.
-template <class Kernel, bool kViscosity, bool kDiffusion>
-void fluidInteractionsAvx2(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
-                           const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
-                           const std::vector<double>& inv_rho, std::vector<PairRecord>& rec,
-                           std::vector<RecordSums>& acc, Rates& out) {
+/// two phases (fluidRowAvx512 when `kAvx512`, else fluidRowAvx2), then the rates (zero for a
+/// lost particle) from the sums. `rec`, `acc`: scratch.
+template <class Kernel, bool kViscosity, bool kDiffusion, bool kAvx512>
+void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
+                              const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
+                              const std::vector<double>& inv_rho, std::vector<PairRecord>& rec,
+                              std::vector<RecordSums>& acc, Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double diffusion_coef = ph.delta * cfg.h() * ph.c0;
@@ -429,10 +686,16 @@ void fluidInteractionsAvx2(const ParticleSet& s, const SolverConfig& cfg, const 
         }
         for (int phase = 0; phase < 2; ++phase) {
 #pragma omp for schedule(dynamic, 1)
-            for (int r = phase; r < rows; r += 2)
-                fluidRowAvx2<Kernel, kViscosity, kDiffusion>(grid.rowBegin(r), grid.rowBegin(r + 1),
-                                                             sorted, rank, rec.data(), cfg, kernel,
-                                                             nbrs, acc.data());
+            for (int r = phase; r < rows; r += 2) {
+                if constexpr (kAvx512)
+                    fluidRowAvx512<Kernel, kViscosity, kDiffusion>(
+                        grid.rowBegin(r), grid.rowBegin(r + 1), sorted, rank, rec.data(), cfg,
+                        kernel, nbrs, acc.data());
+                else
+                    fluidRowAvx2<Kernel, kViscosity, kDiffusion>(
+                        grid.rowBegin(r), grid.rowBegin(r + 1), sorted, rank, rec.data(), cfg,
+                        kernel, nbrs, acc.data());
+            }
         }
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -476,12 +739,18 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
     withFlags(
         [&]<bool V, bool D, bool E, bool X>() {
 #ifdef SPH_FLUID_AVX2
-            if constexpr (!E && !X)
-                if (kHaveAvx2) {
-                    fluidInteractionsAvx2<Kernel, V, D>(s, cfg, k, nbrs, p_over_rho2, inv_rho, rec,
-                                                        acc, out);
+            if constexpr (!E && !X) {
+                if (g_pair_loop == PairLoop::Avx512) {
+                    fluidInteractionsRecords<Kernel, V, D, true>(s, cfg, k, nbrs, p_over_rho2,
+                                                                 inv_rho, rec, acc, out);
                     return;
                 }
+                if (g_pair_loop == PairLoop::Avx2) {
+                    fluidInteractionsRecords<Kernel, V, D, false>(s, cfg, k, nbrs, p_over_rho2,
+                                                                  inv_rho, rec, acc, out);
+                    return;
+                }
+            }
 #endif
             fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, nbrs, p_over_rho2, inv_rho, diff, out);
         },
@@ -489,6 +758,17 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
 }
 
 } // namespace
+
+PairLoop pairLoop() {
+    return g_pair_loop;
+}
+
+bool choosePairLoop(std::optional<PairLoop> loop) {
+    if (loop && !canRun(*loop))
+        return false;
+    g_pair_loop = loop ? *loop : widestPairLoop();
+    return true;
+}
 
 void fluidPairRates(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
                     const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,

@@ -1,0 +1,216 @@
+// The fluid pair loops that can run the default terms (energy and XSPH off), chosen by
+// choosePairLoop (fluid_pairs.hpp), on the same states: the AVX-512 loop must give the same bits
+// as the AVX2 loop (its pairs are the same operations on the same operands, and each sum takes
+// its terms in the same order: i's four partial sums a step's low half and then its high half,
+// j's neighbour by neighbour), and the portable loop the same rates to rounding (reference: the
+// AVX2 loop's; tolerance 1e-12 of each quantity's largest value: the same pair terms summed in
+// another order, some 30 terms a sum). The states:
+// - the default dam break (dx = 0.01 m) after 0.2 s of its run, the surge at the obstacle:
+//   every list length of a real run, both kernels, with and without viscosity and diffusion;
+//   once with the list just built and once after the particles have moved without a rebuild
+//   (more pairs between the support and the list's reach);
+// - a scatter of particles in clumps of every size, whose forward lists have every length from
+//   0 to 9 (each four-pair and eight-pair step's every tail, checked) and longer.
+// A CPU without AVX2 or AVX-512 skips the comparisons it cannot run.
+#include "fluid_pairs.hpp"
+#include "sph/case_settings.hpp"
+#include "sph/physics.hpp"
+#include "sph/run/driver.hpp"
+#include "sph/scene.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+const std::string kCases = std::string(SPH_SOURCE_DIR) + "/cases/";
+
+/// Restores the automatic choice of loop when a test ends, however it ends.
+struct AutomaticLoopAfter {
+    ~AutomaticLoopAfter() { sph::choosePairLoop(std::nullopt); }
+};
+
+/// fluidPairRates' rates of `s` with `loop`, over a list built at `built` (the positions the
+/// list was built from: s's own, or earlier ones within half the skin).
+sph::Rates pairRates(sph::PairLoop loop, const sph::ParticleSet& s, const sph::SolverConfig& cfg,
+                     const sph::NeighbourList& list) {
+    EXPECT_TRUE(sph::choosePairLoop(loop));
+    std::vector<double> p_over_rho2(s.n_fluid), inv_rho(s.n_fluid);
+    for (std::size_t i = 0; i < s.n_fluid; ++i) {
+        p_over_rho2[i] =
+            sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], cfg.physics), s.rho[i]);
+        inv_rho[i] = 1.0 / s.rho[i];
+    }
+    sph::Rates r;
+    r.resize(s.n_fluid, false, false);
+    sph::fluidPairRates(s, cfg, sph::activeTerms(cfg.physics), list, p_over_rho2, inv_rho, r);
+    return r;
+}
+
+void expectSameBits(const std::vector<double>& got, const std::vector<double>& want,
+                    const std::string& what) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    for (std::size_t i = 0; i < want.size(); ++i)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(got[i]), std::bit_cast<std::uint64_t>(want[i]))
+            << what << " of particle " << i << ": " << got[i] << " against " << want[i];
+}
+
+void expectClose(const std::vector<double>& got, const std::vector<double>& want,
+                 const std::string& what) {
+    ASSERT_EQ(got.size(), want.size()) << what;
+    double scale = 0;
+    for (const double w : want)
+        scale = std::max(scale, std::abs(w));
+    ASSERT_GT(scale, 0.0) << what << " is zero everywhere: the test would not test it";
+    for (std::size_t i = 0; i < want.size(); ++i)
+        ASSERT_NEAR(got[i], want[i], 1e-12 * scale) << what << " of particle " << i;
+}
+
+/// Every loop the CPU has on `s` (its list built at `built_x`, `built_y`), against the AVX2
+/// loop's rates. False when the CPU lacks AVX2 (nothing compared).
+bool compareLoops(const sph::ParticleSet& s, const sph::SolverConfig& cfg, const sph::Bounds& box,
+                  const std::vector<double>& built_x, const std::vector<double>& built_y,
+                  const std::string& what) {
+    AutomaticLoopAfter restore;
+    if (!sph::choosePairLoop(sph::PairLoop::Avx2))
+        return false;
+    const double h = cfg.h();
+    sph::NeighbourList list;
+    list.build(built_x.data(), built_y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
+               sph::kNeighbourSkin * h, box);
+    const sph::Rates avx2 = pairRates(sph::PairLoop::Avx2, s, cfg, list);
+    const sph::Rates portable = pairRates(sph::PairLoop::Portable, s, cfg, list);
+    expectClose(portable.ax, avx2.ax, what + ", portable ax");
+    expectClose(portable.ay, avx2.ay, what + ", portable ay");
+    expectClose(portable.drho, avx2.drho, what + ", portable drho");
+    if (sph::choosePairLoop(sph::PairLoop::Avx512)) {
+        const sph::Rates avx512 = pairRates(sph::PairLoop::Avx512, s, cfg, list);
+        expectSameBits(avx512.ax, avx2.ax, what + ", AVX-512 ax");
+        expectSameBits(avx512.ay, avx2.ay, what + ", AVX-512 ay");
+        expectSameBits(avx512.drho, avx2.drho, what + ", AVX-512 drho");
+    }
+    return true;
+}
+
+/// The configurations compared: both kernels, with and without viscosity and diffusion.
+std::vector<std::pair<std::string, sph::SolverConfig>> variants(const sph::SolverConfig& base) {
+    std::vector<std::pair<std::string, sph::SolverConfig>> out;
+    for (const sph::KernelType kernel : {sph::KernelType::CubicSpline, sph::KernelType::WendlandC2})
+        for (const bool viscosity : {true, false})
+            for (const bool diffusion : {true, false}) {
+                sph::SolverConfig cfg = base;
+                cfg.physics.kernel = kernel;
+                if (!viscosity)
+                    cfg.physics.alpha = cfg.physics.beta = 0.0;
+                if (!diffusion)
+                    cfg.physics.delta = 0.0;
+                out.emplace_back(std::string(kernel == sph::KernelType::CubicSpline ? "cubic spline"
+                                                                                    : "Wendland") +
+                                     (viscosity ? ", viscosity" : "") +
+                                     (diffusion ? ", diffusion" : ""),
+                                 cfg);
+            }
+    return out;
+}
+
+bool haveAvx512() {
+    AutomaticLoopAfter restore;
+    return sph::choosePairLoop(sph::PairLoop::Avx512);
+}
+
+} // namespace
+
+TEST(PairLoops, Avx512IsAvx2BitForBitOnTheDamBreak) {
+    if (!haveAvx512())
+        GTEST_SKIP() << "this CPU has no AVX-512 (F, DQ, VL): nothing to compare";
+    sph::Scene scene =
+        sph::loadScene(kCases + "dam_break.toml",
+                       {sph::parseOverride("time.relax=0"), sph::parseOverride("time.end=0.2"),
+                        sph::parseOverride("output.times=[]")});
+    sph::run::Driver driver(scene, std::move(scene.particles));
+    driver.run();
+    const sph::Simulation& sim = driver.simulation();
+    sph::ParticleSet s = sim.particles();
+    ASSERT_GT(s.n_fluid, 2000u);
+    const std::vector<double> x0 = s.x, y0 = s.y;
+    // The lists' lengths: every remainder of an eight-pair step is there.
+    {
+        const double h = sim.config().h();
+        sph::NeighbourList list;
+        list.build(x0.data(), y0.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
+                   sph::kNeighbourSkin * h, sim.domain());
+        std::vector<std::size_t> by_remainder(8, 0);
+        for (std::size_t i = 0; i < s.n_fluid; ++i)
+            ++by_remainder[list.count(i) % 8];
+        for (std::size_t r = 0; r < 8; ++r)
+            EXPECT_GT(by_remainder[r], 10u) << "lists of length " << r << " mod 8";
+    }
+    // Moved without a rebuild: up to 0.35 of the skin from the build's positions.
+    sph::ParticleSet moved = s;
+    std::mt19937 rng(3);
+    const double skin = sph::kNeighbourSkin * sim.config().h();
+    std::uniform_real_distribution<double> move(-0.25 * skin, 0.25 * skin);
+    for (std::size_t i = 0; i < moved.n_fluid; ++i) {
+        moved.x[i] += move(rng);
+        moved.y[i] += move(rng);
+    }
+    for (const auto& [name, cfg] : variants(sim.config())) {
+        ASSERT_TRUE(compareLoops(s, cfg, sim.domain(), x0, y0, name + ", just built"));
+        ASSERT_TRUE(compareLoops(moved, cfg, sim.domain(), x0, y0, name + ", moved"));
+    }
+}
+
+TEST(PairLoops, Avx512IsAvx2BitForBitOnEveryListLength) {
+    if (!haveAvx512())
+        GTEST_SKIP() << "this CPU has no AVX-512 (F, DQ, VL): nothing to compare";
+    sph::SolverConfig cfg = sph::defaultSettings().solver;
+    cfg.dx = 0.01;
+    cfg.physics.c0 = 20.0;
+    cfg.physics.wall_model = sph::WallModel::ForceOnly; // no walls: the fluid sums alone
+    // Clumps of 1 to 12 particles around random centres (a clump's particles are each other's
+    // neighbours, the clumps mostly apart): forward lists of every length from 0 on.
+    sph::ParticleSet s;
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> centre(0.0, 1.0), offset(-0.6, 0.6), speed(-0.5, 0.5),
+        rho(-4.0, 4.0);
+    for (int clump = 0; clump < 400; ++clump) {
+        const double cx = centre(rng), cy = centre(rng);
+        for (int k = 0; k <= clump % 12; ++k) {
+            s.x.push_back(cx + cfg.dx * offset(rng));
+            s.y.push_back(cy + cfg.dx * offset(rng));
+        }
+    }
+    s.n_fluid = s.x.size();
+    const std::vector<double> x = s.x, y = s.y;
+    s.resize(s.n_fluid);
+    s.x = x;
+    s.y = y;
+    for (std::size_t i = 0; i < s.n_fluid; ++i) {
+        s.u[i] = speed(rng);
+        s.v[i] = speed(rng);
+        s.rho[i] = 1000.0 + rho(rng);
+    }
+    const sph::Bounds box{-0.1, -0.1, 1.1, 1.1};
+    {
+        const double h = cfg.h();
+        sph::NeighbourList list;
+        list.build(x.data(), y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
+                   sph::kNeighbourSkin * h, box);
+        std::vector<std::size_t> by_length(10, 0);
+        for (std::size_t i = 0; i < s.n_fluid; ++i)
+            if (list.count(i) < by_length.size())
+                ++by_length[list.count(i)];
+        for (std::size_t n = 0; n < by_length.size(); ++n)
+            EXPECT_GT(by_length[n], 5u) << "lists of length " << n;
+    }
+    for (const auto& [name, c] : variants(cfg))
+        ASSERT_TRUE(compareLoops(s, c, box, x, y, name));
+}
