@@ -76,21 +76,62 @@ searchRunAvx2(double xi, double yi, std::uint32_t self, const double* xs, const 
     return searchRunScalar(xi, yi, self, xs, ys, sorted, k, end, reach2, out, c);
 }
 
+/// Eight candidates at a time in AVX-512: the same squared distances and test as a mask, the
+/// kept indices moved to the front by one compress and stored (those alone, by a masked
+/// store); the run's last one to seven candidates through masked loads, which read nothing
+/// past the run.
+__attribute__((target("avx2,avx512f,avx512vl"))) std::size_t
+searchRunAvx512(double xi, double yi, std::uint32_t self, const double* xs, const double* ys,
+                const std::uint32_t* sorted, std::uint32_t begin, std::uint32_t end, double reach2,
+                std::uint32_t* out, std::size_t c) {
+    const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi);
+    const __m512d vr2 = _mm512_set1_pd(reach2);
+    const __m256i vself = _mm256_set1_epi32(static_cast<int>(self));
+    for (std::uint32_t k = begin; k < end; k += 8) {
+        const std::uint32_t left = end - k;
+        const auto in_run = static_cast<__mmask8>(left >= 8 ? 0xffu : (1u << left) - 1);
+        const __m512d dx = _mm512_sub_pd(vx, _mm512_maskz_loadu_pd(in_run, xs + k));
+        const __m512d dy = _mm512_sub_pd(vy, _mm512_maskz_loadu_pd(in_run, ys + k));
+        const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+        const __mmask8 near = _mm512_mask_cmp_pd_mask(in_run, r2, vr2, _CMP_LT_OQ);
+        const __m256i j = _mm256_maskz_loadu_epi32(in_run, sorted + k);
+        const __mmask8 keep = _mm256_mask_cmpneq_epi32_mask(near, j, vself);
+        const unsigned kept = static_cast<unsigned>(__builtin_popcount(keep));
+        _mm256_mask_storeu_epi32(out + c, static_cast<__mmask8>((1u << kept) - 1),
+                                 _mm256_maskz_compress_epi32(keep, j));
+        c += kept;
+    }
+    return c;
+}
+
 // __builtin_cpu_init first: this initialiser may run before the one that fills in the CPU's
 // features.
 const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+const bool kHaveAvx512 =
+    kHaveAvx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
 #endif
 
 } // namespace
 
+bool canSearchWith(SearchForm form) {
+#ifdef SPH_SEARCH_AVX2
+    return form == SearchForm::Scalar || form == SearchForm::Widest ||
+           (form == SearchForm::Avx2 && kHaveAvx2) || (form == SearchForm::Avx512 && kHaveAvx512);
+#else
+    return form == SearchForm::Scalar || form == SearchForm::Widest;
+#endif
+}
+
 std::size_t searchRun(double xi, double yi, std::uint32_t self, const double* xs, const double* ys,
                       const std::uint32_t* sorted, std::uint32_t begin, std::uint32_t end,
-                      double reach2, std::uint32_t* out, std::size_t c, bool vector) {
+                      double reach2, std::uint32_t* out, std::size_t c, SearchForm form) {
 #ifdef SPH_SEARCH_AVX2
-    if (vector && kHaveAvx2)
+    if ((form == SearchForm::Widest || form == SearchForm::Avx512) && kHaveAvx512)
+        return searchRunAvx512(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
+    if ((form == SearchForm::Widest || form == SearchForm::Avx2) && kHaveAvx2)
         return searchRunAvx2(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
 #else
-    (void)vector;
+    (void)form;
 #endif
     return searchRunScalar(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
 }

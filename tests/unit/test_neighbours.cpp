@@ -269,12 +269,12 @@ TEST(NeighbourList, DroppingAParticleRebuilds) {
 
 } // namespace
 
-// One run of a search, in its vector (AVX2, where the CPU has it) and one-at-a-time forms: the
-// same entries in the same order, each the candidate of the run within reach and not the
-// particle itself (reference: the test written out here), for runs of every length from 0 to
-// 21 (whole vectors and every remainder), with candidates exactly at the reach (a squared
-// distance equal to reach2 is outside, in both), and nothing written beyond kSearchOverwrite
-// entries past the count.
+// One run of a search, in its vector forms (AVX2 and AVX-512, those the CPU has) and its
+// one-at-a-time form: the same entries in the same order, each the candidate of the run within
+// reach and not the particle itself (reference: the test written out here), for runs of every
+// length from 0 to 21 (whole vectors of four and of eight and every remainder), with candidates
+// exactly at the reach (a squared distance equal to reach2 is outside, in all), and nothing
+// written beyond kSearchOverwrite entries past the count.
 TEST(NeighbourList, SearchRunVectorFormMatchesOneAtATime) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -299,12 +299,16 @@ TEST(NeighbourList, SearchRunVectorFormMatchesOneAtATime) {
                 if (dx * dx + dy * dy < reach2 && sorted[k] != self)
                     want.push_back(sorted[k]);
             }
-            for (const bool vector : {false, true}) {
+            for (const sph::SearchForm form :
+                 {sph::SearchForm::Scalar, sph::SearchForm::Avx2, sph::SearchForm::Avx512}) {
+                if (!sph::canSearchWith(form))
+                    continue;
+                const int vector = static_cast<int>(form);
                 std::vector<std::uint32_t> out(3 + len + sph::kSearchOverwrite + 4, kSentinel);
                 const std::size_t c =
                     sph::searchRun(xi, yi, self, xs.data(), ys.data(), sorted.data(), begin,
-                                   begin + len, reach2, out.data(), 3, vector);
-                ASSERT_EQ(c - 3, want.size()) << "length " << len << ", vector " << vector;
+                                   begin + len, reach2, out.data(), 3, form);
+                ASSERT_EQ(c - 3, want.size()) << "length " << len << ", form " << vector;
                 for (std::size_t e = 0; e < want.size(); ++e)
                     ASSERT_EQ(out[3 + e], want[e]) << "length " << len << ", entry " << e;
                 for (std::size_t e = 0; e < 3; ++e)

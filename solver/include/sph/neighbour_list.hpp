@@ -16,13 +16,17 @@ namespace sph {
 /// writes from out[c] on, in order, the particles sorted[k] within reach (squared distance below
 /// reach2) other than `self` (a value no particle has, e.g. UINT32_MAX, keeps them all), and
 /// returns the new count. It may write up to kSearchOverwrite entries past the returned count
-/// (the rejected candidates' slots, overwritten by the next write). `vector` chooses the AVX2
-/// form where the CPU has it (the list is the same: the test is the same arithmetic, element
-/// by element); false, or a CPU without AVX2, takes the one-candidate-at-a-time form.
+/// (the rejected candidates' slots, overwritten by the next write). `form` chooses how: one
+/// candidate at a time, four (AVX2) or eight (AVX-512) to a vector, or (Widest, the default)
+/// the widest the CPU has; the list is the same (the test is the same arithmetic, element by
+/// element). A form the CPU lacks (canSearchWith) runs one candidate at a time.
 inline constexpr std::size_t kSearchOverwrite = 4;
+enum class SearchForm { Scalar, Avx2, Avx512, Widest };
+bool canSearchWith(SearchForm form);
 std::size_t searchRun(double xi, double yi, std::uint32_t self, const double* xs, const double* ys,
                       const std::uint32_t* sorted, std::uint32_t begin, std::uint32_t end,
-                      double reach2, std::uint32_t* out, std::size_t c, bool vector = true);
+                      double reach2, std::uint32_t* out, std::size_t c,
+                      SearchForm form = SearchForm::Widest);
 
 class NeighbourList {
 public:
