@@ -45,6 +45,11 @@ struct PairSums {
     double* __restrict xv;
 };
 
+/// The sum of four partial sums, (a0 + a1) + (a2 + a3).
+inline double sum4(const double (&a)[4]) {
+    return (a[0] + a[1]) + (a[2] + a[3]);
+}
+
 /// Fluid-fluid pair sums of the particles sorted[k_begin .. k_end) (one row of grid cells), in
 /// the grid's order, each pair once: particle i walks its forward neighbours j (those after it
 /// in the grid's order: its NeighbourList), adds the pair's terms of physics.hpp
@@ -52,8 +57,10 @@ struct PairSums {
 /// eq. 3, XSPH) to its own sums and j's terms from i to j's entries of `out`, then its own
 /// sums to its entries. Momentum and XSPH are antisymmetric (j's term is minus i's, exactly),
 /// the viscous heating symmetric; continuity and diffusion take j's side of the pair
-/// (reversedPair). Pairs beyond the kernel's support are skipped. Template flags compile
-/// switched-off terms away entirely.
+/// (reversedPair). Pairs beyond the kernel's support are skipped. i's sums take their terms
+/// as the loops in intrinsics do (four partial sums, list entry e in partial sum e mod 4, then
+/// sum4), so the default terms give their bits on a CPU without AVX2 too. Template flags
+/// compile switched-off terms away entirely.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
 SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
                              const std::uint32_t* sorted, const ParticleSet& s,
@@ -74,10 +81,13 @@ SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
         const double xi = x[i], yi = y[i], ui = u[i], vi = v[i];
         const double rhoi = rho[i];
         const double pi_over = por2[i], inv_rhoi = irho[i];
-        double ax = 0, ay = 0, div = 0, diff = 0, visc_heat = 0, xs_u = 0, xs_v = 0;
+        // Four partial sums of each, the list's entries e, e + 4, ... in partial sum e mod 4.
+        double ax[4] = {}, ay[4] = {}, div[4] = {}, diff[4] = {}, visc_heat[4] = {}, xs_u[4] = {},
+               xs_v[4] = {};
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
         for (std::size_t e = 0; e < count; ++e) {
+            const std::size_t l = e & 3;
             const std::uint32_t j = list[e];
             const double dx = xi - x[j], dy = yi - y[j];
             const double r2 = dx * dx + dy * dy;
@@ -94,7 +104,7 @@ SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
                                  .rho_j = rho[j],
                                  .inv_rho_j = irho[j]};
             const FluidPair back = reversedPair(pair, inv_rhoi);
-            div += continuityPair(pair);
+            div[l] += continuityPair(pair);
             out.div[j] += continuityPair(back);
             double coef = pressurePair(pi_over, por2[j]);
             if constexpr (kViscosity) {
@@ -102,37 +112,37 @@ SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
                 coef += pij;
                 if constexpr (kEnergy) {
                     const double heat = energyPair(pair, pij);
-                    visc_heat += heat;
+                    visc_heat[l] += heat;
                     out.heat[j] += heat;
                 }
             }
             const Eigen::Vector2d a = momentumPair(pair, coef);
-            ax += a.x();
-            ay += a.y();
+            ax[l] += a.x();
+            ay[l] += a.y();
             out.ax[j] -= a.x();
             out.ay[j] -= a.y();
             if constexpr (kXsph) {
                 const Eigen::Vector2d c = xsphPair(pair, kernel.W(r));
-                xs_u += c.x();
-                xs_v += c.y();
+                xs_u[l] += c.x();
+                xs_v[l] += c.y();
                 out.xu[j] -= c.x();
                 out.xv[j] -= c.y();
             }
             if constexpr (kDiffusion) {
-                diff += densityDiffusionPair(pair, hydro_grad);
+                diff[l] += densityDiffusionPair(pair, hydro_grad);
                 out.diff[j] += densityDiffusionPair(back, hydro_grad);
             }
         }
-        out.ax[i] += ax;
-        out.ay[i] += ay;
-        out.div[i] += div;
+        out.ax[i] += sum4(ax);
+        out.ay[i] += sum4(ay);
+        out.div[i] += sum4(div);
         if constexpr (kDiffusion)
-            out.diff[i] += diff;
+            out.diff[i] += sum4(diff);
         if constexpr (kViscosity && kEnergy)
-            out.heat[i] += visc_heat;
+            out.heat[i] += sum4(visc_heat);
         if constexpr (kXsph) {
-            out.xu[i] += xs_u;
-            out.xv[i] += xs_v;
+            out.xu[i] += sum4(xs_u);
+            out.xv[i] += sum4(xs_v);
         }
     }
 }
@@ -141,7 +151,8 @@ SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
 // The default terms (energy and XSPH off) in AVX2 intrinsics, four pairs to a vector. Every pair
 // term is fluidRow's on the same operands in the same order (products and sums as the pair terms
 // of physics.hpp write them, no FMA, std::max(x, 0.0) as max(0, x) and the selects as masks), so
-// each term is the same bits; the sums take them in another order (four partial sums for i).
+// each term is the same bits, and the sums take them in fluidRow's order (four partial sums for
+// i): the same rates, bit for bit.
 
 /// The factor every pair's gradientFactor starts with: sigma / h (spline), -5 sigma / h^2
 /// (Wendland), as the scalar forms multiply it out.

@@ -22,15 +22,15 @@ static_assert(kPairBlock % kPairVector == 0 && kPairVector <= NeighbourList::kLi
 /// (over the forward lists of NeighbourList) and its terms added to both particles, in an order
 /// fixed by the positions: the same bits for any thread count. `p_over_rho2` and `inv_rho` are
 /// P/rho^2 and 1/rho of every fluid particle. With the default terms (energy and XSPH off) on a CPU
-/// with AVX2 a loop written in intrinsics runs (pairLoop()): the same pair terms, summed in another
-/// order than the portable loop's (other bits in the last places).
+/// with AVX2 a loop written in intrinsics runs (pairLoop()): the same pair terms summed in the
+/// same order as the portable loop's, the same bits.
 void fluidPairRates(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
                     const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
                     const std::vector<double>& inv_rho, Rates& out);
 
 /// The loops that can run the default terms (energy and XSPH off): the portable one, the one in
-/// AVX2 intrinsics (four pairs to a vector) and the one in AVX-512 (eight; the same bits as
-/// AVX2's).
+/// AVX2 intrinsics (four pairs to a vector) and the one in AVX-512 (eight), all three the same
+/// bits.
 enum class PairLoop { Portable, Avx2, Avx512 };
 /// The loop the default terms run: the widest the build and the CPU have, unless
 /// choosePairLoop has chosen another.

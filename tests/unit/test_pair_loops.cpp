@@ -1,17 +1,16 @@
 // The fluid pair loops that can run the default terms (energy and XSPH off), chosen by
-// choosePairLoop (fluid_pairs.hpp), on the same states: the AVX-512 loop must give the same bits
-// as the AVX2 loop (its pairs are the same operations on the same operands, and each sum takes
-// its terms in the same order: i's four partial sums a step's low half and then its high half,
-// j's neighbour by neighbour), and the portable loop the same rates to rounding (reference: the
-// AVX2 loop's; tolerance 1e-12 of each quantity's largest value: the same pair terms summed in
-// another order, some 30 terms a sum). The states:
+// choosePairLoop (fluid_pairs.hpp), on the same states: the AVX-512 and the portable loop must
+// give the same bits as the AVX2 loop (their pairs are the same operations on the same operands,
+// and each sum takes its terms in the same order: i's in four partial sums, list entry e in
+// partial sum e mod 4, an AVX-512 step's low half before its high half; j's neighbour by
+// neighbour). The states:
 // - the default dam break (dx = 0.01 m) after 0.2 s of its run, the surge at the obstacle:
 //   every list length of a real run, both kernels, with and without viscosity and diffusion;
 //   once with the list just built and once after the particles have moved without a rebuild
 //   (more pairs between the support and the list's reach);
 // - a scatter of particles in clumps of every size, whose forward lists have every length from
 //   0 to 9 (each four-pair and eight-pair step's every tail, checked) and longer.
-// A CPU without AVX2 or AVX-512 skips the comparisons it cannot run.
+// A CPU without AVX-512 compares the portable and AVX2 loops; one without AVX2 skips the tests.
 #include "fluid_pairs.hpp"
 #include "sph/case_settings.hpp"
 #include "sph/physics.hpp"
@@ -63,41 +62,27 @@ void expectSameBits(const std::vector<double>& got, const std::vector<double>& w
             << what << " of particle " << i << ": " << got[i] << " against " << want[i];
 }
 
-void expectClose(const std::vector<double>& got, const std::vector<double>& want,
-                 const std::string& what) {
-    ASSERT_EQ(got.size(), want.size()) << what;
-    double scale = 0;
-    for (const double w : want)
-        scale = std::max(scale, std::abs(w));
-    ASSERT_GT(scale, 0.0) << what << " is zero everywhere: the test would not test it";
-    for (std::size_t i = 0; i < want.size(); ++i)
-        ASSERT_NEAR(got[i], want[i], 1e-12 * scale) << what << " of particle " << i;
-}
-
 /// Every loop the CPU has on `s` (its list built at `built_x`, `built_y`), against the AVX2
-/// loop's rates. False when the CPU lacks AVX2 (nothing compared).
-bool compareLoops(const sph::ParticleSet& s, const sph::SolverConfig& cfg, const sph::Bounds& box,
+/// loop's rates (which the CPU must have).
+void compareLoops(const sph::ParticleSet& s, const sph::SolverConfig& cfg, const sph::Bounds& box,
                   const std::vector<double>& built_x, const std::vector<double>& built_y,
                   const std::string& what) {
     AutomaticLoopAfter restore;
-    if (!sph::choosePairLoop(sph::PairLoop::Avx2))
-        return false;
     const double h = cfg.h();
     sph::NeighbourList list;
     list.build(built_x.data(), built_y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
                sph::kNeighbourSkin * h, box);
     const sph::Rates avx2 = pairRates(sph::PairLoop::Avx2, s, cfg, list);
     const sph::Rates portable = pairRates(sph::PairLoop::Portable, s, cfg, list);
-    expectClose(portable.ax, avx2.ax, what + ", portable ax");
-    expectClose(portable.ay, avx2.ay, what + ", portable ay");
-    expectClose(portable.drho, avx2.drho, what + ", portable drho");
+    expectSameBits(portable.ax, avx2.ax, what + ", portable ax");
+    expectSameBits(portable.ay, avx2.ay, what + ", portable ay");
+    expectSameBits(portable.drho, avx2.drho, what + ", portable drho");
     if (sph::choosePairLoop(sph::PairLoop::Avx512)) {
         const sph::Rates avx512 = pairRates(sph::PairLoop::Avx512, s, cfg, list);
         expectSameBits(avx512.ax, avx2.ax, what + ", AVX-512 ax");
         expectSameBits(avx512.ay, avx2.ay, what + ", AVX-512 ay");
         expectSameBits(avx512.drho, avx2.drho, what + ", AVX-512 drho");
     }
-    return true;
 }
 
 /// The configurations compared: both kernels, with and without viscosity and diffusion.
@@ -121,16 +106,16 @@ std::vector<std::pair<std::string, sph::SolverConfig>> variants(const sph::Solve
     return out;
 }
 
-bool haveAvx512() {
+bool canRun(sph::PairLoop loop) {
     AutomaticLoopAfter restore;
-    return sph::choosePairLoop(sph::PairLoop::Avx512);
+    return sph::choosePairLoop(loop);
 }
 
 } // namespace
 
-TEST(PairLoops, Avx512IsAvx2BitForBitOnTheDamBreak) {
-    if (!haveAvx512())
-        GTEST_SKIP() << "this CPU has no AVX-512 (F, DQ, VL): nothing to compare";
+TEST(PairLoops, SameBitsOnTheDamBreak) {
+    if (!canRun(sph::PairLoop::Avx2))
+        GTEST_SKIP() << "this CPU has no AVX2: the portable loop alone runs";
     sph::Scene scene =
         sph::loadScene(kCases + "dam_break.toml",
                        {sph::parseOverride("time.relax=0"), sph::parseOverride("time.end=0.2"),
@@ -163,14 +148,14 @@ TEST(PairLoops, Avx512IsAvx2BitForBitOnTheDamBreak) {
         moved.y[i] += move(rng);
     }
     for (const auto& [name, cfg] : variants(sim.config())) {
-        ASSERT_TRUE(compareLoops(s, cfg, sim.domain(), x0, y0, name + ", just built"));
-        ASSERT_TRUE(compareLoops(moved, cfg, sim.domain(), x0, y0, name + ", moved"));
+        compareLoops(s, cfg, sim.domain(), x0, y0, name + ", just built");
+        compareLoops(moved, cfg, sim.domain(), x0, y0, name + ", moved");
     }
 }
 
-TEST(PairLoops, Avx512IsAvx2BitForBitOnEveryListLength) {
-    if (!haveAvx512())
-        GTEST_SKIP() << "this CPU has no AVX-512 (F, DQ, VL): nothing to compare";
+TEST(PairLoops, SameBitsOnEveryListLength) {
+    if (!canRun(sph::PairLoop::Avx2))
+        GTEST_SKIP() << "this CPU has no AVX2: the portable loop alone runs";
     sph::SolverConfig cfg = sph::defaultSettings().solver;
     cfg.dx = 0.01;
     cfg.physics.c0 = 20.0;
@@ -212,5 +197,5 @@ TEST(PairLoops, Avx512IsAvx2BitForBitOnEveryListLength) {
             EXPECT_GT(by_length[n], 5u) << "lists of length " << n;
     }
     for (const auto& [name, c] : variants(cfg))
-        ASSERT_TRUE(compareLoops(s, c, box, x, y, name));
+        compareLoops(s, c, box, x, y, name);
 }
