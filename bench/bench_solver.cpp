@@ -106,7 +106,7 @@ void stepAndCount(benchmark::State& state, sph::Simulation& sim, bool shepard = 
     for (auto _ : state)
         sim.step();
     CALLGRIND_STOP_INSTRUMENTATION;
-    const double n = double(sim.particles().size());
+    const double n = double(sim.storedParticles().size());
     state.counters["particles"] = n;
     state.counters["particle_steps/s"] =
         benchmark::Counter(n * double(state.iterations()), benchmark::Counter::kIsRate);
@@ -135,7 +135,7 @@ void BM_DamBreak(benchmark::State& state) {
     sph::Simulation& sim = driver.simulation();
     sim.step(); // the first step builds the neighbour list from scratch
     stepAndCount(state, sim, false);
-    const double n = double(sim.particles().size());
+    const double n = double(sim.storedParticles().size());
     // Resident memory now, and the process's peak (VmHWM: the case's loading and first
     // neighbour build included, and any earlier benchmark's in the same process, so it means
     // what it says for a point run alone: bench/run.sh runs the 1 M-particle point so). Bytes
@@ -374,7 +374,7 @@ void BM_RealRunRefined(benchmark::State& state) {
         sim.step();
     realSteps(state, sim);
     state.counters["lost"] = double(sim.lostCount());
-    const double n = double(sim.particles().size());
+    const double n = double(sim.storedParticles().size());
     state.counters["rss_B/particle"] = double(residentBytes("VmRSS:")) / n;
     state.counters["peak_B/particle"] = double(residentBytes("VmHWM:")) / n;
     omp_set_num_threads(omp_get_num_procs());

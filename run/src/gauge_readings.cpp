@@ -22,24 +22,35 @@ std::vector<std::string> gaugeColumns(const std::vector<GaugeSpec>& gauges) {
 }
 
 GaugeRow readGauges(const Simulation& sim, const Scene& scene) {
-    const ParticleSet& ps = sim.particles();
+    const ParticleSet& ps = sim.storedParticles();
     const SolverConfig& cfg = sim.config();
-    // Only the fluid particles are read (they come first); their pressure from the EOS.
+    // Only the fluid particles are read (they come first), in id order: a gauge's sums take
+    // its particles in the gauge field's grid order, index order within a cell. Their pressure
+    // from the EOS.
     const std::size_t nf = ps.n_fluid;
-    std::vector<double> p(nf);
-    for (std::size_t i = 0; i < nf; ++i)
-        p[i] = pressureFromDensity(ps.rho[i], cfg.physics);
+    const std::vector<std::uint32_t> slots = sim.fluidSlots();
+    std::vector<double> x(nf), y(nf), rho(nf), p(nf), u(nf), v(nf);
+    std::vector<std::uint8_t> lost(nf);
+    for (std::size_t k = 0; k < nf; ++k) {
+        const std::size_t i = slots[k];
+        x[k] = ps.x[i];
+        y[k] = ps.y[i];
+        rho[k] = ps.rho[i];
+        p[k] = pressureFromDensity(ps.rho[i], cfg.physics);
+        u[k] = ps.u[i];
+        v[k] = ps.v[i];
+        lost[k] = ps.lost[i];
+    }
     GaugeParticles gp;
     gp.n = nf;
-    gp.x = ps.x.data();
-    gp.y = ps.y.data();
+    gp.x = x.data();
+    gp.y = y.data();
     gp.particle_mass = cfg.mass();
-    gp.rho = ps.rho.data();
+    gp.rho = rho.data();
     gp.p = p.data();
-    gp.u = ps.u.data();
-    gp.v = ps.v.data();
-    gp.kind = ps.kind.data();
-    gp.skip = ps.lost.data();
+    gp.u = u.data();
+    gp.v = v.data();
+    gp.skip = lost.data();
     const GaugeField field(gp, GaugeKernel{cfg.physics.kernel, cfg.h()});
 
     GaugeRow row;

@@ -280,7 +280,7 @@ nlohmann::json runRecord(const Scene& sc, const Simulation& sim, const std::stri
     j["thread_wait_seconds"] = waits;
     j["neighbour_builds"] = sim.neighbourBuilds();
     nlohmann::json errors = nlohmann::json::object(), meaning = nlohmann::json::object();
-    for (const ErrorMetric& e : errorMetrics(sc, sim.particles(), rows)) {
+    for (const ErrorMetric& e : errorMetrics(sc, sim.storedParticles(), rows)) {
         errors[e.name] = std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json();
         meaning[e.name] = e.meaning;
     }

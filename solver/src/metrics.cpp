@@ -9,7 +9,7 @@ namespace {
 
 /// Number of fluid neighbours of fluid particle i within the kernel support.
 int fluidNeighbours(const Simulation& sim, std::size_t i) {
-    const ParticleSet& s = sim.particles();
+    const ParticleSet& s = sim.storedParticles();
     const double support = 2.0 * sim.config().h();
     const double r2max = support * support;
     int count = 0;
@@ -29,7 +29,7 @@ double wallLayerExcess(const Simulation& sim, const MetricsSpec& spec) {
     const Bounds& d = sim.domain();
     if (c.xmin == d.xmin && c.xmax == d.xmax)
         return 0.0; // no walls contain the fluid
-    const ParticleSet& s = sim.particles();
+    const ParticleSet& s = sim.storedParticles();
     const double dx = sim.config().dx, half = 0.5 * dx;
     // Distances from the walls' particle lines: the first fluid column stands about one
     // spacing off the line, so [0.5, 1.5) dx holds it; the surface three spacings further in
@@ -61,7 +61,7 @@ double wallLayerExcess(const Simulation& sim, const MetricsSpec& spec) {
 } // namespace
 
 Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
-    const ParticleSet& s = sim.particles();
+    const ParticleSet& s = sim.storedParticles();
     const SolverConfig& cfg = sim.config();
     const double m = cfg.mass(), g = cfg.physics.gravity, half = 0.5 * cfg.dx;
     Metrics out;
@@ -71,7 +71,10 @@ Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
     out.rho_min = std::numeric_limits<double>::infinity();
     out.rho_max = -out.rho_min;
     double umax2 = 0;
-    for (std::size_t i = 0; i < s.n_fluid; ++i) {
+    // The sums in id order (the particles are stored in another); the maxima and minima of the
+    // other loops do not depend on the order.
+    const std::vector<std::uint32_t> slots = sim.fluidSlots();
+    for (const std::uint32_t i : slots) {
         if (s.lost[i])
             continue;
         const double u2 = s.u[i] * s.u[i] + s.v[i] * s.v[i];
@@ -162,7 +165,7 @@ Metrics measureMetrics(const Simulation& sim, const MetricsSpec& spec) {
         const auto& p = sim.pressure();
         double pb = 0, yb = 0, dev2 = 0;
         long nb = 0, nd = 0;
-        for (std::size_t i = 0; i < s.n_fluid; ++i) {
+        for (const std::uint32_t i : slots) {
             if (s.lost[i])
                 continue;
             const double dev = p[i] - rho0 * g * (surface - s.y[i]);

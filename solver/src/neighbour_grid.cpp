@@ -15,7 +15,7 @@ double NeighbourGrid::cellCount(const Bounds& box, double cell) {
 }
 
 void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
-                          double cell, const Bounds& box) {
+                          double cell, const Bounds& box, const std::uint32_t* key) {
     if (!(cell > 0.0))
         throw Error("neighbour grid: cell size must be positive");
     x0_ = box.xmin;
@@ -54,6 +54,21 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     for (std::size_t i = 0; i < n; ++i)
         if (!(skip && skip[i]))
             sorted_[fill[cell_of_[k++]]++] = static_cast<std::uint32_t>(i);
+    if (!key)
+        return;
+    // Each cell's particles by key: an insertion sort, a few particles a cell and, for particles
+    // stored in the order of an earlier such sort, most of them already in place.
+    for (std::size_t c = 0; c < ncells; ++c) {
+        std::uint32_t* const first = sorted_.data() + start_[c];
+        std::uint32_t* const last = sorted_.data() + start_[c + 1];
+        for (std::uint32_t* p = first + (first != last); p < last; ++p) {
+            const std::uint32_t v = *p, kv = key[v];
+            std::uint32_t* q = p;
+            for (; q > first && key[q[-1]] > kv; --q)
+                *q = q[-1];
+            *q = v;
+        }
+    }
 }
 
 void NeighbourGrid::markOccupied() {

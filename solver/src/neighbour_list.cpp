@@ -139,25 +139,51 @@ std::size_t searchRun(double xi, double yi, std::uint32_t self, const double* xs
 bool NeighbourList::update(const double* x, const double* y, std::size_t n,
                            const std::uint8_t* skip, std::size_t skipped, double radius,
                            double skin, const Bounds& box) {
-    if (valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_) {
-        const double limit2 = 0.25 * skin * skin;
-        const std::uint32_t* sorted = grid_.sorted().data();
-        const auto m = static_cast<std::ptrdiff_t>(xs_.size());
-        double moved2 = 0; // a maximum: the same whatever the threads' shares
-#pragma omp parallel for schedule(static) reduction(max : moved2) if (m >= kParallelMinParticles)
-        for (std::ptrdiff_t kk = 0; kk < m; ++kk) {
-            const auto k = static_cast<std::size_t>(kk);
-            const std::size_t i = sorted[k];
-            if (skip && skip[i])
-                continue;
-            const double dx = x[i] - xs_[k], dy = y[i] - ys_[k];
-            moved2 = std::max(moved2, dx * dx + dy * dy);
-        }
-        if (moved2 <= limit2)
-            return false;
-    }
+    if (!stale(x, y, n, skip, skipped, radius, skin))
+        return false;
     build(x, y, n, skip, skipped, radius, skin, box);
     return true;
+}
+
+bool NeighbourList::stale(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+                          std::size_t skipped, double radius, double skin) const {
+    if (!(valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_))
+        return true;
+    const double limit2 = 0.25 * skin * skin;
+    const std::uint32_t* sorted = grid_.sorted().data();
+    const double* xs = xs_.data();
+    const double* ys = ys_.data();
+    const auto m = static_cast<std::ptrdiff_t>(xs_.size());
+    double moved2 = 0; // a maximum: the same whatever the threads' shares
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (m >= kParallelMinParticles)
+    for (std::ptrdiff_t kk = 0; kk < m; ++kk) {
+        const auto k = static_cast<std::size_t>(kk);
+        const std::size_t i = sorted[k];
+        if (skip && skip[i])
+            continue;
+        const double dx = x[i] - xs[k], dy = y[i] - ys[k];
+        moved2 = std::max(moved2, dx * dx + dy * dy);
+    }
+    return moved2 > limit2;
+}
+
+void NeighbourList::gridOrder(const double* x, const double* y, std::size_t n,
+                              const std::uint8_t* skip, double radius, double skin,
+                              const Bounds& box, const std::uint32_t* key,
+                              std::vector<std::uint32_t>& order) {
+    valid_ = false;
+    full_valid_ = false;
+    grid_.build(x, y, n, skip, radius + skin, box, key);
+    order.assign(grid_.sorted().begin(), grid_.sorted().end());
+    const std::size_t in_grid = order.size();
+    if (in_grid == n)
+        return;
+    for (std::size_t i = 0; i < n; ++i)
+        if (skip && skip[i])
+            order.push_back(static_cast<std::uint32_t>(i));
+    if (key)
+        std::sort(order.begin() + static_cast<std::ptrdiff_t>(in_grid), order.end(),
+                  [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
 }
 
 NeighbourList::State NeighbourList::state() const {
@@ -269,8 +295,8 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             used += c;
         }
         part.resize(used);
-        part.insert(part.end(), kListPadding, 0); // see list(); within the capacity
-        const std::uint32_t* list = part.data();  // the buffer no longer moves
+        part.insert(part.end(), kListPadding, pad_); // see list(); within the capacity
+        const std::uint32_t* list = part.data();     // the buffer no longer moves
         for (std::size_t i = begin; i < end; ++i) {
             first_[i] = list;
             list += count_[i];

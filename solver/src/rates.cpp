@@ -10,12 +10,38 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <numeric>
+#include <type_traits>
 
 namespace sph {
 
 RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial, const Bounds& box)
-    : cfg_(cfg), terms_(activeTerms(cfg.physics)), box_(box) {
+    : cfg_(cfg), terms_(activeTerms(cfg.physics)), box_(box), ids_(initial.n_fluid) {
+    std::iota(ids_.begin(), ids_.end(), 0u);
     rebuildBoundaryGrid(initial);
+}
+
+void RateEvaluator::reorderFluid(const ParticleSet& s, const FluidReorder& reorder) {
+    const std::size_t nf = s.n_fluid;
+    fluid_list_.gridOrder(s.x.data(), s.y.data(), nf, s.lost.data(), 2.0 * cfg_.h(),
+                          kNeighbourSkin * cfg_.h(), box_, ids_.data(), from_);
+    bool same = true;
+    for (std::size_t k = 0; k < nf && same; ++k)
+        same = from_[k] == k;
+    if (same)
+        return;
+    reorder(from_);
+    // The pressures the stage before this evaluation may have computed (pressures_done).
+    for (std::vector<double>* a : {&pressure_, &p_over_rho2_, &inv_rho_})
+        if (a->size() == nf)
+            renumber(*a, from_, spare_);
+    std::vector<std::uint32_t> ids(nf);
+    for (std::size_t k = 0; k < nf; ++k) {
+        ids[k] = ids_[from_[k]];
+        if (ids[k] == 0) // the list's padding names particle 0 of the case, as unordered
+            fluid_list_.setPadding(static_cast<std::uint32_t>(k));
+    }
+    ids_.swap(ids);
 }
 
 void RateEvaluator::sortBoundary(const ParticleSet& s, bool with_wall_grid) {
@@ -82,6 +108,20 @@ void RateEvaluator::buildMovingWallPairs(const ParticleSet& s, const double* x, 
 
 RateEvaluator::State RateEvaluator::state() const {
     State st{fluid_list_.state(), pressure_, {}, {}};
+    // Back to id order.
+    const std::size_t n = ids_.size();
+    const auto by_id = [&](auto& a) {
+        if (a.size() != n)
+            return;
+        std::remove_reference_t<decltype(a)> out(n);
+        for (std::size_t i = 0; i < n; ++i)
+            out[ids_[i]] = a[i];
+        a.swap(out);
+    };
+    by_id(st.neighbours.x0);
+    by_id(st.neighbours.y0);
+    by_id(st.neighbours.skip);
+    by_id(st.pressure);
     if (moving_ && terms_.wall_pressure && !wall_pairs_stale_) {
         // Entries of particles outside the wall grid (removed gates) are never read back.
         const std::size_t nf = n_fluid_;
@@ -96,10 +136,35 @@ RateEvaluator::State RateEvaluator::state() const {
     return st;
 }
 
-void RateEvaluator::restore(const State& st, const ParticleSet& s) {
+void RateEvaluator::restore(const State& st, const ParticleSet& s, const FluidReorder& reorder) {
     rebuildBoundaryGrid(s);
-    fluid_list_.restore(st.neighbours, 2.0 * cfg_.h(), kNeighbourSkin * cfg_.h(), box_);
+    const std::size_t nf = s.n_fluid;
+    ids_.resize(nf);
+    std::iota(ids_.begin(), ids_.end(), 0u);
     pressure_ = st.pressure;
+    const NeighbourList::State& nb = st.neighbours;
+    if (reorder && nb.valid && nb.x0.size() == nf) {
+        // The storage order of the last build: its grid order at the build's positions and
+        // losses, ids (here the indices) ordering each cell.
+        fluid_list_.gridOrder(nb.x0.data(), nb.y0.data(), nf,
+                              nb.skip.empty() ? nullptr : nb.skip.data(), 2.0 * cfg_.h(),
+                              kNeighbourSkin * cfg_.h(), box_, ids_.data(), from_);
+        reorder(from_);
+        ids_ = from_;
+        fluid_list_.setPadding(
+            static_cast<std::uint32_t>(std::find(ids_.begin(), ids_.end(), 0u) - ids_.begin()));
+        NeighbourList::State renumbered = nb;
+        renumber(renumbered.x0, from_, spare_);
+        renumber(renumbered.y0, from_, spare_);
+        std::vector<std::uint8_t> spare;
+        renumber(renumbered.skip, from_, spare);
+        if (pressure_.size() == nf)
+            renumber(pressure_, from_, spare_);
+        fluid_list_.restore(renumbered, 2.0 * cfg_.h(), kNeighbourSkin * cfg_.h(), box_);
+    } else {
+        fluid_list_.setPadding(0);
+        fluid_list_.restore(nb, 2.0 * cfg_.h(), kNeighbourSkin * cfg_.h(), box_);
+    }
     if (moving_ && terms_.wall_pressure && st.wall_x0.size() == s.nBoundary() &&
         st.wall_y0.size() == s.nBoundary()) {
         // The wall pairs as the uninterrupted run built them: from the walls where they were at
@@ -115,7 +180,8 @@ void RateEvaluator::restore(const State& st, const ParticleSet& s) {
     }
 }
 
-bool RateEvaluator::moveBoundary(const ParticleSet& s, std::size_t lost, bool rebuilt) {
+bool RateEvaluator::moveBoundary(const ParticleSet& s, std::size_t lost, bool rebuilt,
+                                 const FluidReorder& reorder) {
     sortBoundary(s, terms_.shifting);
     if (!terms_.wall_pressure)
         return rebuilt;
@@ -132,6 +198,8 @@ bool RateEvaluator::moveBoundary(const ParticleSet& s, std::size_t lost, bool re
             far = dx * dx + dy * dy > half_skin * half_skin;
         }
         if (far) {
+            if (reorder)
+                reorderFluid(s, reorder);
             fluid_list_.build(s.x.data(), s.y.data(), nf, s.lost.data(), lost, 2.0 * cfg_.h(),
                               kNeighbourSkin * cfg_.h(), box_);
             rebuilt = true;
@@ -169,7 +237,7 @@ std::function<void(std::size_t, std::size_t)> RateEvaluator::pressurePass(const 
 }
 
 void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times,
-                             bool pressures_done) {
+                             bool pressures_done, const FluidReorder& reorder) {
     const std::size_t nf = s.n_fluid;
     {
         PhaseTimer t(times, PhaseTimes::Neighbours);
@@ -178,10 +246,16 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         const auto lost = static_cast<std::size_t>(
             std::count_if(s.lost.begin(), s.lost.begin() + static_cast<std::ptrdiff_t>(nf),
                           [](std::uint8_t l) { return l != 0; }));
-        bool rebuilt = fluid_list_.update(s.x.data(), s.y.data(), nf, s.lost.data(), lost,
-                                          2.0 * cfg_.h(), kNeighbourSkin * cfg_.h(), box_);
+        const double radius = 2.0 * cfg_.h(), skin = kNeighbourSkin * cfg_.h();
+        bool rebuilt = false;
+        if (fluid_list_.stale(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius, skin)) {
+            if (reorder)
+                reorderFluid(s, reorder);
+            fluid_list_.build(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius, skin, box_);
+            rebuilt = true;
+        }
         if (moving_)
-            rebuilt = moveBoundary(s, lost, rebuilt);
+            rebuilt = moveBoundary(s, lost, rebuilt, reorder);
         else if (terms_.wall_pressure && (rebuilt || wall_pairs_stale_)) {
             wall_pairs_.build(fluid_list_, walls_.x, walls_.y, nf);
             wall_pairs_stale_ = false;

@@ -50,7 +50,19 @@ Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bound
         declareMovingBoundary();
         moveBodies(time_);
     }
-    evaluator_.evaluate(state_, rates_, &times_);
+    evaluator_.evaluate(state_, rates_, &times_, false, reorder());
+}
+
+void Simulation::renumberFluid(const std::vector<std::uint32_t>& from) {
+    for (std::vector<double>* a :
+         {&state_.x, &state_.y, &state_.u, &state_.v, &state_.rho, &state_.e, &scratch_.x,
+          &scratch_.y, &scratch_.u, &scratch_.v, &scratch_.rho, &scratch_.e})
+        if (a->size() >= from.size())
+            renumber(*a, from, spare_);
+    renumber(state_.lost, from, spare8_);
+    renumber(state_.gate, from, spare8_);
+    std::vector<ParticleKind> kinds;
+    renumber(state_.kind, from, kinds);
 }
 
 void Simulation::declareMovingBoundary() {
@@ -256,7 +268,7 @@ void Simulation::step(double t_limit) {
                                : t_new);
         }
         if (ratesAfterStage(scheme, stage))
-            evaluator_.evaluate(state_, rates_, &times_, true);
+            evaluator_.evaluate(state_, rates_, &times_, true, reorder());
     }
     time_ = t_new;
     ++steps_;
@@ -322,7 +334,7 @@ void Simulation::finishRelaxation(bool relaxed) {
     }
     steps_ = 0;
     limit_counts_ = {};
-    evaluator_.evaluate(state_, rates_, &times_);
+    evaluator_.evaluate(state_, rates_, &times_, false, reorder());
 }
 
 namespace {
@@ -363,6 +375,9 @@ std::size_t Simulation::firstFailing(std::size_t begin, std::size_t end) const {
     const auto fails = [&](std::size_t i) {
         return static_cast<unsigned>(lost[i] == 0) & static_cast<unsigned>(g.failed(i) != 0);
     };
+    // The smallest id among the failing particles: the stored order is not the id order.
+    const std::uint32_t* ids = evaluator_.ids().data();
+    std::size_t first = state_.n_fluid;
     constexpr std::size_t kBlock = 256;
     for (std::size_t lo = begin; lo < end; lo += kBlock) {
         const std::size_t hi = std::min(end, lo + kBlock);
@@ -372,9 +387,9 @@ std::size_t Simulation::firstFailing(std::size_t begin, std::size_t end) const {
         if (any)
             for (std::size_t i = lo; i < hi; ++i)
                 if (fails(i))
-                    return i;
+                    first = std::min<std::size_t>(first, ids[i]);
     }
-    return state_.n_fluid;
+    return first;
 }
 
 void Simulation::checkGuards(std::size_t first) {
@@ -383,15 +398,19 @@ void Simulation::checkGuards(std::size_t first) {
     // The checks are Guards' (the scan's); the messages name the first one a particle fails.
     const Bounds& c = containment_;
     const Guards g(state_, ph, c);
-    // A parallel scan (firstFailing, here or in the step's last update stage) finds the first
-    // particle that fails one of them; the particles before it pass them all, so the serial loop
-    // starts there, with the same outcome and messages as from particle 0. (The minimum index is
-    // the same whatever the threads' shares.)
+    // A parallel scan (firstFailing, here or in the step's last update stage) finds the smallest
+    // id of a particle that fails one of them; the particles of smaller ids pass them all, so
+    // the serial loop, in id order, starts there, with the same outcome and messages as from id
+    // 0. (The minimum id is the same whatever the threads' shares and the storage order.)
     if (first == kScanHere)
         first = reduceOverRanges(
             n, n, [&](std::size_t begin, std::size_t end) { return firstFailing(begin, end); },
             [](std::size_t a, std::size_t b) { return std::min(a, b); });
-    for (std::size_t i = first; i < n; ++i) {
+    if (first >= n)
+        return;
+    const std::vector<std::uint32_t> slots = fluidSlots();
+    for (std::size_t id = first; id < n; ++id) {
+        const std::size_t i = slots[id];
         if (state_.lost[i])
             continue;
         const unsigned failed = g.failed(i);
@@ -406,7 +425,7 @@ void Simulation::checkGuards(std::size_t first) {
                 "unstable at step {}, t = {:.6f} s: fluid particle {} has {} = {} (last dt "
                 "{:.3g} s, limited by {}). Try a smaller time.cfl, a larger physics.alpha "
                 "or physics.delta > 0.",
-                steps_, time_, i, names[q], vals[q], last_dt_, stepLimitName(last_limit_)));
+                steps_, time_, id, names[q], vals[q], last_dt_, stepLimitName(last_limit_)));
         }
         if (failed & Guards::kDensity)
             throw InstabilityError(fmt::format(
@@ -414,7 +433,7 @@ void Simulation::checkGuards(std::size_t first) {
                 "density {:.1f} kg/m^3 (|rho/rho0 - 1| = {:.3f} > physics.density_guard = {}). "
                 "Try a larger physics.c0, physics.delta > 0, a larger physics.alpha or a smaller "
                 "time.cfl.",
-                steps_, time_, i, state_.x[i], state_.y[i], state_.rho[i],
+                steps_, time_, id, state_.x[i], state_.y[i], state_.rho[i],
                 std::abs(state_.rho[i] / ph.rho0 - 1.0), ph.density_guard));
         if (failed & Guards::kBeyond) {
             state_.lost[i] = 1;
@@ -434,7 +453,7 @@ void Simulation::checkGuards(std::size_t first) {
                     "unstable at step {}, t = {:.6f} s: {} of {} fluid particles have left the "
                     "domain (more than physics.max_lost_fraction = {}); the latest, particle {}, "
                     "{} at ({:.4f}, {:.4f}) m with speed {:.2f} m/s. {}",
-                    steps_, time_, lost_count_, n, ph.max_lost_fraction, i,
+                    steps_, time_, lost_count_, n, ph.max_lost_fraction, id,
                     walled_ ? fmt::format("went through {} and left", side)
                             : fmt::format("left through the domain's {} edge", edge),
                     state_.x[i], state_.y[i], speed,
@@ -460,31 +479,66 @@ Snapshot Simulation::snapshot() const {
     s.h = cfg_.h();
     s.bounds = view_;
     // Removed gate particles are not part of the picture; lost fluid stays (frozen where it left).
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < state_.size(); ++i)
-        n += !(i >= state_.n_fluid && state_.lost[i]);
+    // In id order: the fluid particles by id, then the boundary ones.
+    const std::size_t nf = state_.n_fluid;
+    std::size_t n = nf;
+    for (std::size_t i = nf; i < state_.size(); ++i)
+        n += !state_.lost[i];
     s.resize(n);
+    const std::vector<std::uint32_t> slots = fluidSlots();
     std::size_t k = 0;
-    for (std::size_t i = 0; i < state_.size(); ++i) {
-        if (i >= state_.n_fluid && state_.lost[i])
+    for (std::size_t id = 0; id < state_.size(); ++id) {
+        if (id >= nf && state_.lost[id])
             continue;
+        const std::size_t i = id < nf ? slots[id] : id;
         s.x[k] = state_.x[i];
         s.y[k] = state_.y[i];
         s.u[k] = state_.u[i];
         s.v[k] = state_.v[i];
         s.rho[k] = state_.rho[i];
         s.kind[k] = state_.kind[i];
-        s.id[k] = static_cast<std::int64_t>(i);
-        s.p[k] = i < state_.n_fluid ? pressureFromDensity(state_.rho[i], cfg_.physics) : 0.0;
+        s.id[k] = static_cast<std::int64_t>(id);
+        s.p[k] = i < nf ? pressureFromDensity(state_.rho[i], cfg_.physics) : 0.0;
         ++k;
     }
     return s;
 }
 
+std::vector<std::uint32_t> Simulation::fluidSlots() const {
+    const std::vector<std::uint32_t>& ids = evaluator_.ids();
+    std::vector<std::uint32_t> slots(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        slots[ids[i]] = static_cast<std::uint32_t>(i);
+    return slots;
+}
+
+ParticleSet Simulation::particles() const {
+    ParticleSet p = state_;
+    const std::vector<std::uint32_t> slots = fluidSlots();
+    std::vector<double> spare;
+    std::vector<std::uint8_t> spare8;
+    std::vector<ParticleKind> kinds;
+    for (std::vector<double>* a : {&p.x, &p.y, &p.u, &p.v, &p.rho, &p.e})
+        renumber(*a, slots, spare);
+    renumber(p.lost, slots, spare8);
+    renumber(p.gate, slots, spare8);
+    renumber(p.kind, slots, kinds);
+    return p;
+}
+
 SimulationState Simulation::state() const {
     SimulationState st;
-    st.particles = state_;
+    st.particles = particles();
     st.rates = rates_;
+    {
+        // The rates in id order too.
+        const std::vector<std::uint32_t> slots = fluidSlots();
+        std::vector<double> spare;
+        for (std::vector<double>* a :
+             {&st.rates.ax, &st.rates.ay, &st.rates.drho, &st.rates.de, &st.rates.xu, &st.rates.xv})
+            if (a->size() >= slots.size())
+                renumber(*a, slots, spare);
+    }
     st.time = time_;
     st.last_dt = last_dt_;
     st.relax_residual = relax_residual_;
@@ -518,7 +572,15 @@ void Simulation::restore(const SimulationState& st) {
     // them) before its first rate evaluation, the first to read them.
     if (!bodies_.empty())
         declareMovingBoundary();
-    evaluator_.restore(st.evaluator, state_);
+    // The fluid particles (given in id order) and their rates into the stored order the run had
+    // at the checkpoint.
+    evaluator_.restore(st.evaluator, state_, [this](const std::vector<std::uint32_t>& from) {
+        renumberFluid(from);
+        for (std::vector<double>* a :
+             {&rates_.ax, &rates_.ay, &rates_.drho, &rates_.de, &rates_.xu, &rates_.xv})
+            if (a->size() >= from.size())
+                renumber(*a, from, spare_);
+    });
 }
 
 } // namespace sph

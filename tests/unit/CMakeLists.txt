@@ -6,6 +6,7 @@ sph_add_gtest(unit_tests LABEL unit
             test_fluid_polygon.cpp test_gauge_output.cpp
             test_case_gauges.cpp test_settings.cpp test_compare.cpp test_moving_walls.cpp
             test_pair_loops.cpp
+            test_fluid_order.cpp
     LIBS sph_run sph_cases sph_solver ZLIB::ZLIB PkgConfig::TOMLPP hdf5::hdf5) # ZLIB: test_vtk inflates the arrays itself; HDF5: test_snapshot_io edits an H5Part file
 # test_fluid_polygon and test_settings read the loader's own builders and key table (cases/src,
 # whose headers include toml++).

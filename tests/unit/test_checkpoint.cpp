@@ -39,7 +39,7 @@ TEST(Checkpoint, RestoredRunContinuesBitwise) {
     const auto back = sph::run::readCheckpoint(file);
     EXPECT_EQ(back.case_sha256, "abc");
     EXPECT_TRUE(sameBits(back.state.particles.x, first.simulation().particles().x));
-    EXPECT_TRUE(sameBits(back.state.rates.ax, first.simulation().rates().ax));
+    EXPECT_TRUE(sameBits(back.state.rates.ax, first.simulation().state().rates.ax));
     // A driver of the whole run, resumed from the half-way state: bitwise the whole run. It is
     // built as `sphmovie run` builds one, taking the scene's particles rather than copying
     // them (the scene keeps its counts).

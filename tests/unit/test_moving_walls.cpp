@@ -65,10 +65,10 @@ TEST(MovingWalls, ParticlesSitExactlyWhereTheRigidStatePutsThem) {
         const auto p = st.position(b.case_positions[k]);
         const auto v = st.pointVelocity(p);
         const std::size_t i = b.particles[k];
-        EXPECT_EQ(sim.particles().x[i], p.x);
-        EXPECT_EQ(sim.particles().y[i], p.y);
-        EXPECT_EQ(sim.particles().u[i], v.x);
-        EXPECT_EQ(sim.particles().v[i], v.y);
+        EXPECT_EQ(sim.storedParticles().x[i], p.x);
+        EXPECT_EQ(sim.storedParticles().y[i], p.y);
+        EXPECT_EQ(sim.storedParticles().u[i], v.x);
+        EXPECT_EQ(sim.storedParticles().v[i], v.y);
     }
     // The snapshot draws the walls where they are.
     const sph::Snapshot snap = sim.snapshot();

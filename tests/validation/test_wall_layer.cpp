@@ -29,7 +29,7 @@ struct Terms {
 };
 
 Terms termsOf(const sph::Simulation& sim, std::size_t i) {
-    const auto& s = sim.particles();
+    const auto& s = sim.storedParticles();
     const auto& cfg = sim.config();
     const auto& ph = cfg.physics;
     const CubicSplineKernel k(cfg.h());
@@ -151,7 +151,7 @@ TEST(WallLayer, ForcesOnTheDamBreakWallLayer) {
          sph::parseOverride("output.metrics_interval=0.01")},
         [&](const sph::Simulation& sim) {
             const double t = sim.time();
-            const auto& s = sim.particles();
+            const auto& s = sim.storedParticles();
             // Columns by distance from the left wall's face (x = 0): column c holds x in
             // [c dx, (c+1) dx) + dx/2 +- dx/2; rows counted down from each column's top.
             std::vector<std::vector<std::size_t>> col(5);
@@ -219,7 +219,7 @@ TEST(WallLayer, HydrostaticTankBottomRows) {
         [&](const sph::Simulation& sim) {
             if (sim.time() < 1.0 - 1e-9)
                 return;
-            const auto& s = sim.particles();
+            const auto& s = sim.storedParticles();
             surface = 0;
             for (std::size_t i = 0; i < s.n_fluid; ++i)
                 surface = std::max(surface, s.y[i] + 0.5 * dx);
@@ -323,7 +323,7 @@ RestPressure pressureAtRest(const std::vector<std::string>& settings) {
         if (seen || sim.time() != 0.0)
             return;
         seen = true;
-        const auto& s = sim.particles();
+        const auto& s = sim.storedParticles();
         const auto& p = sim.pressure();
         const double rho_g = sim.config().physics.rho0 * sim.config().physics.gravity;
         double surface = 0;

@@ -17,9 +17,11 @@ public:
     /// Sorts the particles [0, n) into cells of side `cell` covering `box`. Particles outside the
     /// box are clamped into its edge cells, which keeps the search exact (clamping never moves two
     /// particles more than one cell apart if they were within one cell) but slower there.
-    /// Particles with skip[i] != 0 are left out (skip may be null).
+    /// Particles with skip[i] != 0 are left out (skip may be null). Within a cell the particles
+    /// are in index order, or in the order of key[i] when a key is given (distinct values, e.g.
+    /// the particles' ids).
     void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
-               double cell, const Bounds& box);
+               double cell, const Bounds& box, const std::uint32_t* key = nullptr);
 
     /// The most cells a grid may have (a larger box is refused by build).
     static constexpr double kMaxCells = 50'000'000;
@@ -78,7 +80,8 @@ public:
                             [&](std::uint32_t begin, std::uint32_t end) { n += end - begin; });
         return n;
     }
-    /// The particles in the grid, grouped by cell (row by row), in index order within a cell.
+    /// The particles in the grid, grouped by cell (row by row), in index (or key) order within a
+    /// cell.
     const std::vector<std::uint32_t>& sorted() const { return sorted_; }
     /// Rows of cells (along y); row r's particles are sorted()[rowBegin(r) .. rowBegin(r + 1)).
     int rows() const { return ny_; }

@@ -43,11 +43,29 @@ public:
     /// many are, so a change of it forces a rebuild.
     bool update(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                 std::size_t skipped, double radius, double skin, const Bounds& box);
+    /// Whether update() would rebuild: no valid list, other settings or skipped count, or a
+    /// particle that has moved more than skin / 2 since the last build.
+    bool stale(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+               std::size_t skipped, double radius, double skin) const;
+    /// The order a build at these positions would visit the particles in, with the particles of
+    /// a cell ordered by key[i] (distinct values, e.g. ids), then the skipped ones by key:
+    /// order[k] is the particle that comes k-th. A caller that renumbers its particles so (new
+    /// index k for particle order[k]) before it builds gets a grid order that is the index
+    /// order, sorted()[k] = k. Uses the list's grid: the list is invalid until the next build.
+    void gridOrder(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+                   double radius, double skin, const Bounds& box, const std::uint32_t* key,
+                   std::vector<std::uint32_t>& order);
 
     /// Entries past the end of a list that may be read: list(i)[count(i) .. count(i) +
-    /// kListPadding) are valid particle indices (the next particle's list, or particle 0), so a
-    /// vector loop may run a whole vector past the end and ignore what it read there.
+    /// kListPadding) are valid particle indices (the next particle's list, or the particle
+    /// setPadding names, 0 unless set), so a vector loop may run a whole vector past the end
+    /// and ignore what it read there.
     static constexpr std::size_t kListPadding = 16;
+    /// The particle the padding after the last list of a build names. A caller that renumbers
+    /// its particles names the same one whatever their order: the loop that ignores what it
+    /// read there still computes with it, and a non-finite value there would spread (0 NaN is
+    /// NaN) to whichever particles end a buffer.
+    void setPadding(std::uint32_t i) { pad_ = i; }
     /// Particle i's forward neighbours, list(i)[0 .. count(i)): those after it in the grid's
     /// order, in that order. Each pair is in the list of whichever of the two comes first; a
     /// forward neighbour lies in i's row of cells or the next (grid().rowBegin).
@@ -130,6 +148,7 @@ private:
     std::vector<double> xs_, ys_;
     std::vector<std::uint8_t> skip0_;
     std::size_t n_ = 0, skipped_ = 0, builds_ = 0;
+    std::uint32_t pad_ = 0;
     double radius_ = 0, skin_ = 0;
     bool valid_ = false;
     mutable Full full_;

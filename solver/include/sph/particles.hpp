@@ -3,6 +3,7 @@
 // first ([0, n_fluid)), boundary particles after them. Boundary particles never move.
 #include "sph/snapshot.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -37,6 +38,26 @@ struct ParticleSet {
         gate.resize(n, 0);
     }
 };
+
+/// Renumbers the first from.size() entries of `a`: entry k takes the value entry from[k] had (a
+/// permutation of them); the entries after them stay. `spare` is scratch, swapped with `a`, so
+/// that renumbering several arrays in turn allocates once. An empty `a` stays empty.
+template <class T>
+void renumber(std::vector<T>& a, const std::vector<std::uint32_t>& from, std::vector<T>& spare) {
+    if (a.empty())
+        return;
+    const std::size_t n = from.size();
+    spare.resize(a.size());
+    const T* __restrict src = a.data();
+    T* __restrict dst = spare.data();
+    const std::uint32_t* f = from.data();
+    const auto m = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (m >= 65536)
+    for (std::ptrdiff_t k = 0; k < m; ++k)
+        dst[k] = src[f[k]];
+    std::copy(a.begin() + m, a.end(), spare.begin() + m);
+    a.swap(spare);
+}
 
 /// Time derivatives of the moving (fluid) particles: indices [0, n_fluid).
 struct Rates {

@@ -24,6 +24,11 @@ namespace sph {
 /// Verlet skin of the fluid neighbour list, in units of h.
 inline constexpr double kNeighbourSkin = 0.2;
 
+/// Renumbers a caller's fluid particles: the particle stored at from[k] moves to index k, in
+/// the ParticleSet the evaluator reads and in every other per-fluid-particle array the caller
+/// keeps (the rate evaluator renumbers its own).
+using FluidReorder = std::function<void(const std::vector<std::uint32_t>& from)>;
+
 class RateEvaluator {
 public:
     /// `box` is the domain (walls included) the neighbour grids cover. The boundary particles'
@@ -51,8 +56,17 @@ public:
     /// Fills `out` for the fluid particles of `s`. Lost particles get zero rates.
     /// `pressures_done`: pressurePass(s) has been run over every fluid particle of `s` as it is
     /// now, so the evaluation starts from the wall pressures.
+    /// `reorder` (empty: none): at each build of the fluid list the evaluator first renumbers
+    /// the fluid particles into the build's grid order, with the particles of a cell by id and
+    /// the lost ones last by id (NeighbourList::gridOrder), through reorder, which must renumber
+    /// `s` itself; ids() follows. The grid order is then the index order, and the pair loops
+    /// read consecutive particles. The order of every sum over a particle's neighbours is the
+    /// grid's, which the ids fix: the rates are the same bits, renumbered.
     void evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times = nullptr,
-                  bool pressures_done = false);
+                  bool pressures_done = false, const FluidReorder& reorder = {});
+    /// The id of each fluid particle as stored: ids()[i] is the index that particle i had in
+    /// the ParticleSet the evaluator was made with (the identity until a reorder).
+    const std::vector<std::uint32_t>& ids() const { return ids_; }
 
     /// evaluate()'s element-wise first pass, each fluid particle's pressure (the equation of
     /// state), P/rho^2 and 1/rho from its density, as a function over ranges [begin, end) of
@@ -78,6 +92,8 @@ public:
 
     /// What evaluate() carries from one call to the next (the neighbour list's build, the last
     /// pressures): a checkpoint holds it so that a resumed run is bitwise the uninterrupted one.
+    /// Per fluid particle in id order; with the build's positions and losses it fixes the
+    /// storage order a reordering evaluator had (restore() makes it again).
     struct State {
         NeighbourList::State neighbours;
         std::vector<double> pressure;
@@ -86,8 +102,11 @@ public:
         std::vector<double> wall_x0, wall_y0;
     };
     State state() const;
-    /// Restores `st` for the particles `s` (whose gate flags and losses it must match).
-    void restore(const State& st, const ParticleSet& s);
+    /// Restores `st` for the particles `s` (whose gate flags and losses it must match), given in
+    /// id order. With `reorder`, the fluid particles are renumbered through it into the order
+    /// the evaluator had when `st` was taken (the grid order of the list's last build), as
+    /// evaluate() renumbers them.
+    void restore(const State& st, const ParticleSet& s, const FluidReorder& reorder = {});
 
     /// The wall grid's particles in its order (wall_grid_.sorted()), so that the wall-pair loop
     /// reads each run of a particle's candidates as consecutive values.
@@ -119,6 +138,15 @@ private:
     WallPairs wall_pairs_; ///< the same
     bool wall_pairs_stale_ = true;
 
+    /// Fluid particle storage index -> id (see ids()).
+    std::vector<std::uint32_t> ids_;
+    /// The fluid particles of `s` and the evaluator's per-particle arrays renumbered into the
+    /// grid order of a build at their current positions (evaluate's `reorder`).
+    void reorderFluid(const ParticleSet& s, const FluidReorder& reorder);
+    /// reorderFluid's scratch: the order, and a spare array for the renumbering.
+    std::vector<std::uint32_t> from_;
+    std::vector<double> spare_;
+
     /// The active boundary particles into boundary_grid_ and, `with_wall_grid`, wall_grid_.
     void sortBoundary(const ParticleSet& s, bool with_wall_grid);
     std::vector<std::uint8_t> skip_; ///< sortBoundary's: fluid and lost particles
@@ -127,7 +155,8 @@ private:
     /// The boundary grids at the current positions, the list and the wall pairs rebuilt when a
     /// wall has moved too far, the wall arrays at the current positions; returns whether the
     /// fluid list has been rebuilt in this evaluation.
-    bool moveBoundary(const ParticleSet& s, std::size_t lost, bool rebuilt);
+    bool moveBoundary(const ParticleSet& s, std::size_t lost, bool rebuilt,
+                      const FluidReorder& reorder);
     /// The wall order, positions and pairs from the wall positions (x, y) (over all particles).
     void buildMovingWallPairs(const ParticleSet& s, const double* x, const double* y);
     bool moving_ = false;

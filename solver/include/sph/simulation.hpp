@@ -77,7 +77,20 @@ public:
         advanceTo(t_target, [](const Simulation&) {});
     }
 
-    const ParticleSet& particles() const { return state_; }
+    /// The particles in id order (the case's order, index = id, fluid first): a copy, for
+    /// readers whose result depends on the order (a comparison by particle, a sum).
+    ParticleSet particles() const;
+    /// The particles as stored: the fluid ones [0, n_fluid) in the grid order of the last
+    /// neighbour build (cell by cell, by id within a cell, the lost ones last; fluidIds() has
+    /// each one's id), the boundary ones in the case's order. rates(), pressure() and
+    /// fluidGrid() index the fluid particles so. No copy: for readers whose result does not
+    /// depend on the order (maxima, counts, searches, a particle's own values).
+    const ParticleSet& storedParticles() const { return state_; }
+    /// The id of each stored fluid particle: fluidIds()[i] for storedParticles()' particle i.
+    const std::vector<std::uint32_t>& fluidIds() const { return evaluator_.ids(); }
+    /// Each fluid particle's storage index by id (the inverse of fluidIds()).
+    std::vector<std::uint32_t> fluidSlots() const;
+    /// The rates of the stored fluid particles (storedParticles()' order).
     const Rates& rates() const { return rates_; }
     const SolverConfig& config() const { return cfg_; }
     const Bounds& domain() const { return domain_; }
@@ -85,7 +98,7 @@ public:
     /// The optional terms this run evaluates (from the physics settings).
     const ActiveTerms& terms() const { return terms_; }
     std::size_t lostCount() const { return lost_count_; }
-    /// Pressure of each fluid particle at the current state (Pa).
+    /// Pressure of each stored fluid particle at the current state (Pa).
     const std::vector<double>& pressure() const { return evaluator_.pressure(); }
     const NeighbourGrid& fluidGrid() const { return evaluator_.fluidGrid(); }
     /// The moving bodies (empty: nothing moves).
@@ -128,8 +141,9 @@ public:
 
     Snapshot snapshot() const;
 
-    /// The state to checkpoint, and its restoration (into a simulation built from the same
-    /// case: throws Error when the particle counts differ).
+    /// The state to checkpoint (every per-particle array in id order), and its restoration
+    /// (into a simulation built from the same case: throws Error when the particle counts
+    /// differ), which stores the fluid particles in the order the run had them then.
     SimulationState state() const;
     void restore(const SimulationState& st);
 
@@ -147,8 +161,17 @@ private:
     /// the particles or the rates since.
     Maxima maxima_{};
     bool maxima_valid_ = false;
-    /// The first fluid particle of [begin, end) that fails a guard, or n_fluid for none.
+    /// The smallest id of the stored fluid particles [begin, end) that fail a guard, or n_fluid
+    /// for none.
     std::size_t firstFailing(std::size_t begin, std::size_t end) const;
+    /// Renumbers the stored fluid particles and the integrator's copies of them (the
+    /// evaluator's FluidReorder).
+    void renumberFluid(const std::vector<std::uint32_t>& from);
+    FluidReorder reorder() {
+        return [this](const std::vector<std::uint32_t>& from) { renumberFluid(from); };
+    }
+    std::vector<double> spare_;        ///< renumberFluid's scratch
+    std::vector<std::uint8_t> spare8_; ///< the same for the byte arrays
     /// Why a step of `dt` (limited by `lim`) cannot advance time(), and what to change.
     std::string stalledMessage(double dt, StepLimit lim) const;
     void dampVelocities(double tau);
