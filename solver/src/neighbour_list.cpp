@@ -174,6 +174,7 @@ void NeighbourList::gridOrder(const double* x, const double* y, std::size_t n,
     valid_ = false;
     full_valid_ = false;
     grid_.build(x, y, n, skip, radius + skin, box, key);
+    n_ordered_ = n;
     order.assign(grid_.sorted().begin(), grid_.sorted().end());
     const std::size_t in_grid = order.size();
     if (in_grid == n)
@@ -213,7 +214,11 @@ void NeighbourList::restore(const State& st, double radius, double skin, const B
 void NeighbourList::build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                           std::size_t skipped, double radius, double skin, const Bounds& box) {
     const double reach = radius + skin, reach2 = reach * reach;
-    grid_.build(x, y, n, skip, reach, box);
+    if (n_ordered_ == n && n > 0)
+        grid_.renumbered(); // gridOrder's grid, the particles renumbered into its order
+    else
+        grid_.build(x, y, n, skip, reach, box);
+    n_ordered_ = 0;
     const std::uint32_t* sorted = grid_.sorted().data();
     const auto m = static_cast<std::ptrdiff_t>(grid_.sorted().size());
     xs_.resize(grid_.sorted().size());

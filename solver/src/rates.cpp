@@ -23,25 +23,27 @@ RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial
 
 void RateEvaluator::reorderFluid(const ParticleSet& s, const FluidReorder& reorder) {
     const std::size_t nf = s.n_fluid;
+    std::vector<std::uint32_t> from; // given back before the build
     fluid_list_.gridOrder(s.x.data(), s.y.data(), nf, s.lost.data(), 2.0 * cfg_.h(),
-                          kNeighbourSkin * cfg_.h(), box_, ids_.data(), from_);
+                          kNeighbourSkin * cfg_.h(), box_, ids_.data(), from);
     bool same = true;
     for (std::size_t k = 0; k < nf && same; ++k)
-        same = from_[k] == k;
+        same = from[k] == k;
     if (same)
         return;
-    reorder(from_);
-    // The pressures the stage before this evaluation may have computed (pressures_done).
-    for (std::vector<double>* a : {&pressure_, &p_over_rho2_, &inv_rho_})
-        if (a->size() == nf)
-            renumber(*a, from_, spare_);
-    std::vector<std::uint32_t> ids(nf);
+    reorder(from);
+    // The pressures the stage before this evaluation may have computed (pressures_done): made
+    // again from the renumbered densities (the same values, element by element, and no array
+    // to renumber them through).
+    if (pressure_.size() == nf)
+        forRanges(nf, pressurePass(s));
+    // from becomes the new ids.
     for (std::size_t k = 0; k < nf; ++k) {
-        ids[k] = ids_[from_[k]];
-        if (ids[k] == 0) // the list's padding names particle 0 of the case, as unordered
+        from[k] = ids_[from[k]];
+        if (from[k] == 0) // the list's padding names particle 0 of the case, as unordered
             fluid_list_.setPadding(static_cast<std::uint32_t>(k));
     }
-    ids_.swap(ids);
+    ids_.swap(from);
 }
 
 void RateEvaluator::sortBoundary(const ParticleSet& s, bool with_wall_grid) {
@@ -146,20 +148,22 @@ void RateEvaluator::restore(const State& st, const ParticleSet& s, const FluidRe
     if (reorder && nb.valid && nb.x0.size() == nf) {
         // The storage order of the last build: its grid order at the build's positions and
         // losses, ids (here the indices) ordering each cell.
+        std::vector<std::uint32_t> from;
         fluid_list_.gridOrder(nb.x0.data(), nb.y0.data(), nf,
                               nb.skip.empty() ? nullptr : nb.skip.data(), 2.0 * cfg_.h(),
-                              kNeighbourSkin * cfg_.h(), box_, ids_.data(), from_);
-        reorder(from_);
-        ids_ = from_;
+                              kNeighbourSkin * cfg_.h(), box_, ids_.data(), from);
+        reorder(from);
+        ids_ = from;
         fluid_list_.setPadding(
             static_cast<std::uint32_t>(std::find(ids_.begin(), ids_.end(), 0u) - ids_.begin()));
         NeighbourList::State renumbered = nb;
-        renumber(renumbered.x0, from_, spare_);
-        renumber(renumbered.y0, from_, spare_);
-        std::vector<std::uint8_t> spare;
-        renumber(renumbered.skip, from_, spare);
+        std::vector<double> spare;
+        renumber(renumbered.x0, from, spare);
+        renumber(renumbered.y0, from, spare);
+        std::vector<std::uint8_t> spare8;
+        renumber(renumbered.skip, from, spare8);
         if (pressure_.size() == nf)
-            renumber(pressure_, from_, spare_);
+            renumber(pressure_, from, spare);
         fluid_list_.restore(renumbered, 2.0 * cfg_.h(), kNeighbourSkin * cfg_.h(), box_);
     } else {
         fluid_list_.setPadding(0);

@@ -54,13 +54,17 @@ Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bound
 }
 
 void Simulation::renumberFluid(const std::vector<std::uint32_t>& from) {
+    // One spare array for them all, given back at the end: the list's build, which follows,
+    // is where the memory peaks.
+    std::vector<double> spare;
+    std::vector<std::uint8_t> spare8;
     for (std::vector<double>* a :
          {&state_.x, &state_.y, &state_.u, &state_.v, &state_.rho, &state_.e, &scratch_.x,
           &scratch_.y, &scratch_.u, &scratch_.v, &scratch_.rho, &scratch_.e})
         if (a->size() >= from.size())
-            renumber(*a, from, spare_);
-    renumber(state_.lost, from, spare8_);
-    renumber(state_.gate, from, spare8_);
+            renumber(*a, from, spare);
+    renumber(state_.lost, from, spare8);
+    renumber(state_.gate, from, spare8);
     std::vector<ParticleKind> kinds;
     renumber(state_.kind, from, kinds);
 }
@@ -578,8 +582,10 @@ void Simulation::restore(const SimulationState& st) {
         renumberFluid(from);
         for (std::vector<double>* a :
              {&rates_.ax, &rates_.ay, &rates_.drho, &rates_.de, &rates_.xu, &rates_.xv})
-            if (a->size() >= from.size())
-                renumber(*a, from, spare_);
+            if (a->size() >= from.size()) {
+                std::vector<double> spare;
+                renumber(*a, from, spare);
+            }
     });
 }
 

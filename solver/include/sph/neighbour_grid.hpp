@@ -80,6 +80,12 @@ public:
                             [&](std::uint32_t begin, std::uint32_t end) { n += end - begin; });
         return n;
     }
+    /// The same grid for particles renumbered into its order (particle sorted()[k] now numbered
+    /// k, those outside the grid after them): sorted()[k] = k, the cells as they were.
+    void renumbered() {
+        for (std::size_t k = 0; k < sorted_.size(); ++k)
+            sorted_[k] = static_cast<std::uint32_t>(k);
+    }
     /// The particles in the grid, grouped by cell (row by row), in index (or key) order within a
     /// cell.
     const std::vector<std::uint32_t>& sorted() const { return sorted_; }

@@ -51,7 +51,10 @@ public:
     /// a cell ordered by key[i] (distinct values, e.g. ids), then the skipped ones by key:
     /// order[k] is the particle that comes k-th. A caller that renumbers its particles so (new
     /// index k for particle order[k]) before it builds gets a grid order that is the index
-    /// order, sorted()[k] = k. Uses the list's grid: the list is invalid until the next build.
+    /// order, sorted()[k] = k. Uses the list's grid: the list is invalid until the next build,
+    /// which must be given these particles renumbered so (or, when the order is the identity,
+    /// as they are), and which then takes the grid as it stands (NeighbourGrid::renumbered)
+    /// instead of sorting them again.
     void gridOrder(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                    double radius, double skin, const Bounds& box, const std::uint32_t* key,
                    std::vector<std::uint32_t>& order);
@@ -149,6 +152,8 @@ private:
     std::vector<std::uint8_t> skip0_;
     std::size_t n_ = 0, skipped_ = 0, builds_ = 0;
     std::uint32_t pad_ = 0;
+    /// gridOrder has sorted n_ordered_ particles into grid_ for the next build (0: none).
+    std::size_t n_ordered_ = 0;
     double radius_ = 0, skin_ = 0;
     bool valid_ = false;
     mutable Full full_;

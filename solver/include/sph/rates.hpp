@@ -143,9 +143,6 @@ private:
     /// The fluid particles of `s` and the evaluator's per-particle arrays renumbered into the
     /// grid order of a build at their current positions (evaluate's `reorder`).
     void reorderFluid(const ParticleSet& s, const FluidReorder& reorder);
-    /// reorderFluid's scratch: the order, and a spare array for the renumbering.
-    std::vector<std::uint32_t> from_;
-    std::vector<double> spare_;
 
     /// The active boundary particles into boundary_grid_ and, `with_wall_grid`, wall_grid_.
     void sortBoundary(const ParticleSet& s, bool with_wall_grid);

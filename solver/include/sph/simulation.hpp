@@ -170,8 +170,6 @@ private:
     FluidReorder reorder() {
         return [this](const std::vector<std::uint32_t>& from) { renumberFluid(from); };
     }
-    std::vector<double> spare_;        ///< renumberFluid's scratch
-    std::vector<std::uint8_t> spare8_; ///< the same for the byte arrays
     /// Why a step of `dt` (limited by `lim`) cannot advance time(), and what to change.
     std::string stalledMessage(double dt, StepLimit lim) const;
     void dampVelocities(double tau);
