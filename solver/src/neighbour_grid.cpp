@@ -34,6 +34,9 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     const std::size_t ncells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
 
     occupied_.clear();
+    block_base_.clear();
+    block_dense_.clear();
+    dense_.clear();
     start_.assign(ncells + 1, 0);
     // The cells of the particles in the grid, in index order: a grid of a few particles among
     // many (the boundary grids skip the fluid) keeps a few.
@@ -72,7 +75,10 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
 }
 
 void NeighbourGrid::markOccupied() {
-    occupied_.assign(start_.size() - 1, 0);
+    if (!block_dense_.empty())
+        return; // marked since the last build
+    const std::size_t ncells = start_.size() - 1;
+    occupied_.assign((ncells + 63) / 64, 0);
     for (int cy = 0; cy < ny_; ++cy)
         for (int cx = 0; cx < nx_; ++cx) {
             // The block forEachCandidate walks around cell (cx, cy), clamped to the grid.
@@ -82,8 +88,30 @@ void NeighbourGrid::markOccupied() {
                 const std::size_t row = static_cast<std::size_t>(yy) * nx_;
                 any = any || start_[row + x_hi + 1] > start_[row + x_lo];
             }
-            occupied_[static_cast<std::size_t>(cy) * nx_ + cx] = any;
+            const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
+            occupied_[c / 64] |= std::uint64_t(any) << (c % 64);
         }
+    // The offsets of the cells 0 .. ncells (the end included) by blocks.
+    const std::size_t nblocks = ncells / kOffsetBlock + 1;
+    block_base_.resize(nblocks);
+    block_dense_.resize(nblocks);
+    std::vector<std::uint32_t> dense;
+    for (std::size_t b = 0; b < nblocks; ++b) {
+        const std::size_t first = b * kOffsetBlock;
+        const std::size_t last = std::min(first + kOffsetBlock, ncells + 1); // past the block
+        block_base_[b] = start_[first];
+        if (start_[last - 1] == start_[first]) {
+            block_dense_[b] = kConstantBlock;
+            continue;
+        }
+        block_dense_[b] = static_cast<std::uint32_t>(dense.size() / kOffsetBlock);
+        dense.insert(dense.end(), start_.begin() + long(first), start_.begin() + long(last));
+        dense.resize(dense.size() + (kOffsetBlock - (last - first)), start_[last - 1]);
+    }
+    dense_ = std::move(dense);
+    dense_.shrink_to_fit();
+    start_.clear();
+    start_.shrink_to_fit();
 }
 
 } // namespace sph

@@ -29,14 +29,21 @@ public:
     /// int cell indices could not hold), so callers can refuse a geometry before building.
     static double cellCount(const Bounds& box, double cell);
 
-    /// Marks the cells whose 3x3 block holds a particle (a byte a cell), for a grid searched much
-    /// more often than it is built, most often where it is empty (the boundary particles' grid).
+    /// Marks the cells whose 3x3 block holds a particle (a bit a cell), for a grid searched much
+    /// more often than it is built, most often where it is empty (the boundary particles' grid),
+    /// and keeps the cells' offsets in a compact form until the next build: blocks of
+    /// kOffsetBlock cells in which no particle starts hold one offset, the others all theirs (the
+    /// same offsets, so the same runs: a grid of a few particles along the walls of a large box
+    /// keeps some 0.25 bytes a cell instead of 5).
     void markOccupied();
+    static constexpr std::size_t kOffsetBlock = 64;
     /// False when forEachCandidate(px, py, f) would call f for no particle: after
     /// markOccupied() one lookup, before it always true.
     bool hasCandidates(double px, double py) const {
-        return occupied_.empty() ||
-               occupied_[static_cast<std::size_t>(cellY(py)) * nx_ + cellX(px)] != 0;
+        if (occupied_.empty())
+            return true;
+        const std::size_t c = static_cast<std::size_t>(cellY(py)) * nx_ + cellX(px);
+        return (occupied_[c / 64] >> (c % 64)) & 1u;
     }
     /// Calls f(j) for every particle j in the 3x3 cells around (px, py), including the particle
     /// itself if it is in the grid. The caller does the distance test.
@@ -54,7 +61,7 @@ public:
         const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
         for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy) {
             const std::size_t row = static_cast<std::size_t>(yy) * nx_;
-            f(start_[row + x_lo], start_[row + x_hi + 1]);
+            f(start(row + x_lo), start(row + x_hi + 1));
         }
     }
     /// The candidates after the particle of place `rank` in sorted() (at (px, py), in the grid),
@@ -66,10 +73,10 @@ public:
         const int cx = cellX(px), cy = cellY(py);
         const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
         const std::size_t row = static_cast<std::size_t>(cy) * nx_;
-        f(rank + 1, start_[row + x_hi + 1]);
+        f(rank + 1, start(row + x_hi + 1));
         if (cy + 1 < ny_) {
             const std::size_t next = row + nx_;
-            f(start_[next + x_lo], start_[next + x_hi + 1]);
+            f(start(next + x_lo), start(next + x_hi + 1));
         }
     }
     /// How many candidates forEachCandidate(px, py, f) visits: the room a search around the
@@ -91,7 +98,7 @@ public:
     const std::vector<std::uint32_t>& sorted() const { return sorted_; }
     /// Rows of cells (along y); row r's particles are sorted()[rowBegin(r) .. rowBegin(r + 1)).
     int rows() const { return ny_; }
-    std::uint32_t rowBegin(int row) const { return start_[static_cast<std::size_t>(row) * nx_]; }
+    std::uint32_t rowBegin(int row) const { return start(static_cast<std::size_t>(row) * nx_); }
 
 private:
     int cellX(double px) const {
@@ -109,12 +116,26 @@ private:
         return c < double(ny_ - 1) ? static_cast<int>(c) : ny_ - 1;
     }
 
+    /// The offset into sorted_ of cell c's first particle (c = ncells: the end).
+    std::uint32_t start(std::size_t c) const {
+        if (block_dense_.empty())
+            return start_[c];
+        const std::uint32_t d = block_dense_[c / kOffsetBlock];
+        return d == kConstantBlock ? block_base_[c / kOffsetBlock]
+                                   : dense_[std::size_t(d) * kOffsetBlock + c % kOffsetBlock];
+    }
+    static constexpr std::uint32_t kConstantBlock = UINT32_MAX;
+
     double x0_ = 0, y0_ = 0, inv_cell_ = 1;
     int nx_ = 1, ny_ = 1;
-    std::vector<std::uint32_t> start_;   ///< nx*ny + 1 offsets into sorted_
-    std::vector<std::uint32_t> sorted_;  ///< particle indices grouped by cell
-    std::vector<std::uint32_t> cell_of_; ///< build scratch: the cells of the particles in the grid
-    std::vector<std::uint8_t> occupied_; ///< see markOccupied (empty: not marked)
+    std::vector<std::uint32_t> start_;    ///< nx*ny + 1 offsets into sorted_
+    std::vector<std::uint32_t> sorted_;   ///< particle indices grouped by cell
+    std::vector<std::uint32_t> cell_of_;  ///< build scratch: the cells of the particles in the grid
+    std::vector<std::uint64_t> occupied_; ///< see markOccupied, bit c % 64 of word c / 64
+    /// The compact offsets (markOccupied; empty: start_ holds them): block b's offsets are
+    /// all block_base_[b] where block_dense_[b] = kConstantBlock, else dense_[block_dense_[b] *
+    /// kOffsetBlock ..].
+    std::vector<std::uint32_t> block_base_, block_dense_, dense_;
 };
 
 } // namespace sph
