@@ -1,6 +1,6 @@
 # sphmovie: the command-line app. Thin: it wires cases -> solver -> render/media.
 add_executable(sphmovie main.cpp process_tuning.cpp cli_common.cpp run_command.cpp run_record.cpp
-                        progress.cpp stop_signals.cpp outputs.cpp output_worker.cpp output_sink.cpp
+                        progress.cpp stop_signals.cpp outputs.cpp thread_governor.cpp output_worker.cpp output_sink.cpp
                         render_command.cpp compare_command.cpp report_command.cpp html.cpp
                         check_command.cpp diff_command.cpp diff_against.cpp diff_report.cpp
                         sweep_command.cpp

@@ -368,6 +368,10 @@ int main(int argc, char** argv) {
         ->add_option("-j,--threads", run.threads,
                      fmt::format("OpenMP threads, 1..{} (default: all cores)", kMaxThreads))
         ->check(threadCount());
+    run_cmd->add_flag("--fixed-threads", run.fixed_threads,
+                      "step on all -j threads throughout (for benchmarks); by default the solver "
+                      "steps with fewer while that is faster, e.g. when other processes take "
+                      "the cores");
     const std::string quality_help =
         "quality preset: draft (dx 0.02 m), paper (dx 0.01 m), fine (dx 0.005 m); "
         "an explicit --set wins";

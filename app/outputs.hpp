@@ -5,6 +5,8 @@
 #include "output_sink.hpp"
 #include "output_worker.hpp"
 #include "sph/scene.hpp"
+#include "sph/simulation.hpp"
+#include "thread_governor.hpp"
 
 #include <filesystem>
 #include <functional>
@@ -28,7 +30,9 @@ class Outputs {
 public:
     /// Starts the output thread and has it make the run's OutputSink (which opens the GL
     /// context there) for `sc`'s output plan, render settings and title, writing into `dir`.
-    Outputs(const std::filesystem::path& dir, const Scene& sc);
+    /// `governor` and `period`: how the solver's team is chosen (ThreadGovernor).
+    Outputs(const std::filesystem::path& dir, const Scene& sc,
+            ThreadGovernor::Mode governor = ThreadGovernor::Mode::Adaptive, long period = 0);
     /// Gives the solver its whole team back and has the sink go on the output thread.
     ~Outputs();
     Outputs(const Outputs&) = delete;
@@ -37,9 +41,12 @@ public:
     /// Queues `job` behind the ones before it (blocking while the queue is full) and balances.
     /// Rethrows the error of a job that failed.
     void post(std::function<void()> job);
-    /// With a borrowed thread: the solver's team for its next step, one thread fewer while the
-    /// output thread has work.
+    /// The solver's team for its next step, decided here alone: the governor's team, and with
+    /// a borrowed thread one thread fewer than the whole team while the output thread has work.
     void balance();
+    /// After each solver step: the governor measures it (the team that ran it, the wall clock,
+    /// the run's thread waits), then balance().
+    void stepped(const Simulation& sim);
     /// Waits for every job; rethrows a failed one's error.
     void drain();
     /// Closes the movies and writes the figure (after everything queued); lists what it wrote.
@@ -53,12 +60,14 @@ public:
     int solverThreads() const { return solver_threads_; }
     OutputThread mode() const { return mode_; }
     const OutputWorker& worker() const { return worker_; }
+    const ThreadGovernor& governor() const { return governor_; }
 
 private:
     std::unique_ptr<OutputSink> media_; // declared first: the worker stops before it goes
     const int solver_threads_;
     const OutputThread mode_;
-    int team_; ///< the solver's threads now (solver_threads_ - 1 while a borrowed one is busy)
+    int team_; ///< the solver's threads now
+    ThreadGovernor governor_;
     OutputWorker worker_;
 };
 

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fmt/format.h>
 #include <memory>
 #include <omp.h>
@@ -39,7 +40,7 @@ public:
         : files_(files), out_(out), progress_(progress), signals_(signals), quiet_(quiet), sc_(sc),
           rows_(std::move(rows)), prior_(prior), wall0_(wall0) {}
     void step(const Simulation& s) override {
-        out_.balance();
+        out_.stepped(s);
         progress_.update(s);
     }
     void relaxed(const Simulation& sim) override {
@@ -99,6 +100,27 @@ private:
     run::RunCost prior_;
     Clock::time_point wall0_;
 };
+
+/// SPH_TEAM_SCHEDULE=N (a test hook): the solver's team cycles from -j down to 1, N steps each,
+/// to show that the team may change between steps without changing a bit. 0 when unset.
+long schedulePeriod() {
+    const char* v = std::getenv("SPH_TEAM_SCHEDULE");
+    if (!v || !*v)
+        return 0;
+    char* end = nullptr;
+    const long n = std::strtol(v, &end, 10);
+    if (*end != '\0' || n < 1)
+        throw InputError(fmt::format("SPH_TEAM_SCHEDULE={}: give a whole number of steps >= 1 "
+                                     "(or unset it)",
+                                     v));
+    return n;
+}
+
+ThreadGovernor::Mode governorMode(const RunOptions& opt) {
+    if (schedulePeriod() > 0)
+        return ThreadGovernor::Mode::Schedule;
+    return opt.fixed_threads ? ThreadGovernor::Mode::Fixed : ThreadGovernor::Mode::Adaptive;
+}
 
 /// What an earlier run in a directory is, for the message that refuses to replace it.
 std::string describePrevious(const run::PreviousRun& p) {
@@ -301,7 +323,7 @@ int resumeCommand(const RunOptions& opt) {
     const RunRecord record(previous ? *previous : nlohmann::json::object(), ck.state.time, ck.cost);
     record.write(dir, sc, RunState("running"));
     tuneForOutputs(sc.output, true);
-    Outputs out(dir, sc);
+    Outputs out(dir, sc, governorMode(opt), schedulePeriod());
     const SmoothingKernel kernel{sc.solver.physics.kernel, sc.solver.h()};
     for (const run::IndexEntry& e : kept) // the pictures up to the checkpoint, once each
         out.post([&out, &dir, e, kernel] {
@@ -345,7 +367,7 @@ int runCommand(const RunOptions& opt) {
     // opens FFmpeg's and sets the run up, rather than while the solver steps one thread short.
     // Its job reads sc.output, sc.render and sc.title; the driver takes sc.particles.
     tuneForOutputs(sc.output, true);
-    Outputs out(dir, sc);
+    Outputs out(dir, sc, governorMode(opt), schedulePeriod());
     if (sc.output.frame_interval > 0 && (sc.output.movie || sc.output.gif)) {
         try {
             media::loadCodecs();

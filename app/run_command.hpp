@@ -14,6 +14,7 @@ struct RunOptions {
     std::string quality; ///< --quality preset ("" = none); its keys apply before `sets`
     bool quiet = false;
     int threads = 0;                  ///< 0 = OpenMP default
+    bool fixed_threads = false;       ///< every step on all `threads` (no ThreadGovernor)
     bool force = false;               ///< replace another run's files in the output directory
     std::filesystem::path resume_dir; ///< --resume: continue this run from its checkpoint
 };

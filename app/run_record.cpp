@@ -74,6 +74,14 @@ nlohmann::json RunRecord::json(const Scene& sc, const RunState& st) const {
             (m[S::Draw] + m[S::Png] + m[S::Encode] + m[S::Figure]) / std::max(total.wall_s, 1e-9);
         j["output_thread"] = st.outputs->worker().threaded();
         j["output_thread_borrowed"] = st.outputs->mode() == OutputThread::Borrowed;
+        const ThreadGovernor& gov = st.outputs->governor();
+        nlohmann::json teams = nlohmann::json::object();
+        for (std::size_t t = 1; t < gov.stepsByTeam().size(); ++t)
+            if (gov.stepsByTeam()[t] > 0)
+                teams[std::to_string(t)] = gov.stepsByTeam()[t];
+        j["solver_teams"] = teams;
+        j["thread_governor"] = ThreadGovernor::modeName(gov.mode());
+        j["thread_governor_changes"] = gov.changes();
         if (!media.videoCodec().empty())
             j["video_codec"] = media.videoCodec();
         if (const render::GlContext* gl = media.glContext()) {

@@ -6,7 +6,8 @@
 #     CFL 0.2, c0 = 22.147 m/s) made by GenCase at each dp, then
 #     DualSPHysics5.4CPU_linux64 CASE OUT -cpu -ompthreads:2 -sv:none -svres:0 -svtimers:0 -svdomainvtk:0
 #   sphmovie: sphmovie run cases/dam_break.toml (the default dam break, its triangular obstacle
-#     included) to t = 0.6 s at particles.dx = dp, -j 2, with no movie, VTK, figure, figure
+#     included) to t = 0.6 s at particles.dx = dp, -j 2 --fixed-threads (both codes on all
+#     their threads at every step, as DualSPHysics runs), with no movie, VTK, figure, figure
 #     panels or checkpoints (its metrics.csv and run.json stay).
 # Each pair is one DualSPHysics run, then one sphmovie run; the ratio of a pair is sphmovie's
 # wall time over DualSPHysics'. Printed: each time (wall, and CPU of all threads), the ratios and
@@ -121,7 +122,8 @@ for dx in "${DXS[@]}"; do
 
     sph_args=(run cases/dam_break.toml --set time.end=0.6 --set particles.dx="$dx"
         --set output.movie=false --set output.vtk=false --set output.figure=false
-        --set 'output.times=[]' --set output.checkpoint_interval=0 -j "$THREADS" -q -o "$dir/sph")
+        --set 'output.times=[]' --set output.checkpoint_interval=0 -j "$THREADS" --fixed-threads -q
+        -o "$dir/sph")
     dsph_s=() sph_s=() dsph_cpu=() sph_cpu=()
     for p in $(seq "$PAIRS"); do
         rm -rf "$dir/dsph_out" "$dir/sph"

@@ -18,7 +18,8 @@ trap 'rm -rf "$out"' EXIT
 times=()
 for r in $(seq "$RUNS"); do
     t0=$(date +%s.%N)
-    "$BUILD/app/sphmovie" run cases/dam_break.toml -o "$out/run" --force --quiet "$@" > /dev/null
+    "$BUILD/app/sphmovie" run cases/dam_break.toml -o "$out/run" --force --quiet --fixed-threads "$@" \
+        > /dev/null
     t1=$(date +%s.%N)
     cp "$out/run/run.json" "$out/run$r.json"
     times+=("$t0:$t1")

@@ -39,7 +39,7 @@ nice "$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRunRefined/k:5/.*sor
     --benchmark_out="$scale5" --benchmark_out_format=json "$@" > /dev/null
 "$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRunWavemaker' --benchmark_format=json \
     --benchmark_out="$wave" --benchmark_out_format=json "$@" > /dev/null
-"$BUILD/app/sphmovie" run cases/dam_break.toml --set particles.dx=0.005 -q -o "$whole/run"
+"$BUILD/app/sphmovie" run cases/dam_break.toml --set particles.dx=0.005 --fixed-threads -q -o "$whole/run"
 "$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:500/' --benchmark_format=json \
     --benchmark_out="$big" --benchmark_out_format=json "$@" > /dev/null
 "$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:[^5]|BM_DamBreak/dx_um:5000|BM_NeighbourBuild|BM_RatePhases' \

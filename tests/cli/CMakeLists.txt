@@ -37,6 +37,12 @@ add_test(NAME ResumeCli.SignalsAndResume
                  $<TARGET_FILE:sph_probe_movie> ${_case} ${_out}/resume)
 set_tests_properties(ResumeCli.SignalsAndResume PROPERTIES LABELS validation TIMEOUT 600)
 
+# The solver's team changed between steps (SPH_TEAM_SCHEDULE) gives the same bits as a fixed team.
+add_test(NAME TeamSchedule.SameBits
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/team_schedule_test.sh $<TARGET_FILE:sphmovie> ${_case}
+                 ${_out}/team_schedule)
+set_tests_properties(TeamSchedule.SameBits PROPERTIES LABELS unit TIMEOUT 120)
+
 # Hostile inputs (issue 9): a table of case files, --set values, PNGs, damaged run directories,
 # usage errors, unwritable output locations and exhausted resources, each with its exit code and
 # message (tests/cli/hostile_inputs.sh); bash completion; the progress line on a terminal.
