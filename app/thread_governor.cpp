@@ -46,7 +46,11 @@ int ThreadGovernor::stepped(int team, double now_s, double wait_total_s) {
     }
     ++win_steps_;
     const double wall = now_s - win_t0_;
-    if (wall >= kWindowSeconds && win_steps_ >= kMinWindowSteps) {
+    // A try that already steps at under half its base team's rate ends after a quarter window:
+    // under load a try of the larger team is the slow one, and most of its window is lost time.
+    const bool clearly_slower = probe_ != Probe::None && wall >= kWindowSeconds / 4 &&
+                                double(win_steps_) < 0.5 * rate_[std::size_t(base_)] * wall;
+    if ((wall >= kWindowSeconds || clearly_slower) && win_steps_ >= kMinWindowSteps) {
         observe({team, win_steps_, wall, wait_total_s - win_wait0_});
         win_steps_ = 0;
         win_t0_ = now_s;

@@ -23,7 +23,8 @@ struct GovernorWindow {
 /// and kept when it steps faster (steps per wall second), else the larger team comes back and the
 /// next try down waits twice as many windows as the last. A smaller team tries the next larger
 /// one after a wait that doubles with each try that was not faster (kFirstBackoff windows to
-/// kMaxBackoff), so a run goes back to its whole team when the load goes.
+/// kMaxBackoff), so a run goes back to its whole team when the load goes. A try that steps at
+/// under half its base team's rate ends after a quarter of a window.
 class ThreadGovernor {
 public:
     enum class Mode {

@@ -117,6 +117,29 @@ TEST(ThreadGovernor, StepsMakeWindowsAndCountTeams) {
     EXPECT_EQ(g.changes(), 1);
 }
 
+TEST(ThreadGovernor, ATryAtUnderHalfTheRateEndsEarly) {
+    ThreadGovernor g(2);
+    double t = 0, wait = 0;
+    const double dt = 1.0 / 1024;
+    auto step = [&](double seconds, double waits) {
+        const int team = g.cap();
+        t += seconds;
+        wait += waits;
+        g.stepped(team, t, wait);
+    };
+    while (g.cap() == 2) // loaded: 2 threads, 1/1024 s a step, waits 20 % of it
+        step(dt, 0.4 * dt);
+    for (int k = 0; k < 4000 && g.cap() == 1; ++k) // one thread, 4 times as fast
+        step(dt / 4, 0);
+    ASSERT_EQ(g.cap(), 2); // the try of two threads after 4 windows
+    const long before = g.stepsByTeam()[2];
+    while (g.cap() == 2)
+        step(dt, 0.4 * dt);
+    // 1/1024 s a step against one thread's 4096 steps a second: under half, so the try ends at
+    // the first step 0.02 s after its first, the 22nd (21 x 1/1024 = 0.0205 s), not the 83rd.
+    EXPECT_EQ(g.stepsByTeam()[2] - before, 22);
+}
+
 TEST(ThreadGovernor, FixedAndSchedule) {
     ThreadGovernor fixed(2, ThreadGovernor::Mode::Fixed);
     for (int k = 0; k < 100; ++k)
