@@ -9,8 +9,27 @@
 #include <atomic>
 #include <cmath>
 #include <fmt/format.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace sph {
+namespace {
+
+/// glibc raises its threshold for mapping a block to the size of each mapped block given back
+/// (up to 32 MB); the particles' arrays (8 MB at 1 M particles) then come from the heap, which
+/// the renumbering's arrays, given back in another order than they were taken, fragment: at
+/// 1 M particles the process's peak grows by some 20 B a particle over the first builds. With
+/// the threshold fixed (at glibc's default, 128 kB) every array that large is mapped and its
+/// pages are returned when it is freed.
+void fixMmapThreshold() {
+#if defined(__GLIBC__)
+    static const bool fixed = mallopt(M_MMAP_THRESHOLD, 128 * 1024) != 0;
+    (void)fixed;
+#endif
+}
+
+} // namespace
 
 std::string_view stepLimitName(StepLimit l) {
     switch (l) {
@@ -35,6 +54,7 @@ Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bound
       view_(domain), containment_(domain), case_name_(std::move(case_name)),
       title_(std::move(title)), bodies_(std::move(bodies)), evaluator_(cfg_, state_, domain_),
       shifter_(cfg_) {
+    fixMmapThreshold();
     state_.lost.resize(state_.size(), 0);
     if (!terms_.energy) { // 8 bytes a particle for zeros
         state_.e.clear();
@@ -53,16 +73,25 @@ Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bound
     evaluator_.evaluate(state_, rates_, &times_, false, reorder());
 }
 
-void Simulation::renumberFluid(const std::vector<std::uint32_t>& from) {
-    // One spare array for them all, given back at the end: the list's build, which follows,
-    // is where the memory peaks.
+void Simulation::renumberFluid(const std::vector<std::uint32_t>& from, bool rates_made_again) {
+    // The arrays are renumbered through one spare array, which each renumber() swaps with the
+    // array it renumbers: the rates' ax, whose values this evaluation makes again after the
+    // build (the pair loop writes every fluid particle's rates), so that the renumbering needs
+    // no array of its own. The array left over becomes ax (holding room for every particle
+    // once the first renumbering has grown it), its values to be written.
     std::vector<double> spare;
+    if (rates_made_again)
+        spare = std::move(rates_.ax);
     std::vector<std::uint8_t> spare8;
     for (std::vector<double>* a :
          {&state_.x, &state_.y, &state_.u, &state_.v, &state_.rho, &state_.e, &scratch_.x,
           &scratch_.y, &scratch_.u, &scratch_.v, &scratch_.rho, &scratch_.e})
         if (a->size() >= from.size())
             renumber(*a, from, spare);
+    if (rates_made_again) {
+        spare.resize(std::min(spare.size(), rates_.ay.size()));
+        rates_.ax = std::move(spare);
+    }
     renumber(state_.lost, from, spare8);
     renumber(state_.gate, from, spare8);
     std::vector<ParticleKind> kinds;
@@ -579,7 +608,7 @@ void Simulation::restore(const SimulationState& st) {
     // The fluid particles (given in id order) and their rates into the stored order the run had
     // at the checkpoint.
     evaluator_.restore(st.evaluator, state_, [this](const std::vector<std::uint32_t>& from) {
-        renumberFluid(from);
+        renumberFluid(from, false);
         for (std::vector<double>* a :
              {&rates_.ax, &rates_.ay, &rates_.drho, &rates_.de, &rates_.xu, &rates_.xv})
             if (a->size() >= from.size()) {

@@ -165,8 +165,10 @@ private:
     /// for none.
     std::size_t firstFailing(std::size_t begin, std::size_t end) const;
     /// Renumbers the stored fluid particles and the integrator's copies of them (the
-    /// evaluator's FluidReorder).
-    void renumberFluid(const std::vector<std::uint32_t>& from);
+    /// evaluator's FluidReorder). `rates_made_again`: the rates are about to be evaluated again
+    /// (a list build's renumbering), so rates_.ax serves as the renumbering's spare array and is
+    /// left holding no values; otherwise the rates are left as they are.
+    void renumberFluid(const std::vector<std::uint32_t>& from, bool rates_made_again = true);
     FluidReorder reorder() {
         return [this](const std::vector<std::uint32_t>& from) { renumberFluid(from); };
     }
