@@ -505,17 +505,14 @@ void BM_PairLoop(benchmark::State& state) {
     const double h = cfg.h();
     list.build(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
                sph::kNeighbourSkin * h, sim.domain());
-    std::vector<double> p_over_rho2(s.n_fluid), inv_rho(s.n_fluid);
-    for (std::size_t i = 0; i < s.n_fluid; ++i) {
-        p_over_rho2[i] =
-            sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], cfg.physics), s.rho[i]);
-        inv_rho[i] = 1.0 / s.rho[i];
-    }
+    std::vector<double> pressure(s.n_fluid);
+    for (std::size_t i = 0; i < s.n_fluid; ++i)
+        pressure[i] = sph::pressureFromDensity(s.rho[i], cfg.physics);
     sph::Rates rates;
     rates.resize(s.n_fluid, false, false);
     const sph::ActiveTerms terms = sph::activeTerms(cfg.physics);
     for (auto _ : state) {
-        sph::fluidPairRates(s, cfg, terms, list, p_over_rho2, inv_rho, rates);
+        sph::fluidPairRates(s, cfg, terms, list, pressure, rates);
         benchmark::ClobberMemory();
     }
     std::size_t pairs = 0;

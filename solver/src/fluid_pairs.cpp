@@ -672,9 +672,9 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
 /// lost particle) from the sums. `rec`, `acc`: scratch.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kAvx512>
 void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
-                              const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
-                              const std::vector<double>& inv_rho, std::vector<PairRecord>& rec,
-                              std::vector<RecordSums>& acc, Rates& out) {
+                              const NeighbourList& nbrs, const std::vector<double>& pressure,
+                              std::vector<PairRecord>& rec, std::vector<RecordSums>& acc,
+                              Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double diffusion_coef = ph.delta * cfg.h() * ph.c0;
@@ -692,7 +692,15 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
         for (std::ptrdiff_t kk = 0; kk < m_grid; ++kk) {
             const auto k = static_cast<std::size_t>(kk);
             const std::size_t i = sorted[k];
-            rec[k] = {s.x[i], s.y[i], s.u[i], s.v[i], s.rho[i], inv_rho[i], p_over_rho2[i], 0.0};
+            const double rho = s.rho[i];
+            rec[k] = {s.x[i],
+                      s.y[i],
+                      s.u[i],
+                      s.v[i],
+                      rho,
+                      1.0 / rho,
+                      pressureOverDensity2(pressure[i], rho),
+                      0.0};
             acc[k] = {0.0, 0.0, 0.0, 0.0};
         }
         for (int phase = 0; phase < 2; ++phase) {
@@ -736,12 +744,12 @@ template <bool... Fixed, class F, class... Rest> void withFlags(F&& f, bool firs
 
 template <class Kernel>
 void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
-                   const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
-                   const std::vector<double>& inv_rho, Rates& out) {
+                   const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out) {
     const Kernel k(cfg.h());
-    // Scratch of the calling thread, kept from one call to the next: the diffusion's sums, and
-    // the AVX2 loop's records and sums.
-    thread_local std::vector<double> diff;
+    // Scratch of the calling thread, kept from one call to the next: the diffusion's sums and
+    // the portable loop's P/rho^2 and 1/rho (made only where that loop runs), and the AVX2
+    // loop's records and sums.
+    thread_local std::vector<double> diff, p_over_rho2, inv_rho;
 #ifdef SPH_FLUID_AVX2
     thread_local std::vector<PairRecord> rec;
     thread_local std::vector<RecordSums> acc;
@@ -752,17 +760,25 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
 #ifdef SPH_FLUID_AVX2
             if constexpr (!E && !X) {
                 if (g_pair_loop == PairLoop::Avx512) {
-                    fluidInteractionsRecords<Kernel, V, D, true>(s, cfg, k, nbrs, p_over_rho2,
-                                                                 inv_rho, rec, acc, out);
+                    fluidInteractionsRecords<Kernel, V, D, true>(s, cfg, k, nbrs, pressure, rec,
+                                                                 acc, out);
                     return;
                 }
                 if (g_pair_loop == PairLoop::Avx2) {
-                    fluidInteractionsRecords<Kernel, V, D, false>(s, cfg, k, nbrs, p_over_rho2,
-                                                                  inv_rho, rec, acc, out);
+                    fluidInteractionsRecords<Kernel, V, D, false>(s, cfg, k, nbrs, pressure, rec,
+                                                                  acc, out);
                     return;
                 }
             }
 #endif
+            const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
+            p_over_rho2.resize(s.n_fluid);
+            inv_rho.resize(s.n_fluid);
+#pragma omp parallel for schedule(static) if (n >= 65536)
+            for (std::ptrdiff_t i = 0; i < n; ++i) {
+                p_over_rho2[i] = pressureOverDensity2(pressure[i], s.rho[i]);
+                inv_rho[i] = 1.0 / s.rho[i];
+            }
             fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, nbrs, p_over_rho2, inv_rho, diff, out);
         },
         terms.viscosity, terms.diffusion, terms.energy, terms.xsph);
@@ -782,12 +798,11 @@ bool choosePairLoop(std::optional<PairLoop> loop) {
 }
 
 void fluidPairRates(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
-                    const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
-                    const std::vector<double>& inv_rho, Rates& out) {
+                    const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out) {
     if (cfg.physics.kernel == KernelType::CubicSpline)
-        dispatchFluid<CubicSplineKernel>(s, cfg, terms, nbrs, p_over_rho2, inv_rho, out);
+        dispatchFluid<CubicSplineKernel>(s, cfg, terms, nbrs, pressure, out);
     else
-        dispatchFluid<WendlandC2Kernel>(s, cfg, terms, nbrs, p_over_rho2, inv_rho, out);
+        dispatchFluid<WendlandC2Kernel>(s, cfg, terms, nbrs, pressure, out);
 }
 
 } // namespace sph

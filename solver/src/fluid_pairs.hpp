@@ -20,13 +20,13 @@ static_assert(kPairBlock % kPairVector == 0 && kPairVector <= NeighbourList::kLi
 /// Writes every fluid particle's rates into `out` (sized for them): the fluid pairs' sums plus
 /// gravity, the terms of `terms` only; zero for a lost particle. Each pair is evaluated once
 /// (over the forward lists of NeighbourList) and its terms added to both particles, in an order
-/// fixed by the positions: the same bits for any thread count. `p_over_rho2` and `inv_rho` are
-/// P/rho^2 and 1/rho of every fluid particle. With the default terms (energy and XSPH off) on a CPU
+/// fixed by the positions: the same bits for any thread count. `pressure` is every fluid
+/// particle's pressure (P/rho^2 and 1/rho are made from it and rho where the loop reads them, as
+/// pressureOverDensity2 and 1 / rho). With the default terms (energy and XSPH off) on a CPU
 /// with AVX2 a loop written in intrinsics runs (pairLoop()): the same pair terms summed in the
 /// same order as the portable loop's, the same bits.
 void fluidPairRates(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
-                    const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
-                    const std::vector<double>& inv_rho, Rates& out);
+                    const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out);
 
 /// The loops that can run the default terms (energy and XSPH off): the portable one, the one in
 /// AVX2 intrinsics (four pairs to a vector) and the one in AVX-512 (eight), all three the same

@@ -229,14 +229,9 @@ bool RateEvaluator::moveBoundary(const ParticleSet& s, std::size_t lost, bool re
 std::function<void(std::size_t, std::size_t)> RateEvaluator::pressurePass(const ParticleSet& s) {
     const std::size_t nf = s.n_fluid;
     pressure_.resize(nf);
-    p_over_rho2_.resize(nf);
-    inv_rho_.resize(nf);
     return [this, &s](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
+        for (std::size_t i = begin; i < end; ++i)
             pressure_[i] = pressureFromDensity(s.rho[i], cfg_.physics);
-            p_over_rho2_[i] = pressureOverDensity2(pressure_[i], s.rho[i]);
-            inv_rho_[i] = 1.0 / s.rho[i];
-        }
     };
 }
 
@@ -280,12 +275,12 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         if (out.ax.size() != nf || out.de.size() != (terms_.energy ? nf : 0) ||
             out.xu.size() != (terms_.xsph ? nf : 0))
             out.resize(nf, terms_.xsph, terms_.energy);
-        fluidPairRates(s, cfg_, terms_, fluid_list_, p_over_rho2_, inv_rho_, out);
+        fluidPairRates(s, cfg_, terms_, fluid_list_, pressure_, out);
     }
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);
         boundaryAndWallForces(s, cfg_, boundary_grid_,
-                              terms_.wall_pressure ? &wall_pairs_ : nullptr, p_over_rho2_, walls_,
+                              terms_.wall_pressure ? &wall_pairs_ : nullptr, pressure_, walls_,
                               moving_, out);
     }
 }

@@ -144,7 +144,7 @@ void wallPressuresFor(const ParticleSet& s, const SolverConfig& cfg, const WallP
 template <class Kernel, bool kMoving>
 SPH_ISA_CLONES void
 wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel& k,
-          double support2, const WallPairs& pairs, const std::vector<double>& p_over_rho2,
+          double support2, const WallPairs& pairs, const std::vector<double>& pressure,
           const RateEvaluator::WallArrays& walls, const std::uint32_t* which, Rates& out) {
     const double* __restrict wx = walls.x.data();
     const double* __restrict wy = walls.y.data();
@@ -160,7 +160,7 @@ wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel
         if (s.lost[i])
             continue;
         const double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i], rhoi = s.rho[i];
-        const double pi_over = p_over_rho2[i];
+        const double pi_over = pressureOverDensity2(pressure[i], rhoi);
         double ax = 0, ay = 0, div = 0;
         const std::uint32_t* walls_of_i = pairs.wall_of.data() + pairs.fluid_start[i];
         const std::size_t count = pairs.fluid_start[i + 1] - pairs.fluid_start[i];
@@ -206,7 +206,7 @@ wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel
 template <BoundaryModel kModel, class Kernel, bool kMoving>
 double boundaryAndWallForcesFor(const ParticleSet& s, const SolverConfig& cfg,
                                 const NeighbourGrid& boundary_grid, bool near_only,
-                                const WallPairs* pairs, const std::vector<double>& p_over_rho2,
+                                const WallPairs* pairs, const std::vector<double>& pressure,
                                 const RateEvaluator::WallArrays& walls, Rates& out) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
@@ -223,7 +223,7 @@ double boundaryAndWallForcesFor(const ParticleSet& s, const SolverConfig& cfg,
             const double dmin2 =
                 boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
             if (pairs)
-                wallRange<Kernel, kMoving>(begin, end, s, k, support2, *pairs, p_over_rho2, walls,
+                wallRange<Kernel, kMoving>(begin, end, s, k, support2, *pairs, pressure, walls,
                                            which, out);
             return dmin2;
         },
@@ -233,22 +233,22 @@ double boundaryAndWallForcesFor(const ParticleSet& s, const SolverConfig& cfg,
 /// boundaryAndWallForces for moving walls: the same passes with the walls' velocities.
 double movingBoundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
                                    const NeighbourGrid& boundary_grid, const WallPairs* pairs,
-                                   const std::vector<double>& p_over_rho2,
+                                   const std::vector<double>& pressure,
                                    const RateEvaluator::WallArrays& walls, Rates& out) {
     const bool near_only = pairs && cfg.physics.r0 <= 2.0 * cfg.h();
     const bool tang_mao = cfg.physics.boundary == BoundaryModel::TangMao;
     const bool spline = cfg.physics.kernel == KernelType::CubicSpline;
     if (tang_mao && spline)
         return boundaryAndWallForcesFor<BoundaryModel::TangMao, CubicSplineKernel, true>(
-            s, cfg, boundary_grid, near_only, pairs, p_over_rho2, walls, out);
+            s, cfg, boundary_grid, near_only, pairs, pressure, walls, out);
     if (tang_mao)
         return boundaryAndWallForcesFor<BoundaryModel::TangMao, WendlandC2Kernel, true>(
-            s, cfg, boundary_grid, near_only, pairs, p_over_rho2, walls, out);
+            s, cfg, boundary_grid, near_only, pairs, pressure, walls, out);
     if (spline)
         return boundaryAndWallForcesFor<BoundaryModel::LennardJones, CubicSplineKernel, true>(
-            s, cfg, boundary_grid, near_only, pairs, p_over_rho2, walls, out);
+            s, cfg, boundary_grid, near_only, pairs, pressure, walls, out);
     return boundaryAndWallForcesFor<BoundaryModel::LennardJones, WendlandC2Kernel, true>(
-        s, cfg, boundary_grid, near_only, pairs, p_over_rho2, walls, out);
+        s, cfg, boundary_grid, near_only, pairs, pressure, walls, out);
 }
 
 } // namespace
@@ -277,11 +277,11 @@ void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const WallPair
 
 void boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
                            const NeighbourGrid& boundary_grid, const WallPairs* pairs,
-                           const std::vector<double>& p_over_rho2,
+                           const std::vector<double>& pressure,
                            const RateEvaluator::WallArrays& walls, bool moving, Rates& out) {
     if (moving) {
         out.min_boundary_distance = std::sqrt(
-            movingBoundaryAndWallForces(s, cfg, boundary_grid, pairs, p_over_rho2, walls, out));
+            movingBoundaryAndWallForces(s, cfg, boundary_grid, pairs, pressure, walls, out));
         return;
     }
     // The wall pairs, when made, hold every boundary particle within 2h of a fluid particle.
@@ -291,16 +291,16 @@ void boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
     double dmin2 = 0;
     if (tang_mao && spline)
         dmin2 = boundaryAndWallForcesFor<BoundaryModel::TangMao, CubicSplineKernel, false>(
-            s, cfg, boundary_grid, near_only, pairs, p_over_rho2, walls, out);
+            s, cfg, boundary_grid, near_only, pairs, pressure, walls, out);
     else if (tang_mao)
         dmin2 = boundaryAndWallForcesFor<BoundaryModel::TangMao, WendlandC2Kernel, false>(
-            s, cfg, boundary_grid, near_only, pairs, p_over_rho2, walls, out);
+            s, cfg, boundary_grid, near_only, pairs, pressure, walls, out);
     else if (spline)
         dmin2 = boundaryAndWallForcesFor<BoundaryModel::LennardJones, CubicSplineKernel, false>(
-            s, cfg, boundary_grid, near_only, pairs, p_over_rho2, walls, out);
+            s, cfg, boundary_grid, near_only, pairs, pressure, walls, out);
     else
         dmin2 = boundaryAndWallForcesFor<BoundaryModel::LennardJones, WendlandC2Kernel, false>(
-            s, cfg, boundary_grid, near_only, pairs, p_over_rho2, walls, out);
+            s, cfg, boundary_grid, near_only, pairs, pressure, walls, out);
     out.min_boundary_distance = std::sqrt(dmin2);
 }
 

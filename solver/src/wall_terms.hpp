@@ -30,9 +30,10 @@ void wallPressures(const ParticleSet& s, const SolverConfig& cfg, const WallPair
 /// its pressure and continuity sums; sets out.min_boundary_distance, the closest fluid-boundary
 /// pair within r0 (infinity if none). `moving`: the walls move, and the continuity term takes
 /// the velocity relative to the wall particle's (walls.u, walls.v).
+/// `pressure`: every fluid particle's pressure.
 void boundaryAndWallForces(const ParticleSet& s, const SolverConfig& cfg,
                            const NeighbourGrid& boundary_grid, const WallPairs* pairs,
-                           const std::vector<double>& p_over_rho2,
+                           const std::vector<double>& pressure,
                            const RateEvaluator::WallArrays& walls, bool moving, Rates& out);
 
 } // namespace sph

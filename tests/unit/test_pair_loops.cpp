@@ -42,15 +42,12 @@ struct AutomaticLoopAfter {
 sph::Rates pairRates(sph::PairLoop loop, const sph::ParticleSet& s, const sph::SolverConfig& cfg,
                      const sph::NeighbourList& list) {
     EXPECT_TRUE(sph::choosePairLoop(loop));
-    std::vector<double> p_over_rho2(s.n_fluid), inv_rho(s.n_fluid);
-    for (std::size_t i = 0; i < s.n_fluid; ++i) {
-        p_over_rho2[i] =
-            sph::pressureOverDensity2(sph::pressureFromDensity(s.rho[i], cfg.physics), s.rho[i]);
-        inv_rho[i] = 1.0 / s.rho[i];
-    }
+    std::vector<double> pressure(s.n_fluid);
+    for (std::size_t i = 0; i < s.n_fluid; ++i)
+        pressure[i] = sph::pressureFromDensity(s.rho[i], cfg.physics);
     sph::Rates r;
     r.resize(s.n_fluid, false, false);
-    sph::fluidPairRates(s, cfg, sph::activeTerms(cfg.physics), list, p_over_rho2, inv_rho, r);
+    sph::fluidPairRates(s, cfg, sph::activeTerms(cfg.physics), list, pressure, r);
     return r;
 }
 

@@ -129,9 +129,7 @@ private:
     NeighbourList fluid_list_;
     NeighbourGrid boundary_grid_;
     std::vector<double> pressure_;
-    std::vector<double> p_over_rho2_; ///< P/rho^2 of every fluid particle (m^5/(kg s^2))
-    std::vector<double> inv_rho_;     ///< 1 / rho of every fluid particle (m^3/kg)
-    std::vector<double> scratch_;     ///< shepard()'s densities before they replace rho
+    std::vector<double> scratch_; ///< shepard()'s densities before they replace rho
     /// Active boundary particles, cell = kernel support (adami or shifting; empty otherwise).
     NeighbourGrid wall_grid_;
     WallArrays walls_;     ///< physics.wall_model = "adami" only (empty otherwise)
