@@ -235,6 +235,7 @@ int execute(const RunOptions& opt, const Scene& sc, const std::filesystem::path&
     st.stop_signal = signals.received();
     const nlohmann::json j = record.json(sc, st);
     run::writeRunJson(dir, j);
+    signals.keepToExit(); // the run is recorded: a signal from here on must not end it by force
     const run::RunFiles rf{dir};
     if (st.status == "completed") { // nothing left to resume
         std::error_code ec;

@@ -28,6 +28,8 @@ StopSignals::StopSignals() {
 }
 
 StopSignals::~StopSignals() {
+    if (keep_)
+        return;
     sigaction(SIGINT, &old_int_, nullptr);
     sigaction(SIGTERM, &old_term_, nullptr);
 }

@@ -208,4 +208,18 @@ interrupt_run "$OUT/mint" 15 INT "$MCASE" "${MARGS[@]}"
 [ $rc = 130 ] || fail "moving walls: SIGINT: exit $rc, expected 130"
 "$EXE" run --resume "$OUT/mint" -q || fail "moving walls: resume exit $?"
 same_as_whole "$OUT/mint" "$OUT/mwhole"
+# A signal that comes once the run is recorded completed has nothing to stop: the process exits
+# 0, as run.json says, however close to its exit the signal comes (a run keeps its handlers until
+# the process ends; with the default action back, SIGTERM would end a completed run's process
+# with 143). Sent as soon as run.json says completed, milliseconds before the process exits.
+# SIGTERM only: this script's background jobs start with SIGINT ignored, so for SIGINT the
+# handler before the run's is SIG_IGN and a late SIGINT could not show the difference here.
+"$EXE" run "$MCASE" -o "$OUT/late" "${MARGS[@]}" 2> "$OUT/late.err" & pid=$!
+while kill -0 $pid 2> /dev/null; do
+    grep -q '"status": *"completed"' "$OUT/late/run.json" 2> /dev/null && break
+    sleep 0.002
+done
+kill -TERM $pid 2> /dev/null; wait $pid; rc=$?
+[ $rc = 0 ] && [ "$(status "$OUT/late")" = completed ] ||
+    fail "SIGTERM after the run was recorded completed: exit $rc, run.json says $(status "$OUT/late")"
 echo "resume tests passed"
