@@ -371,7 +371,9 @@ fluidRowAvx2(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* so
 // which -Wuninitialized takes for a use of an uninitialised value (GCC bug 105593).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__) // clang has no such group, and its intrinsics do not warn
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 /// The 8 x 8 transpose of eight records (c_k[l] = r_l[k]) but for its last column (the
 /// records' unused slot): unpacks of pairs, then two rounds of 128-bit lane shuffles.
