@@ -151,13 +151,15 @@ TEST(PhaseTimes, ThreadWaitIsWithinThePhasesTime) {
             sim.step();
         const sph::PhaseTimes& t = sim.phaseTimes();
         for (int p = 0; p < sph::PhaseTimes::Count; ++p) {
-            if (threads == 1)
+            if (threads == 1) {
                 EXPECT_EQ(t.wait[p], 0.0) << sph::PhaseTimes::names[p];
+            }
             EXPECT_GE(t.wait[p], 0.0) << sph::PhaseTimes::names[p];
             EXPECT_LE(t.wait[p], (threads - 1) * t.seconds[p]) << sph::PhaseTimes::names[p];
         }
-        if (threads == 2)
+        if (threads == 2) {
             EXPECT_GT(t.wait[sph::PhaseTimes::FluidForces], 0.0);
+        }
     }
     omp_set_num_threads(threads0);
 }
