@@ -82,20 +82,15 @@ void Simulation::renumberFluid(const std::vector<std::uint32_t>& from, bool rate
     std::vector<double> spare;
     if (rates_made_again)
         spare = std::move(rates_.ax);
-    std::vector<std::uint8_t> spare8;
+    renumberParticles(state_, from, spare);
     for (std::vector<double>* a :
-         {&state_.x, &state_.y, &state_.u, &state_.v, &state_.rho, &state_.e, &scratch_.x,
-          &scratch_.y, &scratch_.u, &scratch_.v, &scratch_.rho, &scratch_.e})
+         {&scratch_.x, &scratch_.y, &scratch_.u, &scratch_.v, &scratch_.rho, &scratch_.e})
         if (a->size() >= from.size())
             renumber(*a, from, spare);
     if (rates_made_again) {
         spare.resize(std::min(spare.size(), rates_.ay.size()));
         rates_.ax = std::move(spare);
     }
-    renumber(state_.lost, from, spare8);
-    renumber(state_.gate, from, spare8);
-    std::vector<ParticleKind> kinds;
-    renumber(state_.kind, from, kinds);
 }
 
 void Simulation::declareMovingBoundary() {
@@ -549,13 +544,7 @@ ParticleSet Simulation::particles() const {
     ParticleSet p = state_;
     const std::vector<std::uint32_t> slots = fluidSlots();
     std::vector<double> spare;
-    std::vector<std::uint8_t> spare8;
-    std::vector<ParticleKind> kinds;
-    for (std::vector<double>* a : {&p.x, &p.y, &p.u, &p.v, &p.rho, &p.e})
-        renumber(*a, slots, spare);
-    renumber(p.lost, slots, spare8);
-    renumber(p.gate, slots, spare8);
-    renumber(p.kind, slots, kinds);
+    renumberParticles(p, slots, spare);
     return p;
 }
 

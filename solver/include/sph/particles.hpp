@@ -59,6 +59,19 @@ void renumber(std::vector<T>& a, const std::vector<std::uint32_t>& from, std::ve
     a.swap(spare);
 }
 
+/// renumber() of every per-particle array of `p` (`spare`: the scratch of its arrays of
+/// doubles).
+inline void renumberParticles(ParticleSet& p, const std::vector<std::uint32_t>& from,
+                              std::vector<double>& spare) {
+    for (std::vector<double>* a : {&p.x, &p.y, &p.u, &p.v, &p.rho, &p.e})
+        renumber(*a, from, spare);
+    std::vector<std::uint8_t> spare8;
+    renumber(p.lost, from, spare8);
+    renumber(p.gate, from, spare8);
+    std::vector<ParticleKind> kinds;
+    renumber(p.kind, from, kinds);
+}
+
 /// Time derivatives of the moving (fluid) particles: indices [0, n_fluid).
 struct Rates {
     std::vector<double> ax, ay; ///< m/s^2
