@@ -6,8 +6,9 @@
 #      (BM_RealRunRefined: the state at dx = 0.0025 carried onto the lattices of 170 k and 1 M
 #      particles, each in a process of its own so that its peak memory is its own) and a moving
 #      wall's real run (BM_RealRunWavemaker: the piston wave-maker from t = 2 s);
-#   2. the whole default dam break at dx = 0.005 m as `sphmovie run` runs it (figure, movie, VTK):
-#      the solver's throughput and the wall time from its run.json;
+#   2. the whole default dam break at dx = 0.005 m as `sphmovie run` runs it (figure, movie, VTK,
+#      the thread governor on): the solver's throughput, the wall time and the steps each team
+#      size took, from its run.json;
 #   3. the cold start (BM_DamBreak): the first 40 steps after the release at dx = 0.02 ... 0.00125 m
 #      and about 1 M particles, with the memory per particle, resident at the end and the
 #      process's peak (meaningful where the particles dominate the process: the 1 M-particle
@@ -39,7 +40,7 @@ nice "$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRunRefined/k:5/.*sor
     --benchmark_out="$scale5" --benchmark_out_format=json "$@" > /dev/null
 "$BUILD/bench/bench_solver" --benchmark_filter='BM_RealRunWavemaker' --benchmark_format=json \
     --benchmark_out="$wave" --benchmark_out_format=json "$@" > /dev/null
-"$BUILD/app/sphmovie" run cases/dam_break.toml --set particles.dx=0.005 --fixed-threads -q -o "$whole/run"
+"$BUILD/app/sphmovie" run cases/dam_break.toml --set particles.dx=0.005 -q -o "$whole/run"
 "$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:500/' --benchmark_format=json \
     --benchmark_out="$big" --benchmark_out_format=json "$@" > /dev/null
 "$BUILD/bench/bench_solver" --benchmark_filter='BM_DamBreak/dx_um:[^5]|BM_DamBreak/dx_um:5000|BM_NeighbourBuild|BM_RatePhases' \
@@ -99,7 +100,8 @@ n = run["n_fluid"] + run["n_boundary"]
 solver = sum(run["solver_seconds"].values())
 print(f"The whole default dam break at dx = 0.005 m (sphmovie run, figure, movie and VTK, "
       f"{run['threads']} threads): {n} particles, {run['steps']} steps, solver {solver:.2f} s "
-      f"({n * run['steps'] / solver / 1e6:.2f} M particle-steps/s), wall time {run['wall_s']:.2f} s")
+      f"({n * run['steps'] / solver / 1e6:.2f} M particle-steps/s), wall time {run['wall_s']:.2f} s, "
+      f"steps by team size " + ", ".join(f"{k}: {v}" for k, v in sorted(run.get("solver_teams", {}).items())))
 print()
 doc["benchmarks"] = [b for b in doc["benchmarks"] if "BM_DamBreak" in b["run_name"]] + big + \
     [b for b in doc["benchmarks"] if "BM_DamBreak" not in b["run_name"]]
