@@ -77,10 +77,8 @@ public:
         auto ck = std::make_shared<run::Checkpoint>(
             run::Checkpoint{run::sha256Hex(sc_.effective_toml), sim.state(), prior_});
         ck->cost.wall_s += std::chrono::duration<double>(Clock::now() - wall0_).count();
-        for (int p = 0; p < PhaseTimes::Count; ++p) {
-            ck->cost.solver[p] += sim.phaseTimes().seconds[p];
-            ck->cost.solver_wait[p] += sim.phaseTimes().wait[p];
-        }
+        ck->cost += solverCost(sim);
+        addGovernor(ck->cost, out_.governor());
         ck->cost.media[run::RunCost::SolverWaited] += out_.worker().waitedSeconds();
         out_.post([this, ck] {
             addOutputThreadStages(ck->cost, out_.media().times(), files_.ioSeconds());

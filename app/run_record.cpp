@@ -74,14 +74,13 @@ nlohmann::json RunRecord::json(const Scene& sc, const RunState& st) const {
             (m[S::Draw] + m[S::Png] + m[S::Encode] + m[S::Figure]) / std::max(total.wall_s, 1e-9);
         j["output_thread"] = st.outputs->worker().threaded();
         j["output_thread_borrowed"] = st.outputs->mode() == OutputThread::Borrowed;
-        const ThreadGovernor& gov = st.outputs->governor();
         nlohmann::json teams = nlohmann::json::object();
-        for (std::size_t t = 1; t < gov.stepsByTeam().size(); ++t)
-            if (gov.stepsByTeam()[t] > 0)
-                teams[std::to_string(t)] = gov.stepsByTeam()[t];
+        for (std::size_t t = 1; t < total.steps_by_team.size(); ++t)
+            if (total.steps_by_team[t] > 0)
+                teams[std::to_string(t)] = total.steps_by_team[t];
         j["solver_teams"] = teams;
-        j["thread_governor"] = ThreadGovernor::modeName(gov.mode());
-        j["thread_governor_changes"] = gov.changes();
+        j["thread_governor"] = ThreadGovernor::modeName(st.outputs->governor().mode());
+        j["thread_governor_changes"] = total.governor_changes;
         if (!media.videoCodec().empty())
             j["video_codec"] = media.videoCodec();
         if (const render::GlContext* gl = media.glContext()) {
@@ -118,7 +117,15 @@ run::RunCost processCost(double wall_s, const Simulation& sim, const Outputs& ou
     c.wall_s = wall_s;
     addOutputThreadStages(c, out.media().times(), files.ioSeconds());
     c.media[run::RunCost::SolverWaited] = out.worker().waitedSeconds();
+    addGovernor(c, out.governor());
     return c;
+}
+
+void addGovernor(run::RunCost& cost, const ThreadGovernor& gov) {
+    run::RunCost g;
+    g.steps_by_team.assign(gov.stepsByTeam().begin(), gov.stepsByTeam().end());
+    g.governor_changes = gov.changes();
+    cost += g;
 }
 
 void RunRecord::write(const std::filesystem::path& dir, const Scene& sc, const RunState& st) const {

@@ -69,8 +69,12 @@ void addOutputThreadStages(run::RunCost& cost, const SinkTimes& media, double sn
 /// This process's solver part of a run's cost: the simulation's phase times and their waits.
 run::RunCost solverCost(const Simulation& sim);
 
-/// This process's part of a run's cost: its wall time `wall_s`, the simulation's phase times and
-/// the outputs' stages (media times and snapshot I/O, the solver's wait for the output thread).
+/// Adds the thread governor's steps by team size and its changes of team to `cost`.
+void addGovernor(run::RunCost& cost, const ThreadGovernor& gov);
+
+/// This process's part of a run's cost: its wall time `wall_s`, the simulation's phase times,
+/// the outputs' stages (media times and snapshot I/O, the solver's wait for the output thread)
+/// and the thread governor's teams.
 run::RunCost processCost(double wall_s, const Simulation& sim, const Outputs& out,
                          const run::RunDirectoryWriter& files);
 

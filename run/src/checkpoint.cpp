@@ -13,10 +13,15 @@ namespace sph::run {
 namespace {
 
 // Version 02 adds the run's cost after the case hash, version 03 the solver phases' thread waits
-// after it; version 02 (no waits) is still read, as a run whose threads waited for nothing
-// before its checkpoint, and version 01 (no cost) as a run that cost nothing.
-constexpr char kMagic[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '3'};
+// after it, version 04 the thread governor's steps by team size and changes after those; version
+// 03 (no teams) is still read, as a run that counted no team, version 02 (no waits) as a run
+// whose threads waited for nothing before its checkpoint, and version 01 (no cost) as a run that
+// cost nothing.
+constexpr char kMagic[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '4'};
+constexpr char kMagicV3[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '3'};
 constexpr char kMagicV2[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '2'};
+/// The largest team a run may have (-j 1..1024).
+constexpr std::uint32_t kMaxTeam = 1024;
 constexpr char kMagicV1[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '1'};
 
 template <class T> void putVec(binary::Writer& w, const std::vector<T>& v) {
@@ -80,6 +85,11 @@ RunCost& RunCost::operator+=(const RunCost& o) {
     }
     for (std::size_t k = 0; k < media.size(); ++k)
         media[k] += o.media[k];
+    if (steps_by_team.size() < o.steps_by_team.size())
+        steps_by_team.resize(o.steps_by_team.size(), 0);
+    for (std::size_t t = 0; t < o.steps_by_team.size(); ++t)
+        steps_by_team[t] += o.steps_by_team[t];
+    governor_changes += o.governor_changes;
     return *this;
 }
 
@@ -108,6 +118,10 @@ void writeCheckpoint(const std::filesystem::path& file, const Checkpoint& c) {
     w.put(static_cast<std::uint32_t>(c.cost.solver_wait.size()));
     for (double v : c.cost.solver_wait)
         w.put(v);
+    w.put(static_cast<std::uint32_t>(c.cost.steps_by_team.size()));
+    for (std::int64_t v : c.cost.steps_by_team)
+        w.put(v);
+    w.put(c.cost.governor_changes);
     w.put(s.time);
     w.put(s.last_dt);
     w.put(s.relax_residual);
@@ -157,7 +171,8 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
     std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const bool v1 = data.size() >= 8 && std::memcmp(data.data(), kMagicV1, 8) == 0;
     const bool v2 = data.size() >= 8 && std::memcmp(data.data(), kMagicV2, 8) == 0;
-    if (data.size() < 8 || (!v1 && !v2 && std::memcmp(data.data(), kMagic, 8) != 0))
+    const bool v3 = data.size() >= 8 && std::memcmp(data.data(), kMagicV3, 8) == 0;
+    if (data.size() < 8 || (!v1 && !v2 && !v3 && std::memcmp(data.data(), kMagic, 8) != 0))
         throw IoError(file.string() + " is not a sphmovie checkpoint (bad magic)");
     binary::Reader r(std::move(data), file.string());
     (void)r.get<std::uint64_t>();
@@ -178,6 +193,21 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
         counted(c.cost.media, "output stage");
         if (!v2)
             counted(c.cost.solver_wait, "solver phase wait");
+        if (!v2 && !v3) {
+            // Team sizes 0 .. kMaxTeam (-j's limit): a longer row is a damaged file, not an
+            // allocation to make.
+            const auto teams = r.get<std::uint32_t>();
+            if (teams > kMaxTeam + 1)
+                throw IoError(fmt::format("{}: damaged checkpoint ({} thread team sizes)",
+                                          file.string(), teams));
+            c.cost.steps_by_team.resize(teams);
+            for (std::int64_t& v : c.cost.steps_by_team)
+                if ((v = r.get<std::int64_t>()) < 0)
+                    throw IoError(file.string() + ": damaged checkpoint (a negative step count)");
+            if ((c.cost.governor_changes = r.get<std::int64_t>()) < 0)
+                throw IoError(file.string() +
+                              ": damaged checkpoint (a negative count of team changes)");
+        }
         const auto finite = [](double v) { return std::isfinite(v) && v >= 0; };
         if (!finite(c.cost.wall_s) ||
             !std::all_of(c.cost.solver.begin(), c.cost.solver.end(), finite) ||

@@ -94,14 +94,16 @@ PY
 # checkpoint's; it is not compared with the resumed run's wall time, since it holds what the
 # process did after its checkpoint (the queued frames, the end of its movie, its figure), made
 # again by the resumed run and counted once. For the same reason the output stages are not
-# compared stage by stage.
+# compared stage by stage. The steps by team size: the interrupted process's run.json as its
+# checkpoint's; the resumed run's total every step of the run, relaxation included, and each team
+# size at least the interrupted part's.
 totals_grow() {
     python3 - "$1" "$2" "$3/run.json" <<'PY' || fail "$3: run.json's times are not the whole run's"
 import json, struct, sys
 names = ("neighbours", "pressure", "fluid_forces", "boundary_force", "integrate", "guards",
          "shepard", "shifting")
 b = open(sys.argv[1], "rb").read()
-assert b[:8] == b"SPHCHK03", b[:8]
+assert b[:8] == b"SPHCHK04", b[:8]
 at = 16 + struct.unpack_from("<Q", b, 8)[0]
 def f64s(n):
     global at
@@ -117,6 +119,8 @@ ck_wall = f64s(1)[0]
 ck_solver = dict(zip(names, counted(), strict=True))
 counted()  # output stages
 ck_wait = dict(zip(names, counted(), strict=True))
+n = struct.unpack_from("<I", b, at)[0]
+ck_teams = {str(t): s for t, s in enumerate(struct.unpack_from(f"<{n}q", b, at + 4)) if s > 0}
 part, whole = (json.load(open(f)) for f in sys.argv[2:])
 assert part["solver_seconds"] == ck_solver, (part["solver_seconds"], ck_solver)
 assert {k: part["thread_wait_seconds"][k] for k in names} == ck_wait, (part["thread_wait_seconds"], ck_wait)
@@ -126,6 +130,10 @@ assert sum(whole["solver_seconds"].values()) > sum(ck_solver.values())
 for k in names:
     assert whole["solver_seconds"][k] >= ck_solver[k], (k, whole["solver_seconds"][k], ck_solver[k])
     assert whole["thread_wait_seconds"][k] >= ck_wait[k], (k, whole["thread_wait_seconds"][k], ck_wait[k])
+assert part["solver_teams"] == ck_teams, (part["solver_teams"], ck_teams)
+assert sum(whole["solver_teams"].values()) == whole["steps"] + whole["relax_steps"], (whole["solver_teams"], whole["steps"], whole["relax_steps"])
+for t, s in ck_teams.items():
+    assert whole["solver_teams"].get(t, 0) >= s, (t, whole["solver_teams"], ck_teams)
 PY
 }
 

@@ -39,14 +39,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     };
     run::writeCheckpoint(again, c);
     const std::string bytes = bytesOf(again);
-    // A version-01 or -02 file is written back as version 03 (with a zero cost or zero waits):
-    // that file must read back to the same bytes again; a version-03 file must be written back
-    // as it was.
+    // A version-01, -02 or -03 file is written back as version 04 (with a zero cost, zero waits
+    // or no teams): that file must read back to the same bytes again; a version-04 file must be
+    // written back as it was.
     if (size >= 8 &&
-        (std::memcmp(data, "SPHCHK01", 8) == 0 || std::memcmp(data, "SPHCHK02", 8) == 0)) {
+        (std::memcmp(data, "SPHCHK01", 8) == 0 || std::memcmp(data, "SPHCHK02", 8) == 0 ||
+         std::memcmp(data, "SPHCHK03", 8) == 0)) {
         run::writeCheckpoint(again, run::readCheckpoint(again));
         if (bytesOf(again) != bytes)
-            fuzz::finding("an older checkpoint written as version 03 does not read back");
+            fuzz::finding("an older checkpoint written as version 04 does not read back");
     } else if (bytes.size() != size ||
                bytes.compare(0, size, reinterpret_cast<const char*>(data), size)) {
         fuzz::finding("writeCheckpoint(readCheckpoint(bytes)) is not the same bytes");

@@ -113,6 +113,8 @@ TEST(Checkpoint, CarriesTheRunsCost) {
         c.cost.media[k] = 1.0 + double(k);
     for (std::size_t p = 0; p < c.cost.solver_wait.size(); ++p)
         c.cost.solver_wait[p] = 0.125 * double(p + 1);
+    c.cost.steps_by_team = {0, 5819, 70};
+    c.cost.governor_changes = 3;
     const fs::path file = fs::temp_directory_path() / "sph_checkpoint_cost.sphchk";
     sph::run::writeCheckpoint(file, c);
     const auto back = sph::run::readCheckpoint(file);
@@ -120,20 +122,43 @@ TEST(Checkpoint, CarriesTheRunsCost) {
     EXPECT_EQ(back.cost.solver, c.cost.solver);
     EXPECT_EQ(back.cost.media, c.cost.media);
     EXPECT_EQ(back.cost.solver_wait, c.cost.solver_wait);
+    EXPECT_EQ(back.cost.steps_by_team, c.cost.steps_by_team);
+    EXPECT_EQ(back.cost.governor_changes, 3);
 
     sph::run::RunCost sum = c.cost;
     sum += c.cost;
     EXPECT_EQ(sum.wall_s, 25.0);
     EXPECT_EQ(sum.media[5], 12.0);
     EXPECT_EQ(sum.solver_wait[7], 2.0);
+    // Team sizes add element by element, a longer row extending a shorter one.
+    sph::run::RunCost four;
+    four.steps_by_team = {0, 1, 0, 0, 9};
+    four.governor_changes = 1;
+    sum += four;
+    EXPECT_EQ(sum.steps_by_team, (std::vector<std::int64_t>{0, 11639, 140, 0, 9}));
+    EXPECT_EQ(sum.governor_changes, 7);
 
     std::ifstream in(file, std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), {});
     const std::size_t after_sha = bytes.find("sha") + 3;
     const std::size_t block2 = 8 + 4 + 8 * c.cost.solver.size() + 4 + 8 * c.cost.media.size();
     const std::size_t waits = 4 + 8 * c.cost.solver_wait.size();
+    const std::size_t teams = 4 + 8 * c.cost.steps_by_team.size() + 8;
+    // Version 03: magic ...03 and no teams after the waits.
+    std::string v3 = bytes.substr(0, after_sha + block2 + waits) +
+                     bytes.substr(after_sha + block2 + waits + teams);
+    v3[7] = '3';
+    const fs::path v3_file = fs::temp_directory_path() / "sph_checkpoint_v3.sphchk";
+    std::ofstream(v3_file, std::ios::binary) << v3;
+    const auto from_v3 = sph::run::readCheckpoint(v3_file);
+    EXPECT_EQ(from_v3.cost.solver_wait, c.cost.solver_wait);
+    EXPECT_TRUE(from_v3.cost.steps_by_team.empty());
+    EXPECT_EQ(from_v3.cost.governor_changes, 0);
+    EXPECT_EQ(from_v3.state.steps, d.simulation().steps());
+
     // Version 02: magic ...02 and no waits after the output stages.
-    std::string v2 = bytes.substr(0, after_sha + block2) + bytes.substr(after_sha + block2 + waits);
+    std::string v2 =
+        bytes.substr(0, after_sha + block2) + bytes.substr(after_sha + block2 + waits + teams);
     v2[7] = '2';
     const fs::path older = fs::temp_directory_path() / "sph_checkpoint_v2.sphchk";
     std::ofstream(older, std::ios::binary) << v2;
@@ -145,7 +170,7 @@ TEST(Checkpoint, CarriesTheRunsCost) {
     EXPECT_EQ(from_v2.state.steps, d.simulation().steps());
 
     // Version 01: magic ...01 and no cost block after the case hash's string.
-    std::string v1 = bytes.substr(0, after_sha) + bytes.substr(after_sha + block2 + waits);
+    std::string v1 = bytes.substr(0, after_sha) + bytes.substr(after_sha + block2 + waits + teams);
     v1[7] = '1';
     const fs::path old = fs::temp_directory_path() / "sph_checkpoint_v1.sphchk";
     std::ofstream(old, std::ios::binary) << v1;
@@ -153,6 +178,13 @@ TEST(Checkpoint, CarriesTheRunsCost) {
     EXPECT_EQ(from_v1.cost.wall_s, 0.0);
     EXPECT_EQ(from_v1.state.steps, d.simulation().steps());
     EXPECT_TRUE(sameBits(from_v1.state.particles.x, d.simulation().particles().x));
+
+    // A team row longer than -j allows is a damaged file, refused before it is allocated.
+    std::string long_row = bytes;
+    const std::uint32_t huge = 1u << 30;
+    std::memcpy(long_row.data() + after_sha + block2 + waits, &huge, 4);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << long_row;
+    EXPECT_THROW(sph::run::readCheckpoint(file), sph::IoError);
 
     c.cost.wall_s = -1;
     sph::run::writeCheckpoint(file, c);

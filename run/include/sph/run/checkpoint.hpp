@@ -10,14 +10,16 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace sph::run {
 
 /// What a run's processes cost up to a checkpoint, so that a resumed run's run.json totals the
-/// whole run: wall time, the solver's phases (their times and their threads' waits) and the output
+/// whole run: wall time, the solver's phases (their times and their threads' waits), the output
 /// stages (draw, png, encode, figure, snapshot_io, solver_waited, in run.json's media_seconds
-/// order). The work a killed process did after its last checkpoint is not in it: the resumed run
-/// does that work again and counts it.
+/// order) and the thread governor's steps by team size and changes of team. The work a killed
+/// process did after its last checkpoint is not in it: the resumed run does that work again and
+/// counts it.
 struct RunCost {
     /// The output stages, in run.json's media_seconds order, and their names there.
     enum Stage : std::size_t { Draw, Png, Encode, Figure, SnapshotIo, SolverWaited, kMediaStages };
@@ -27,6 +29,9 @@ struct RunCost {
     std::array<double, PhaseTimes::Count> solver{};
     std::array<double, PhaseTimes::Count> solver_wait{}; ///< the phases' thread waits
     std::array<double, kMediaStages> media{};
+    /// [t]: the steps a team of t threads took ([0] unused; empty: none counted).
+    std::vector<std::int64_t> steps_by_team;
+    std::int64_t governor_changes = 0; ///< how many times the thread governor changed its team
     RunCost& operator+=(const RunCost& o);
 };
 
