@@ -488,7 +488,9 @@ BENCHMARK(BM_RatePhases)
 /// that can run the default terms, range(0) = 0: the portable loop, 1: AVX2, 2: AVX-512 (skipped
 /// where the CPU lacks it), on one thread, on BM_RealRun's state (the dam break at dx = 0.005 m,
 /// t = 0.3 s, from its cache): the same particles and lists evaluated again and again, the
-/// pressures computed once. For A/B comparisons of the loops within one process.
+/// pressures computed once; range(1) = 1: the particles stored in the list's grid order first,
+/// as a Simulation stores them after each build (0: in id order). For A/B comparisons of the
+/// loops within one process.
 void BM_PairLoop(benchmark::State& state) {
     constexpr sph::PairLoop kLoops[] = {sph::PairLoop::Portable, sph::PairLoop::Avx2,
                                         sph::PairLoop::Avx512};
@@ -499,10 +501,18 @@ void BM_PairLoop(benchmark::State& state) {
     omp_set_num_threads(1);
     CachedCase c = cachedCase("dam_break", 5000, 300, {"time.relax=0"});
     const sph::Simulation& sim = c.driver->simulation();
-    const sph::ParticleSet& s = sim.particles();
+    sph::ParticleSet s = sim.particles();
     const sph::SolverConfig& cfg = sim.config();
     sph::NeighbourList list;
     const double h = cfg.h();
+    if (state.range(1) == 1) {
+        std::vector<std::uint32_t> order;
+        list.gridOrder(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 2.0 * h,
+                       sph::kNeighbourSkin * h, sim.domain(), nullptr, order);
+        order.resize(s.n_fluid);
+        std::vector<double> spare;
+        sph::renumberParticles(s, order, spare);
+    }
     list.build(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
                sph::kNeighbourSkin * h, sim.domain());
     std::vector<double> pressure(s.n_fluid);
@@ -526,8 +536,8 @@ void BM_PairLoop(benchmark::State& state) {
     omp_set_num_threads(omp_get_num_procs());
 }
 BENCHMARK(BM_PairLoop)
-    ->DenseRange(0, 2)
-    ->ArgName("loop")
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgNames({"loop", "stored"})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 

@@ -21,14 +21,16 @@ namespace {
 /// passes add at least +0.0 to every particle in the flow (which turns a -0 into +0); those
 /// that skip a particle far from the walls leave it as if they had.
 template <bool kDiffusion>
-inline void writeFlowRates(Rates& out, std::size_t i, double m, double gravity, double rhoi,
-                           double diffusion_coef, double ax, double ay, double div, double diff) {
-    out.ax[i] = m * ax + 0.0;
-    out.ay[i] = (m * ay - gravity) + 0.0;
+inline void writeFlowRates(double* __restrict out_ax, double* __restrict out_ay,
+                           double* __restrict out_drho, std::size_t i, double m, double gravity,
+                           double rhoi, double diffusion_coef, double ax, double ay, double div,
+                           double diff) {
+    out_ax[i] = m * ax + 0.0;
+    out_ay[i] = (m * ay - gravity) + 0.0;
     double drho = rhoi * m * div;
     if constexpr (kDiffusion)
         drho += diffusion_coef * m * diff;
-    out.drho[i] = drho + 0.0;
+    out_drho[i] = drho + 0.0;
 }
 
 /// Where a pair loop adds its sums, one entry per fluid particle, before the factors every pair
@@ -186,13 +188,30 @@ __attribute__((target("avx2"))) inline __m256d gradientFactor4(__m256d r, __m256
 }
 
 /// A particle's values that its neighbours' pair terms read, in one cache line (a record per
-/// particle in the grid's order): two vector loads instead of seven gathers.
+/// particle in the grid's order): two vector loads instead of seven gathers. `diff` holds the
+/// particle's diffusion sum from the first phase of the rows to the second (the pair terms do
+/// not read it).
 struct alignas(64) PairRecord {
-    double x, y, u, v, rho, inv_rho, p_over_rho2, unused;
+    double x, y, u, v, rho, inv_rho, p_over_rho2, diff;
 };
-/// A particle's pair sums in the grid's order: momentum (ax, ay), continuity, diffusion.
+/// A particle's pair sums: momentum (ax, ay), continuity, diffusion.
 struct alignas(32) RecordSums {
     double ax, ay, div, diff;
+};
+
+/// Where a row's loop finds a list entry j's record, rec[at(j)], and its sums, acc[at(j) -
+/// base] (the sums of the two rows of cells a row's pairs add to, from the first one's first
+/// particle on): at(j) is j's place in the grid's order, rank[j], or j itself when the two
+/// rows' particles are stored in the grid's order (kIdentity).
+template <bool kIdentity> struct Places {
+    const std::uint32_t* rank;
+    std::uint32_t base;
+    std::uint32_t at(std::uint32_t j) const {
+        if constexpr (kIdentity)
+            return j;
+        else
+            return rank[j];
+    }
 };
 
 /// The 4 x 4 transpose: c_k[l] = r_l[k].
@@ -253,33 +272,39 @@ __attribute__((target("avx2"), always_inline)) inline Centre4 centre4(const Pair
             zero};
 }
 
-/// The pairs of i with the four neighbours j[0 .. 4) of its list, `lanes` (> 0) of them in the
-/// list (the others its padding): their terms added to i's partial sums (lane l's to partial
-/// sum l) and to the sums of the neighbours in the list, one after the other; the padding's
-/// lanes add theirs to `sink` (without a branch on where the list ends).
-template <class Kernel, bool kViscosity, bool kDiffusion>
+/// The pairs of i with the four neighbours j[0 .. 4) of its list, `lanes` (> 0; >= 4 when
+/// kFull) of them in the list (the others its padding): their terms added to i's partial sums
+/// (lane l's to partial sum l) and to the sums of the neighbours in the list, one after the
+/// other; the padding's lanes add theirs to `sink` (without a branch on where the list ends)
+/// and compute on j[0]'s record (the padding names particles anywhere, whose records another
+/// thread's row may be writing; the terms of those lanes are zeros whatever they read).
+template <class Kernel, bool kViscosity, bool kDiffusion, bool kFull, class P>
 __attribute__((target("avx2"), always_inline)) inline void
 pairStep4(const PairConstants4& c, Centre4& ci, const std::uint32_t* j, std::size_t lanes,
-          const std::uint32_t* rank, const PairRecord* rec, RecordSums* acc, RecordSums* sink) {
+          const P& places, const PairRecord* rec, RecordSums* acc, RecordSums* sink) {
     const __m256d zero = _mm256_setzero_pd();
     const __m256d sign = _mm256_set1_pd(-0.0);
     const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
-    const std::uint32_t q0 = rank[j[0]], q1 = rank[j[1]], q2 = rank[j[2]], q3 = rank[j[3]];
+    const std::uint32_t q0 = places.at(j[0]);
+    const std::uint32_t q1 = kFull || lanes > 1 ? places.at(j[1]) : q0;
+    const std::uint32_t q2 = kFull || lanes > 2 ? places.at(j[2]) : q0;
+    const std::uint32_t q3 = kFull || lanes > 3 ? places.at(j[3]) : q0;
     __m256d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j, unused;
     transpose4(_mm256_load_pd(&rec[q0].x), _mm256_load_pd(&rec[q1].x), _mm256_load_pd(&rec[q2].x),
                _mm256_load_pd(&rec[q3].x), x_j, y_j, u_j, v_j);
     transpose4(_mm256_load_pd(&rec[q0].rho), _mm256_load_pd(&rec[q1].rho),
                _mm256_load_pd(&rec[q2].rho), _mm256_load_pd(&rec[q3].rho), rho_j, inv_rho_j, p_j,
                unused);
-    const __m256d in_list = _mm256_castsi256_pd(
-        _mm256_cmpgt_epi64(_mm256_set1_epi64x(static_cast<long long>(lanes)), lane));
     const __m256d dx = _mm256_sub_pd(ci.xi, x_j);
     const __m256d dy = _mm256_sub_pd(ci.yi, y_j);
     const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
     const __m256d r = _mm256_sqrt_pd(r2);
-    const __m256d F =
-        _mm256_and_pd(_mm256_and_pd(in_list, _mm256_cmp_pd(r2, c.support2, _CMP_LT_OQ)),
-                      gradientFactor4<Kernel>(r, c.inv_h, c.lead));
+    __m256d within = _mm256_cmp_pd(r2, c.support2, _CMP_LT_OQ);
+    if constexpr (!kFull)
+        within = _mm256_and_pd(_mm256_castsi256_pd(_mm256_cmpgt_epi64(
+                                   _mm256_set1_epi64x(static_cast<long long>(lanes)), lane)),
+                               within);
+    const __m256d F = _mm256_and_pd(within, gradientFactor4<Kernel>(r, c.inv_h, c.lead));
     const __m256d du = _mm256_sub_pd(ci.ui, u_j);
     const __m256d dv = _mm256_sub_pd(ci.vi, v_j);
     const __m256d vr = _mm256_add_pd(_mm256_mul_pd(du, dx), _mm256_mul_pd(dv, dy));
@@ -317,10 +342,11 @@ pairStep4(const PairConstants4& c, Centre4& ci, const std::uint32_t* j, std::siz
     // j's terms from i, neighbour by neighbour.
     __m256d s0, s1, s2, s3;
     transpose4(b_ax, b_ay, b_div, b_diff, s0, s1, s2, s3);
-    addTo(acc[q0], s0);
-    addTo(lanes > 1 ? acc[q1] : *sink, s1);
-    addTo(lanes > 2 ? acc[q2] : *sink, s2);
-    addTo(lanes > 3 ? acc[q3] : *sink, s3);
+    const std::uint32_t base = places.base;
+    addTo(acc[q0 - base], s0);
+    addTo(kFull || lanes > 1 ? acc[q1 - base] : *sink, s1);
+    addTo(kFull || lanes > 2 ? acc[q2 - base] : *sink, s2);
+    addTo(kFull || lanes > 3 ? acc[q3 - base] : *sink, s3);
 }
 
 /// i's sums added to its record's: each the sum of its four partial sums a, (a0 + a1) +
@@ -341,23 +367,27 @@ __attribute__((target("avx2"), always_inline)) inline void addCentre(RecordSums&
 /// (+0 or -0: every term is a product with F, of finite values; the density guard keeps 1/rho
 /// and P/rho^2 finite); a sum that starts at +0 can never be -0 (in round-to-nearest, x + y is
 /// -0 only when both are), so adding a zero leaves it as it was. The padding's lanes add
-/// nothing to their particles. `rank` maps the lists' particle indices to records.
-template <class Kernel, bool kViscosity, bool kDiffusion>
+/// nothing to their particles. `places` maps the lists' particle indices to records and sums.
+template <class Kernel, bool kViscosity, bool kDiffusion, bool kIdentity>
 __attribute__((target("avx2"))) void
 fluidRowAvx2(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* sorted,
-             const std::uint32_t* rank, const PairRecord* rec, const SolverConfig& cfg,
+             const Places<kIdentity>& places, const PairRecord* rec, const SolverConfig& cfg,
              const Kernel& kernel, const NeighbourList& nbrs, RecordSums* acc) {
     const PairConstants4 c = pairConstants4(cfg, kernel);
     RecordSums sink{}; // where the padding's lanes add their terms
     for (std::uint32_t k = k_begin; k < k_end; ++k) {
-        const std::size_t i = sorted[k];
+        const std::size_t i = kIdentity ? k : sorted[k];
         Centre4 ci = centre4(rec[k]);
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
-        for (std::size_t e = 0; e < count; e += 4) // on into the padding
-            pairStep4<Kernel, kViscosity, kDiffusion>(c, ci, list + e, count - e, rank, rec, acc,
-                                                      &sink);
-        addCentre(acc[k], ci);
+        std::size_t e = 0;
+        for (; e + 4 <= count; e += 4)
+            pairStep4<Kernel, kViscosity, kDiffusion, true>(c, ci, list + e, count - e, places, rec,
+                                                            acc, &sink);
+        if (e < count) // on into the padding
+            pairStep4<Kernel, kViscosity, kDiffusion, false>(c, ci, list + e, count - e, places,
+                                                             rec, acc, &sink);
+        addCentre(acc[k - places.base], ci);
     }
 }
 
@@ -376,7 +406,7 @@ fluidRowAvx2(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* so
 #endif
 
 /// The 8 x 8 transpose of eight records (c_k[l] = r_l[k]) but for its last column (the
-/// records' unused slot): unpacks of pairs, then two rounds of 128-bit lane shuffles.
+/// records' diff): unpacks of pairs, then two rounds of 128-bit lane shuffles.
 __attribute__((target(SPH_AVX512), always_inline)) inline void
 transpose8(const __m512d (&r)[8], __m512d& c0, __m512d& c1, __m512d& c2, __m512d& c3, __m512d& c4,
            __m512d& c5, __m512d& c6) {
@@ -447,22 +477,22 @@ __attribute__((target(SPH_AVX512), always_inline)) inline void addHigh(RecordSum
     addTo(sums, _mm512_extractf64x4_pd(add, 1));
 }
 
-/// pairStep4 for the eight neighbours j[0 .. 8), `lanes` (> 4) of them in the list; i's
-/// partial sums take the low half's terms, then the high half's.
-template <class Kernel, bool kViscosity, bool kDiffusion>
+/// pairStep4 for the eight neighbours j[0 .. 8), `lanes` (> 4; >= 8 when kFull) of them in the
+/// list; i's partial sums take the low half's terms, then the high half's.
+template <class Kernel, bool kViscosity, bool kDiffusion, bool kFull, class P>
 __attribute__((target(SPH_AVX512), always_inline)) inline void
 pairStep8(const PairConstants8& c, Centre4& ci, const std::uint32_t* j, std::size_t lanes,
-          const std::uint32_t* rank, const PairRecord* rec, RecordSums* acc, RecordSums* sink) {
+          const P& places, const PairRecord* rec, RecordSums* acc, RecordSums* sink) {
     const __m512d zero = _mm512_setzero_pd();
     std::uint32_t q[8];
     __m512d r[8];
     for (int l = 0; l < 8; ++l) {
-        q[l] = rank[j[l]];
+        q[l] = kFull || l < 5 || static_cast<std::size_t>(l) < lanes ? places.at(j[l]) : q[0];
         r[l] = _mm512_load_pd(&rec[q[l]].x);
     }
     __m512d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j;
     transpose8(r, x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j);
-    const __mmask8 in_list = lanes >= 8 ? 0xff : static_cast<__mmask8>((1u << lanes) - 1);
+    const __mmask8 in_list = kFull ? 0xff : static_cast<__mmask8>((1u << lanes) - 1);
     const __m512d xi = _mm512_broadcast_f64x4(ci.xi), yi = _mm512_broadcast_f64x4(ci.yi);
     const __m512d ui = _mm512_broadcast_f64x4(ci.ui), vi = _mm512_broadcast_f64x4(ci.vi);
     const __m512d rho_i = _mm512_broadcast_f64x4(ci.rho_i);
@@ -519,40 +549,44 @@ pairStep8(const PairConstants8& c, Centre4& ci, const std::uint32_t* j, std::siz
     const __m512i hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
     const __m512d w0 = _mm512_permutex2var_pd(s0, lo, s2), w1 = _mm512_permutex2var_pd(s1, lo, s3);
     const __m512d w4 = _mm512_permutex2var_pd(s0, hi, s2), w5 = _mm512_permutex2var_pd(s1, hi, s3);
-    addLow(acc[q[0]], w0);
-    addLow(acc[q[1]], w1);
-    addHigh(acc[q[2]], w0);
-    addHigh(acc[q[3]], w1);
-    addLow(acc[q[4]], w4);
-    addLow(lanes > 5 ? acc[q[5]] : *sink, w5);
-    addHigh(lanes > 6 ? acc[q[6]] : *sink, w4);
-    addHigh(lanes > 7 ? acc[q[7]] : *sink, w5);
+    const std::uint32_t base = places.base;
+    addLow(acc[q[0] - base], w0);
+    addLow(acc[q[1] - base], w1);
+    addHigh(acc[q[2] - base], w0);
+    addHigh(acc[q[3] - base], w1);
+    addLow(acc[q[4] - base], w4);
+    addLow(kFull || lanes > 5 ? acc[q[5] - base] : *sink, w5);
+    addHigh(kFull || lanes > 6 ? acc[q[6] - base] : *sink, w4);
+    addHigh(kFull || lanes > 7 ? acc[q[7] - base] : *sink, w5);
 }
 
 /// fluidRowAvx2 eight neighbours to a step: a list's last one to four neighbours take a
 /// four-pair step (pairStep4, as fluidRowAvx2's), the others eight-pair steps (pairStep8, the
 /// last reading no further into the padding than fluidRowAvx2 does).
-template <class Kernel, bool kViscosity, bool kDiffusion>
+template <class Kernel, bool kViscosity, bool kDiffusion, bool kIdentity>
 __attribute__((target(SPH_AVX512))) void
 fluidRowAvx512(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* sorted,
-               const std::uint32_t* rank, const PairRecord* rec, const SolverConfig& cfg,
+               const Places<kIdentity>& places, const PairRecord* rec, const SolverConfig& cfg,
                const Kernel& kernel, const NeighbourList& nbrs, RecordSums* acc) {
     const PairConstants4 c4 = pairConstants4(cfg, kernel);
     const PairConstants8 c8 = pairConstants8(c4);
     RecordSums sink{}; // where the padding's lanes add their terms
     for (std::uint32_t k = k_begin; k < k_end; ++k) {
-        const std::size_t i = sorted[k];
+        const std::size_t i = kIdentity ? k : sorted[k];
         Centre4 ci = centre4(rec[k]);
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
         std::size_t e = 0;
-        for (; e + 4 < count; e += 8)
-            pairStep8<Kernel, kViscosity, kDiffusion>(c8, ci, list + e, count - e, rank, rec, acc,
-                                                      &sink);
-        if (e < count)
-            pairStep4<Kernel, kViscosity, kDiffusion>(c4, ci, list + e, count - e, rank, rec, acc,
-                                                      &sink);
-        addCentre(acc[k], ci);
+        for (; e + 8 <= count; e += 8)
+            pairStep8<Kernel, kViscosity, kDiffusion, true>(c8, ci, list + e, count - e, places,
+                                                            rec, acc, &sink);
+        if (e + 4 < count)
+            pairStep8<Kernel, kViscosity, kDiffusion, false>(c8, ci, list + e, count - e, places,
+                                                             rec, acc, &sink);
+        else if (e < count)
+            pairStep4<Kernel, kViscosity, kDiffusion, false>(c4, ci, list + e, count - e, places,
+                                                             rec, acc, &sink);
+        addCentre(acc[k - places.base], ci);
     }
 }
 
@@ -653,8 +687,9 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
                 continue;
             }
             const double rhoi = s.rho[i], div = sums.div[i];
-            writeFlowRates<kDiffusion>(out, i, m, ph.gravity, rhoi, diffusion_coef, sums.ax[i],
-                                       sums.ay[i], div, kDiffusion ? sums.diff[i] : 0.0);
+            writeFlowRates<kDiffusion>(out.ax.data(), out.ay.data(), out.drho.data(), i, m,
+                                       ph.gravity, rhoi, diffusion_coef, sums.ax[i], sums.ay[i],
+                                       div, kDiffusion ? sums.diff[i] : 0.0);
             // Energy: pressure work (P_i/rho_i^2) times the continuity rate, plus viscous
             // heating.
             if constexpr (kEnergy)
@@ -668,15 +703,173 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
 }
 
 #ifdef SPH_FLUID_AVX2
+/// Whether places [begin, end) of the grid's order hold the particles of the same indices
+/// (sorted[k] = k: the particles stored in the grid's order).
+__attribute__((target("avx2"))) bool storedInGridOrder(const std::uint32_t* sorted,
+                                                       std::uint32_t begin, std::uint32_t end) {
+    __m256i differ = _mm256_setzero_si256();
+    __m256i place = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(begin)),
+                                     _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    std::uint32_t k = begin;
+    for (; k + 8 <= end; k += 8) {
+        const __m256i got = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sorted + k));
+        differ = _mm256_or_si256(differ, _mm256_xor_si256(got, place));
+        place = _mm256_add_epi32(place, _mm256_set1_epi32(8));
+    }
+    bool same = _mm256_testz_si256(differ, differ) != 0;
+    for (; k < end; ++k)
+        same = same && sorted[k] == k;
+    return same;
+}
+
+/// The row loops' per-particle passes over places [begin, end) of the grid's order (particle
+/// sorted[k] at place k, or k itself when kIdentity: then four places to a vector, the same
+/// operations element by element), with the scratch of sums `sums` from place `begin` on.
+template <bool kIdentity> struct RowPasses {
+    const std::uint32_t* sorted;
+    std::uint32_t begin, end;
+    std::size_t particle(std::uint32_t k) const { return kIdentity ? k : sorted[k]; }
+
+    /// The records: position, velocity, density, 1/rho and P/rho^2 (from the pressure).
+    __attribute__((target("avx2"))) void records(const ParticleSet& s, const double* pressure,
+                                                 PairRecord* rec) const {
+        const double* x = s.x.data();
+        const double* y = s.y.data();
+        const double* u = s.u.data();
+        const double* v = s.v.data();
+        const double* rho = s.rho.data();
+        std::uint32_t k = begin;
+        if constexpr (kIdentity) {
+            const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+            for (; k + 4 <= end; k += 4) {
+                const __m256d r = _mm256_loadu_pd(rho + k);
+                __m256d c[8];
+                transpose4(_mm256_loadu_pd(x + k), _mm256_loadu_pd(y + k), _mm256_loadu_pd(u + k),
+                           _mm256_loadu_pd(v + k), c[0], c[1], c[2], c[3]);
+                transpose4(r, _mm256_div_pd(one, r),
+                           _mm256_div_pd(_mm256_loadu_pd(pressure + k), _mm256_mul_pd(r, r)), zero,
+                           c[4], c[5], c[6], c[7]);
+                for (int l = 0; l < 4; ++l) {
+                    _mm256_store_pd(&rec[k + l].x, c[l]);
+                    _mm256_store_pd(&rec[k + l].rho, c[4 + l]);
+                }
+            }
+        }
+        for (; k < end; ++k) {
+            const std::size_t i = particle(k);
+            rec[k] = {x[i],
+                      y[i],
+                      u[i],
+                      v[i],
+                      rho[i],
+                      1.0 / rho[i],
+                      pressureOverDensity2(pressure[i], rho[i]),
+                      0.0};
+        }
+    }
+
+    /// The sums into the rates' ax, ay, drho and the records' diff, kept there between the
+    /// phases.
+    __attribute__((target("avx2"))) void keep(const RecordSums* sums, double* __restrict ax,
+                                              double* __restrict ay, double* __restrict drho,
+                                              PairRecord* rec) const {
+        std::uint32_t k = begin;
+        if constexpr (kIdentity) {
+            for (; k + 4 <= end; k += 4) {
+                const RecordSums* a = sums + (k - begin);
+                __m256d c0, c1, c2, c3;
+                transpose4(_mm256_load_pd(&a[0].ax), _mm256_load_pd(&a[1].ax),
+                           _mm256_load_pd(&a[2].ax), _mm256_load_pd(&a[3].ax), c0, c1, c2, c3);
+                _mm256_storeu_pd(ax + k, c0);
+                _mm256_storeu_pd(ay + k, c1);
+                _mm256_storeu_pd(drho + k, c2);
+                for (int l = 0; l < 4; ++l)
+                    rec[k + l].diff = a[l].diff;
+            }
+        }
+        for (; k < end; ++k) {
+            const std::size_t i = particle(k);
+            const RecordSums& a = sums[k - begin];
+            ax[i] = a.ax;
+            ay[i] = a.ay;
+            drho[i] = a.div;
+            rec[k].diff = a.diff;
+        }
+    }
+
+    /// keep()'s values back into the sums.
+    __attribute__((target("avx2"))) void takeBack(RecordSums* sums, const double* ax,
+                                                  const double* ay, const double* drho,
+                                                  const PairRecord* rec) const {
+        std::uint32_t k = begin;
+        if constexpr (kIdentity) {
+            for (; k + 4 <= end; k += 4) {
+                RecordSums* a = sums + (k - begin);
+                __m256d c0, c1, c2, c3;
+                transpose4(
+                    _mm256_loadu_pd(ax + k), _mm256_loadu_pd(ay + k), _mm256_loadu_pd(drho + k),
+                    _mm256_setr_pd(rec[k].diff, rec[k + 1].diff, rec[k + 2].diff, rec[k + 3].diff),
+                    c0, c1, c2, c3);
+                _mm256_store_pd(&a[0].ax, c0);
+                _mm256_store_pd(&a[1].ax, c1);
+                _mm256_store_pd(&a[2].ax, c2);
+                _mm256_store_pd(&a[3].ax, c3);
+            }
+        }
+        for (; k < end; ++k) {
+            const std::size_t i = particle(k);
+            sums[k - begin] = {ax[i], ay[i], drho[i], rec[k].diff};
+        }
+    }
+
+    /// The rates from the final sums: writeFlowRates' operations.
+    template <bool kDiffusion>
+    __attribute__((target("avx2"))) void rates(const RecordSums* sums, const PairRecord* rec,
+                                               double m, double gravity, double diffusion_coef,
+                                               double* __restrict ax, double* __restrict ay,
+                                               double* __restrict drho) const {
+        std::uint32_t k = begin;
+        if constexpr (kIdentity) {
+            const __m256d m4 = _mm256_set1_pd(m), g4 = _mm256_set1_pd(gravity);
+            const __m256d dm4 = _mm256_set1_pd(diffusion_coef * m), zero = _mm256_setzero_pd();
+            for (; k + 4 <= end; k += 4) {
+                const RecordSums* a = sums + (k - begin);
+                __m256d sx, sy, sdiv, sdiff;
+                transpose4(_mm256_load_pd(&a[0].ax), _mm256_load_pd(&a[1].ax),
+                           _mm256_load_pd(&a[2].ax), _mm256_load_pd(&a[3].ax), sx, sy, sdiv, sdiff);
+                const __m256d rho =
+                    _mm256_setr_pd(rec[k].rho, rec[k + 1].rho, rec[k + 2].rho, rec[k + 3].rho);
+                _mm256_storeu_pd(ax + k, _mm256_add_pd(_mm256_mul_pd(m4, sx), zero));
+                _mm256_storeu_pd(ay + k,
+                                 _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(m4, sy), g4), zero));
+                __m256d d = _mm256_mul_pd(_mm256_mul_pd(rho, m4), sdiv);
+                if constexpr (kDiffusion)
+                    d = _mm256_add_pd(d, _mm256_mul_pd(dm4, sdiff));
+                _mm256_storeu_pd(drho + k, _mm256_add_pd(d, zero));
+            }
+        }
+        for (; k < end; ++k) {
+            const RecordSums& a = sums[k - begin];
+            writeFlowRates<kDiffusion>(ax, ay, drho, particle(k), m, gravity, rec[k].rho,
+                                       diffusion_coef, a.ax, a.ay, a.div, a.diff);
+        }
+    }
+};
+
 /// The default terms' pair sums of every fluid particle on a CPU with AVX2 (fluidInteractions
-/// for the others): the records in the grid's order first, then the rows in fluidInteractions'
-/// two phases (fluidRowAvx512 when `kAvx512`, else fluidRowAvx2), then the rates (zero for a
-/// lost particle) from the sums. `rec`, `acc`: scratch.
+/// for the others), in fluidInteractions' two phases of rows (fluidRowAvx512 when `kAvx512`,
+/// else fluidRowAvx2), each particle's sum taking its terms in the same order. A row's pairs
+/// read the records of its own particles and the next row's and add to their sums only, so a
+/// row's task works on those two rows alone: in the first phase (even rows) it makes their
+/// records, sums from zero into a scratch of the two rows (the thread's own) and keeps the sums
+/// in the rates' ax, ay and drho and the records' diff; in the second (odd rows) it takes them
+/// back, adds its row's pairs and writes the two rows' rates, their sums then final (row 0,
+/// which no odd row adds to, gets its rates in the first phase). Lost particles (in no row) get
+/// zero rates. `rec`: scratch.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kAvx512>
 void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
                               const NeighbourList& nbrs, const std::vector<double>& pressure,
-                              std::vector<PairRecord>& rec, std::vector<RecordSums>& acc,
-                              Rates& out) {
+                              std::vector<PairRecord>& rec, Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double diffusion_coef = ph.delta * cfg.h() * ph.c0;
@@ -686,48 +879,62 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     const auto m_grid = static_cast<std::ptrdiff_t>(grid.sorted().size());
     const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
     rec.resize(grid.sorted().size());
-    acc.resize(grid.sorted().size());
+    PairRecord* const records = rec.data();
     const int rows = grid.rows();
+    thread_local std::vector<RecordSums> scratch;
+    // Row r's task in `phase` on places [begin, end) (rows r and r + 1; r's end at `mid`),
+    // kIdentity when those places hold the particles of the same indices.
+    const auto task = [&]<bool kIdentity>(int phase, int r, std::uint32_t begin, std::uint32_t mid,
+                                          std::uint32_t end) {
+        if (scratch.size() < end - begin)
+            scratch.resize(end - begin);
+        RecordSums* sums = scratch.data();
+        const RowPasses<kIdentity> all{sorted, begin, end};
+        if (phase == 0) {
+            all.records(s, pressure.data(), records);
+            std::fill(sums, sums + (end - begin), RecordSums{});
+        } else {
+            all.takeBack(sums, out.ax.data(), out.ay.data(), out.drho.data(), records);
+        }
+        const Places<kIdentity> places{rank, begin};
+        if constexpr (kAvx512)
+            fluidRowAvx512<Kernel, kViscosity, kDiffusion, kIdentity>(
+                begin, mid, sorted, places, records, cfg, kernel, nbrs, sums);
+        else
+            fluidRowAvx2<Kernel, kViscosity, kDiffusion, kIdentity>(
+                begin, mid, sorted, places, records, cfg, kernel, nbrs, sums);
+        // The rates of the places whose sums are final (both rows in the second phase, row 0
+        // in the first), the sums of the others kept for the second phase.
+        const std::uint32_t final_end = phase == 1 ? end : r == 0 ? mid : begin;
+        const RowPasses<kIdentity> done{sorted, begin, final_end};
+        done.template rates<kDiffusion>(sums, records, m, ph.gravity, diffusion_coef, out.ax.data(),
+                                        out.ay.data(), out.drho.data());
+        const RowPasses<kIdentity> kept{sorted, final_end, end};
+        kept.keep(sums + (final_end - begin), out.ax.data(), out.ay.data(), out.drho.data(),
+                  records);
+    };
     // One team (its threads' waits counted by detail::team), the loops shared by `omp for`.
     detail::team(true, [&](std::size_t, std::size_t) {
-#pragma omp for schedule(static)
-        for (std::ptrdiff_t kk = 0; kk < m_grid; ++kk) {
-            const auto k = static_cast<std::size_t>(kk);
-            const std::size_t i = sorted[k];
-            const double rho = s.rho[i];
-            rec[k] = {s.x[i],
-                      s.y[i],
-                      s.u[i],
-                      s.v[i],
-                      rho,
-                      1.0 / rho,
-                      pressureOverDensity2(pressure[i], rho),
-                      0.0};
-            acc[k] = {0.0, 0.0, 0.0, 0.0};
+        if (m_grid < n) {
+#pragma omp for schedule(static) nowait
+            for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+                const auto i = static_cast<std::size_t>(ii);
+                if (s.lost[i]) // zero rates: a particle that has left the flow stays where it is
+                    out.ax[i] = out.ay[i] = out.drho[i] = 0.0;
+            }
         }
         for (int phase = 0; phase < 2; ++phase) {
+            // Rows are handed out one at a time: their work varies with the flow (empty rows
+            // above the water); which thread takes a row changes no result.
 #pragma omp for schedule(dynamic, 1)
             for (int r = phase; r < rows; r += 2) {
-                if constexpr (kAvx512)
-                    fluidRowAvx512<Kernel, kViscosity, kDiffusion>(
-                        grid.rowBegin(r), grid.rowBegin(r + 1), sorted, rank, rec.data(), cfg,
-                        kernel, nbrs, acc.data());
+                const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
+                const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
+                if (storedInGridOrder(sorted, begin, end))
+                    task.template operator()<true>(phase, r, begin, mid, end);
                 else
-                    fluidRowAvx2<Kernel, kViscosity, kDiffusion>(
-                        grid.rowBegin(r), grid.rowBegin(r + 1), sorted, rank, rec.data(), cfg,
-                        kernel, nbrs, acc.data());
+                    task.template operator()<false>(phase, r, begin, mid, end);
             }
-        }
-#pragma omp for schedule(static)
-        for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            if (s.lost[i]) {
-                out.ax[i] = out.ay[i] = out.drho[i] = 0.0;
-                continue;
-            }
-            const RecordSums& a = acc[rank[i]];
-            writeFlowRates<kDiffusion>(out, i, m, ph.gravity, s.rho[i], diffusion_coef, a.ax, a.ay,
-                                       a.div, a.diff);
         }
     });
 }
@@ -748,13 +955,12 @@ template <class Kernel>
 void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
                    const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out) {
     const Kernel k(cfg.h());
-    // Scratch of the calling thread, kept from one call to the next: the diffusion's sums and
-    // the portable loop's P/rho^2 and 1/rho (made only where that loop runs), and the AVX2
-    // loop's records and sums.
+    // Scratch of the calling thread, kept from one call to the next: the portable loop's
+    // diffusion sums, P/rho^2 and 1/rho (made only where that loop runs), and the AVX2 loops'
+    // records (their sums live in a scratch of two rows of cells per thread).
     thread_local std::vector<double> diff, p_over_rho2, inv_rho;
 #ifdef SPH_FLUID_AVX2
     thread_local std::vector<PairRecord> rec;
-    thread_local std::vector<RecordSums> acc;
 #endif
     // One instantiation per combination: each switched-off term is compiled out.
     withFlags(
@@ -763,12 +969,12 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
             if constexpr (!E && !X) {
                 if (g_pair_loop == PairLoop::Avx512) {
                     fluidInteractionsRecords<Kernel, V, D, true>(s, cfg, k, nbrs, pressure, rec,
-                                                                 acc, out);
+                                                                 out);
                     return;
                 }
                 if (g_pair_loop == PairLoop::Avx2) {
                     fluidInteractionsRecords<Kernel, V, D, false>(s, cfg, k, nbrs, pressure, rec,
-                                                                  acc, out);
+                                                                  out);
                     return;
                 }
             }

@@ -9,7 +9,12 @@
 //   once with the list just built and once after the particles have moved without a rebuild
 //   (more pairs between the support and the list's reach);
 // - a scatter of particles in clumps of every size, whose forward lists have every length from
-//   0 to 9 (each four-pair and eight-pair step's every tail, checked) and longer.
+//   0 to 9 (each four-pair and eight-pair step's every tail, checked) and longer;
+// - the dam break's state stored in the grid's order of its list (as a Simulation stores it
+//   after each build: the loops then take a list entry for its place in that order), some
+//   particles lost (stored after the others), and the same with two particles of different rows
+//   swapped (their rows' places no longer the particles' indices, the other rows' still): every
+//   loop the same bits, and in grid order the same bits for each particle as in id order.
 // A CPU without AVX-512 compares the portable and AVX2 loops; one without AVX2 skips the tests.
 #include "fluid_pairs.hpp"
 #include "sph/case_settings.hpp"
@@ -103,6 +108,27 @@ std::vector<std::pair<std::string, sph::SolverConfig>> variants(const sph::Solve
     return out;
 }
 
+/// The default dam break's state after 0.2 s of its run (run once, for every test that reads
+/// it): the particles in id order, the configuration and the domain.
+struct DamBreakState {
+    sph::ParticleSet particles;
+    sph::SolverConfig config;
+    sph::Bounds domain;
+};
+const DamBreakState& damBreakAt02() {
+    static const DamBreakState state = [] {
+        sph::Scene scene =
+            sph::loadScene(kCases + "dam_break.toml",
+                           {sph::parseOverride("time.relax=0"), sph::parseOverride("time.end=0.2"),
+                            sph::parseOverride("output.times=[]")});
+        sph::run::Driver driver(scene, std::move(scene.particles));
+        driver.run();
+        const sph::Simulation& sim = driver.simulation();
+        return DamBreakState{sim.particles(), sim.config(), sim.domain()};
+    }();
+    return state;
+}
+
 bool canRun(sph::PairLoop loop) {
     AutomaticLoopAfter restore;
     return sph::choosePairLoop(loop);
@@ -113,22 +139,16 @@ bool canRun(sph::PairLoop loop) {
 TEST(PairLoops, SameBitsOnTheDamBreak) {
     if (!canRun(sph::PairLoop::Avx2))
         GTEST_SKIP() << "this CPU has no AVX2: the portable loop alone runs";
-    sph::Scene scene =
-        sph::loadScene(kCases + "dam_break.toml",
-                       {sph::parseOverride("time.relax=0"), sph::parseOverride("time.end=0.2"),
-                        sph::parseOverride("output.times=[]")});
-    sph::run::Driver driver(scene, std::move(scene.particles));
-    driver.run();
-    const sph::Simulation& sim = driver.simulation();
-    sph::ParticleSet s = sim.particles();
+    const DamBreakState& dam = damBreakAt02();
+    sph::ParticleSet s = dam.particles;
     ASSERT_GT(s.n_fluid, 2000u);
     const std::vector<double> x0 = s.x, y0 = s.y;
     // The lists' lengths: every remainder of an eight-pair step is there.
     {
-        const double h = sim.config().h();
+        const double h = dam.config.h();
         sph::NeighbourList list;
         list.build(x0.data(), y0.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
-                   sph::kNeighbourSkin * h, sim.domain());
+                   sph::kNeighbourSkin * h, dam.domain);
         std::vector<std::size_t> by_remainder(8, 0);
         for (std::size_t i = 0; i < s.n_fluid; ++i)
             ++by_remainder[list.count(i) % 8];
@@ -138,16 +158,74 @@ TEST(PairLoops, SameBitsOnTheDamBreak) {
     // Moved without a rebuild: up to 0.35 of the skin from the build's positions.
     sph::ParticleSet moved = s;
     std::mt19937 rng(3);
-    const double skin = sph::kNeighbourSkin * sim.config().h();
+    const double skin = sph::kNeighbourSkin * dam.config.h();
     std::uniform_real_distribution<double> move(-0.25 * skin, 0.25 * skin);
     for (std::size_t i = 0; i < moved.n_fluid; ++i) {
         moved.x[i] += move(rng);
         moved.y[i] += move(rng);
     }
-    for (const auto& [name, cfg] : variants(sim.config())) {
-        compareLoops(s, cfg, sim.domain(), x0, y0, name + ", just built");
-        compareLoops(moved, cfg, sim.domain(), x0, y0, name + ", moved");
+    for (const auto& [name, cfg] : variants(dam.config)) {
+        compareLoops(s, cfg, dam.domain, x0, y0, name + ", just built");
+        compareLoops(moved, cfg, dam.domain, x0, y0, name + ", moved");
     }
+}
+
+TEST(PairLoops, SameBitsStoredInGridOrder) {
+    if (!canRun(sph::PairLoop::Avx2))
+        GTEST_SKIP() << "this CPU has no AVX2: the portable loop alone runs";
+    const DamBreakState& dam = damBreakAt02();
+    sph::ParticleSet s = dam.particles;
+    const std::size_t n = s.n_fluid;
+    ASSERT_GT(n, 2000u);
+    std::size_t lost = 0;
+    for (std::size_t i = 0; i < n; i += 97, ++lost)
+        s.lost[i] = 1;
+    const sph::SolverConfig& cfg = dam.config;
+    const double h = cfg.h(), radius = 2.0 * h, skin = sph::kNeighbourSkin * h;
+    // The id-order rates of the AVX2 loop, and the grid order the list's build visits.
+    AutomaticLoopAfter restore;
+    sph::NeighbourList list;
+    list.build(s.x.data(), s.y.data(), n, s.lost.data(), lost, radius, skin, dam.domain);
+    const sph::Rates by_id = pairRates(sph::PairLoop::Avx2, s, cfg, list);
+    std::vector<std::uint32_t> order;
+    list.gridOrder(s.x.data(), s.y.data(), n, s.lost.data(), radius, skin, dam.domain, nullptr,
+                   order);
+    ASSERT_EQ(order.size(), n);
+    sph::ParticleSet stored = s;
+    std::vector<double> spare;
+    sph::renumberParticles(stored, order, spare);
+    for (std::size_t k = n - lost; k < n; ++k)
+        ASSERT_TRUE(stored.lost[k]) << "a lost particle is stored after the others";
+    compareLoops(stored, cfg, dam.domain, stored.x, stored.y, "stored in grid order");
+    for (const sph::PairLoop loop :
+         {sph::PairLoop::Portable, sph::PairLoop::Avx2, sph::PairLoop::Avx512}) {
+        if (!canRun(loop))
+            continue;
+        sph::NeighbourList ordered;
+        ordered.build(stored.x.data(), stored.y.data(), n, stored.lost.data(), lost, radius, skin,
+                      dam.domain);
+        ASSERT_EQ(ordered.grid().sorted().size(), n - lost);
+        for (std::size_t k = 0; k < n - lost; ++k)
+            ASSERT_EQ(ordered.grid().sorted()[k], k) << "the grid order is the storage order";
+        const sph::Rates r = pairRates(loop, stored, cfg, ordered);
+        std::vector<double> ax(n), ay(n), drho(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            ax[order[k]] = r.ax[k];
+            ay[order[k]] = r.ay[k];
+            drho[order[k]] = r.drho[k];
+        }
+        const std::string what = "loop " + std::to_string(static_cast<int>(loop)) +
+                                 " in grid order against the AVX2 loop in id order";
+        expectSameBits(ax, by_id.ax, what + ", ax");
+        expectSameBits(ay, by_id.ay, what + ", ay");
+        expectSameBits(drho, by_id.drho, what + ", drho");
+    }
+    // Two particles of rows far apart swapped: their rows' places are not their indices.
+    sph::ParticleSet swapped = stored;
+    const std::size_t a = (n - lost) / 5, b = 4 * (n - lost) / 5;
+    for (std::vector<double>* v : {&swapped.x, &swapped.y, &swapped.u, &swapped.v, &swapped.rho})
+        std::swap((*v)[a], (*v)[b]);
+    compareLoops(swapped, cfg, dam.domain, swapped.x, swapped.y, "two particles swapped");
 }
 
 TEST(PairLoops, SameBitsOnEveryListLength) {
