@@ -915,14 +915,6 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     };
     // One team (its threads' waits counted by detail::team), the loops shared by `omp for`.
     detail::team(true, [&](std::size_t, std::size_t) {
-        if (m_grid < n) {
-#pragma omp for schedule(static) nowait
-            for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-                const auto i = static_cast<std::size_t>(ii);
-                if (s.lost[i]) // zero rates: a particle that has left the flow stays where it is
-                    out.ax[i] = out.ay[i] = out.drho[i] = 0.0;
-            }
-        }
         for (int phase = 0; phase < 2; ++phase) {
             // Rows are handed out one at a time: their work varies with the flow (empty rows
             // above the water); which thread takes a row changes no result.
@@ -934,6 +926,14 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
                     task.template operator()<true>(phase, r, begin, mid, end);
                 else
                     task.template operator()<false>(phase, r, begin, mid, end);
+            }
+        }
+        if (m_grid < n) {
+#pragma omp for schedule(static)
+            for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+                const auto i = static_cast<std::size_t>(ii);
+                if (s.lost[i]) // zero rates: a particle that has left the flow stays where it is
+                    out.ax[i] = out.ay[i] = out.drho[i] = 0.0;
             }
         }
     });
