@@ -7,7 +7,9 @@
 
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <fmt/format.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -124,32 +126,44 @@ void Simulation::moveBodies(double t) {
     }
 }
 
+namespace {
+
+/// Raises the running maxima `ub` and `ab` of |u|^2 and |a|^2 (as bits) by particle i's values,
+/// a lost particle's and a NaN as 0. The values are >= 0 and not NaN (nor -0.0, as sums of
+/// squares), whose order is that of their bits as integers: the maxima are taken of those, an
+/// integer maximum, which the compiler vectorises (a maximum of doubles it keeps in order),
+/// without a branch. The result is the same whatever the grouping.
+inline void raiseMaximaBits(std::size_t i, const std::uint8_t* __restrict lost,
+                            const double* __restrict u, const double* __restrict v,
+                            const double* __restrict ax, const double* __restrict ay,
+                            std::int64_t& ub, std::int64_t& ab) {
+    const double uu = u[i] * u[i] + v[i] * v[i], aa = ax[i] * ax[i] + ay[i] * ay[i];
+    const bool in = lost[i] == 0;
+    const double uc = in & (uu >= 0.0) ? uu : 0.0; // NaN: 0
+    const double ac = in & (aa >= 0.0) ? aa : 0.0;
+    ub = std::max(ub, std::bit_cast<std::int64_t>(uc));
+    ab = std::max(ab, std::bit_cast<std::int64_t>(ac));
+}
+
+/// The largest of |u|^2 and of |a|^2 over [begin, end) (raiseMaximaBits) into `um` and `am`
+/// (raised, never lowered).
+SPH_ISA_CLONES void raiseMaxima(std::size_t begin, std::size_t end,
+                                const std::uint8_t* __restrict lost, const double* __restrict u,
+                                const double* __restrict v, const double* __restrict ax,
+                                const double* __restrict ay, double& um, double& am) {
+    std::int64_t ub = 0, ab = 0; // the bits of +0.0
+    for (std::size_t i = begin; i < end; ++i)
+        raiseMaximaBits(i, lost, u, v, ax, ay, ub, ab);
+    um = std::max(um, std::bit_cast<double>(ub));
+    am = std::max(am, std::bit_cast<double>(ab));
+}
+
+} // namespace
+
 Simulation::Maxima Simulation::stepMaxima(std::size_t begin, std::size_t end) const {
-    // Four at a time, a lost particle's values and a NaN (which std::max one at a time passes
-    // over) as 0, without a branch: the compiler vectorises it.
-    const std::uint8_t* lost = state_.lost.data();
-    const double *u = state_.u.data(), *v = state_.v.data();
-    const double *ax = rates_.ax.data(), *ay = rates_.ay.data();
-    const auto one = [&](std::size_t i, double& um, double& am) {
-        const double uu = u[i] * u[i] + v[i] * v[i], aa = ax[i] * ax[i] + ay[i] * ay[i];
-        um = !lost[i] && uu >= 0.0 ? uu : 0.0; // NaN: 0
-        am = !lost[i] && aa >= 0.0 ? aa : 0.0;
-    };
     double umax2 = 0, amax2 = 0;
-    std::size_t i = begin;
-    for (; i + 4 <= end; i += 4) {
-        double um[4], am[4];
-        for (std::size_t l = 0; l < 4; ++l)
-            one(i + l, um[l], am[l]);
-        umax2 = std::max(umax2, std::max(std::max(um[0], um[1]), std::max(um[2], um[3])));
-        amax2 = std::max(amax2, std::max(std::max(am[0], am[1]), std::max(am[2], am[3])));
-    }
-    for (; i < end; ++i) {
-        double um = 0, am = 0;
-        one(i, um, am);
-        umax2 = std::max(umax2, um);
-        amax2 = std::max(amax2, am);
-    }
+    raiseMaxima(begin, end, state_.lost.data(), state_.u.data(), state_.v.data(), rates_.ax.data(),
+                rates_.ay.data(), umax2, amax2);
     return {umax2, amax2};
 }
 
@@ -267,9 +281,9 @@ void Simulation::step(double t_limit) {
     std::atomic<std::size_t> first_failing{state_.n_fluid};
     std::atomic<double> umax2{0.0}, amax2{0.0};
     const auto scan = [&](std::size_t begin, std::size_t end) {
-        atomicMin(first_failing, firstFailing(begin, end));
+        Maxima m{};
+        atomicMin(first_failing, firstFailing(begin, end, maxima_in_stage ? &m : nullptr));
         if (maxima_in_stage) {
-            const Maxima m = stepMaxima(begin, end);
             atomicMax(umax2, m[0]);
             atomicMax(amax2, m[1]);
         }
@@ -369,10 +383,23 @@ namespace {
 
 /// The three guards of a fluid particle, each written once and without a branch (so that a scan
 /// over many particles vectorises): every value finite, the density within the guard, the
-/// position inside the walls' particle lines. failed(i) has a bit set for each that particle i
-/// fails (its lost flag not read).
+/// position inside the walls' particle lines `c`. Returns a bit set for each that the particle
+/// fails (kNotFinite, kDensity, kBeyond).
+enum : unsigned { kNotFinite = 1, kDensity = 2, kBeyond = 4 };
+inline unsigned guardFailures(double x, double y, double u, double v, double rho, double rho0,
+                              double guard, const Bounds& c) {
+    // Finite: x - x is 0 for a finite x, NaN for an infinite or NaN one.
+    const double all = (x - x) + (y - y) + (u - u) + (v - v) + (rho - rho);
+    return (static_cast<unsigned>(!(all == 0.0)) * kNotFinite) |
+           (static_cast<unsigned>(std::abs(rho / rho0 - 1.0) > guard) * kDensity) |
+           ((static_cast<unsigned>(x < c.xmin) | static_cast<unsigned>(x > c.xmax) |
+             static_cast<unsigned>(y < c.ymin)) *
+            kBeyond);
+}
+
+/// The guards of the fluid particles of a state. failed(i): guardFailures of particle i (its
+/// lost flag not read).
 struct Guards {
-    enum : unsigned { kNotFinite = 1, kDensity = 2, kBeyond = 4 };
     const double *x, *y, *u, *v, *rho;
     double rho0, guard;
     Bounds c;
@@ -382,41 +409,61 @@ struct Guards {
           rho0(ph.rho0), guard(ph.density_guard), c(containment) {}
 
     unsigned failed(std::size_t i) const {
-        const double xi = x[i], yi = y[i], r = rho[i];
-        // Finite: x - x is 0 for a finite x, NaN for an infinite or NaN one.
-        const double all = (xi - xi) + (yi - yi) + (u[i] - u[i]) + (v[i] - v[i]) + (r - r);
-        return (static_cast<unsigned>(!(all == 0.0)) * kNotFinite) |
-               (static_cast<unsigned>(std::abs(r / rho0 - 1.0) > guard) * kDensity) |
-               ((static_cast<unsigned>(xi < c.xmin) | static_cast<unsigned>(xi > c.xmax) |
-                 static_cast<unsigned>(yi < c.ymin)) *
-                kBeyond);
+        return guardFailures(x[i], y[i], u[i], v[i], rho[i], rho0, guard, c);
     }
 };
 
+/// Whether a particle of [lo, hi) not lost fails a guard (guardFailures), on arrays passed as
+/// restrict parameters and or-ed without a branch (the compiler vectorises it only so).
+/// `kMaxima`: the same loop raises `um` and `am` as raiseMaxima over [lo, hi) does.
+template <bool kMaxima>
+SPH_ISA_CLONES bool anyFailsOn(std::size_t lo, std::size_t hi, const std::uint8_t* __restrict lost,
+                               const double* __restrict x, const double* __restrict y,
+                               const double* __restrict u, const double* __restrict v,
+                               const double* __restrict rho, const double* __restrict ax,
+                               const double* __restrict ay, double rho0, double guard, Bounds c,
+                               double& um, double& am) {
+    std::uint64_t any = 0;
+    std::int64_t ub = 0, ab = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+        const bool failed = guardFailures(x[i], y[i], u[i], v[i], rho[i], rho0, guard, c) != 0;
+        any |= static_cast<std::uint64_t>(failed & (lost[i] == 0));
+        if constexpr (kMaxima)
+            raiseMaximaBits(i, lost, u, v, ax, ay, ub, ab);
+    }
+    if constexpr (kMaxima) {
+        um = std::max(um, std::bit_cast<double>(ub));
+        am = std::max(am, std::bit_cast<double>(ab));
+    }
+    return any != 0;
+}
+
 } // namespace
 
-std::size_t Simulation::firstFailing(std::size_t begin, std::size_t end) const {
-    // The guards of every particle of a block evaluated and or-ed, without a branch (the compiler
-    // vectorises it), and only a block where one fails looked at particle by particle.
+std::size_t Simulation::firstFailing(std::size_t begin, std::size_t end, Maxima* maxima) const {
+    // The guards of every particle of a block evaluated and or-ed, without a branch (anyFailsOn,
+    // vectorised), and only a block where one fails looked at particle by particle.
     const Guards g(state_, cfg_.physics, containment_);
     const std::uint8_t* lost = state_.lost.data();
-    const auto fails = [&](std::size_t i) {
-        return static_cast<unsigned>(lost[i] == 0) & static_cast<unsigned>(g.failed(i) != 0);
-    };
+    const double *ax = rates_.ax.data(), *ay = rates_.ay.data();
+    double um = 0, am = 0;
     // The smallest id among the failing particles: the stored order is not the id order.
     const std::uint32_t* ids = evaluator_.ids().data();
     std::size_t first = state_.n_fluid;
     constexpr std::size_t kBlock = 256;
     for (std::size_t lo = begin; lo < end; lo += kBlock) {
         const std::size_t hi = std::min(end, lo + kBlock);
-        unsigned any = 0;
-        for (std::size_t i = lo; i < hi; ++i)
-            any |= fails(i);
+        const bool any = maxima ? anyFailsOn<true>(lo, hi, lost, g.x, g.y, g.u, g.v, g.rho, ax, ay,
+                                                   g.rho0, g.guard, g.c, um, am)
+                                : anyFailsOn<false>(lo, hi, lost, g.x, g.y, g.u, g.v, g.rho, ax, ay,
+                                                    g.rho0, g.guard, g.c, um, am);
         if (any)
             for (std::size_t i = lo; i < hi; ++i)
-                if (fails(i))
+                if (!lost[i] && g.failed(i) != 0)
                     first = std::min<std::size_t>(first, ids[i]);
     }
+    if (maxima)
+        *maxima = {um, am};
     return first;
 }
 
@@ -442,7 +489,7 @@ void Simulation::checkGuards(std::size_t first) {
         if (state_.lost[i])
             continue;
         const unsigned failed = g.failed(i);
-        if (failed & Guards::kNotFinite) {
+        if (failed & kNotFinite) {
             const double vals[5] = {state_.x[i], state_.y[i], state_.u[i], state_.v[i],
                                     state_.rho[i]};
             static constexpr const char* names[5] = {"x", "y", "u", "v", "density"};
@@ -455,7 +502,7 @@ void Simulation::checkGuards(std::size_t first) {
                 "or physics.delta > 0.",
                 steps_, time_, id, names[q], vals[q], last_dt_, stepLimitName(last_limit_)));
         }
-        if (failed & Guards::kDensity)
+        if (failed & kDensity)
             throw InstabilityError(fmt::format(
                 "unstable at step {}, t = {:.6f} s: fluid particle {} at ({:.4f}, {:.4f}) m has "
                 "density {:.1f} kg/m^3 (|rho/rho0 - 1| = {:.3f} > physics.density_guard = {}). "
@@ -463,7 +510,7 @@ void Simulation::checkGuards(std::size_t first) {
                 "time.cfl.",
                 steps_, time_, id, state_.x[i], state_.y[i], state_.rho[i],
                 std::abs(state_.rho[i] / ph.rho0 - 1.0), ph.density_guard));
-        if (failed & Guards::kBeyond) {
+        if (failed & kBeyond) {
             state_.lost[i] = 1;
             ++lost_count_;
             const double speed = std::hypot(state_.u[i], state_.v[i]);

@@ -162,8 +162,8 @@ private:
     Maxima maxima_{};
     bool maxima_valid_ = false;
     /// The smallest id of the stored fluid particles [begin, end) that fail a guard, or n_fluid
-    /// for none.
-    std::size_t firstFailing(std::size_t begin, std::size_t end) const;
+    /// for none; with `maxima`, also their stepMaxima, in the same loop.
+    std::size_t firstFailing(std::size_t begin, std::size_t end, Maxima* maxima = nullptr) const;
     /// Renumbers the stored fluid particles and the integrator's copies of them (the
     /// evaluator's FluidReorder). `rates_made_again`: the rates are about to be evaluated again
     /// (a list build's renumbering), so rates_.ax serves as the renumbering's spare array and is
