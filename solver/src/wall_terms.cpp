@@ -5,6 +5,7 @@
 #include "sph/physics.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -88,49 +89,115 @@ void wallVolumesFor(const ParticleSet& s, const SolverConfig& cfg, const Neighbo
     }
 }
 
+/// `keep ? v : +0.0` as a bit mask: with a select the compiler computes the summands' loads
+/// only where they are kept, as masked gathers, and does not vectorise the loop.
+inline double keepIf(bool keep, double v) {
+    const std::uint64_t mask = 0 - static_cast<std::uint64_t>(keep);
+    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
+}
+
+/// A wall particle's sums of its pressure extrapolation: sum_f summand_f and sum_f W_wf.
+struct WallSums {
+    double num, den;
+};
+
+/// The wall particles [begin, end) from their sums (sums[q - begin]): the pressure, and from it
+/// the density (EOS), 1 / rho, the mass and P/rho^2. `kLinear`: the linear EOS, with which the
+/// loop vectorises (the Tait EOS calls pow); the EOS is read from a copy of the parameters, which
+/// the loop's stores cannot alias, so that its test is made once.
+template <bool kLinear>
+SPH_ISA_CLONES void wallStates(std::size_t begin, std::size_t end, const WallSums* __restrict sums,
+                               const PhysicsParams& ph, const double* __restrict volume,
+                               double* __restrict rho_out, double* __restrict inv_rho,
+                               double* __restrict mass, double* __restrict p_over_rho2) {
+    PhysicsParams eos = ph;
+    if constexpr (kLinear)
+        eos.eos = EosType::Linear;
+    for (std::size_t q = begin; q < end; ++q) {
+        const double p = wallPressure(sums[q - begin].num, sums[q - begin].den);
+        const double rho = densityFromPressure(p, eos);
+        rho_out[q] = rho;
+        inv_rho[q] = 1.0 / rho;
+        mass[q] = rho * volume[q];
+        p_over_rho2[q] = pressureOverDensity2(p, rho);
+    }
+}
+
+/// The wall pressures of the wall particles [begin, end) (a chunk: at most kChunk of them), as
+/// wallPressuresFor describes. A wall particle's fluid pairs are walked in blocks: the summands
+/// of every pair into arrays (vectorised, with the kernel's value by kernelValueBranchFree), then
+/// the sums in order. A pair beyond the support or of a lost particle adds +0.0, which leaves a
+/// sum as it was (a sum that starts at +0.0 is never -0.0), so the sums are those of adding the
+/// other pairs one by one. Then the chunk's pressures and densities from the sums (wallStates).
+template <class Kernel, bool kMoving>
+SPH_ISA_CLONES void wallPressureRange(std::size_t begin, std::size_t end, const ParticleSet& s,
+                                      const Kernel& k, double support2, const PhysicsParams& ph,
+                                      const WallPairs& pairs, const std::vector<double>& pressure,
+                                      RateEvaluator::WallArrays& walls) {
+    const std::uint8_t* __restrict lost = s.lost.data();
+    const double* __restrict fx = s.x.data();
+    const double* __restrict fy = s.y.data();
+    const double* __restrict frho = s.rho.data();
+    const double* __restrict fp = pressure.data();
+    const std::uint32_t* __restrict fluid_of = pairs.fluid_of.data();
+    const double gravity = ph.gravity;
+    double t_num[kPairBlock], t_den[kPairBlock];
+    WallSums sums[kChunk];
+    for (std::size_t q = begin; q < end; ++q) {
+        const double xw = walls.x[q], yw = walls.y[q];
+        double num = 0, den = 0;
+        [[maybe_unused]] double gx = 0, gy = 0;
+        if constexpr (kMoving) {
+            gx = walls.gx[q];
+            gy = walls.gy[q];
+        }
+        const std::size_t e0 = pairs.wall_start[q], e1 = pairs.wall_start[q + 1];
+        for (std::size_t b0 = e0; b0 < e1; b0 += kPairBlock) {
+            const std::size_t len = std::min(kPairBlock, e1 - b0);
+            for (std::size_t c = 0; c < len; ++c) {
+                const std::size_t f = fluid_of[b0 + c];
+                const double dx = xw - fx[f], dy = yw - fy[f], r2 = dx * dx + dy * dy;
+                const double W = kernelValueBranchFree(k, std::sqrt(r2));
+                double summand = 0;
+                if constexpr (kMoving)
+                    summand = movingWallPressureSummand(fp[f], frho[f], gx, gy, dx, dy, W);
+                else
+                    summand = wallPressureSummand(fp[f], frho[f], gravity, dy, W);
+                const bool in = r2 < support2;
+                t_num[c] = keepIf(in, summand);
+                t_den[c] = keepIf(in, W);
+            }
+            // The lost particles' pairs here (a byte has no gather: the terms' pass would not
+            // vectorise with it); the sums are a chain of additions, which the test does not
+            // lengthen.
+            for (std::size_t c = 0; c < len; ++c) {
+                const bool in = lost[fluid_of[b0 + c]] == 0;
+                num += in ? t_num[c] : 0.0;
+                den += in ? t_den[c] : 0.0;
+            }
+        }
+        sums[q - begin] = {num, den};
+    }
+    (ph.eos == EosType::Linear ? wallStates<true>
+                               : wallStates<false>)(begin, end, sums, ph, walls.volume.data(),
+                                                    walls.rho.data(), walls.inv_rho.data(),
+                                                    walls.mass.data(), walls.p_over_rho2.data());
+}
+
 /// wallPressures for one kernel. Each wall particle's sums run over its fluid pairs, in the fluid
-/// grid's order, those beyond the support left out, one pair at a time (blocks of pairs as in
-/// wallRange measured slower here).
+/// grid's order, those of lost particles and those beyond the support left out.
 template <class Kernel, bool kMoving>
 void wallPressuresFor(const ParticleSet& s, const SolverConfig& cfg, const WallPairs& pairs,
                       const std::vector<double>& pressure, RateEvaluator::WallArrays& walls) {
     const Kernel k(cfg.h());
-    const PhysicsParams& ph = cfg.physics;
     const double support2 = k.support() * k.support();
     const std::size_t nq = walls.x.size();
     for (auto* v : {&walls.rho, &walls.inv_rho, &walls.mass, &walls.p_over_rho2})
         v->resize(nq);
     // In chunks: the wall particles away from the water have no work.
     forChunks(nq, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t q = begin; q < end; ++q) {
-            const double xw = walls.x[q], yw = walls.y[q];
-            double num = 0, den = 0;
-            [[maybe_unused]] double gx = 0, gy = 0;
-            if constexpr (kMoving) {
-                gx = walls.gx[q];
-                gy = walls.gy[q];
-            }
-            for (std::uint32_t e = pairs.wall_start[q]; e < pairs.wall_start[q + 1]; ++e) {
-                const std::size_t f = pairs.fluid_of[e];
-                if (s.lost[f])
-                    continue;
-                const double dx = xw - s.x[f], dy = yw - s.y[f], r2 = dx * dx + dy * dy;
-                if (r2 >= support2)
-                    continue;
-                const double W = k.W(std::sqrt(r2));
-                if constexpr (kMoving)
-                    num += movingWallPressureSummand(pressure[f], s.rho[f], gx, gy, dx, dy, W);
-                else
-                    num += wallPressureSummand(pressure[f], s.rho[f], ph.gravity, dy, W);
-                den += W;
-            }
-            const double p = wallPressure(num, den);
-            const double rho = densityFromPressure(p, ph);
-            walls.rho[q] = rho;
-            walls.inv_rho[q] = 1.0 / rho;
-            walls.mass[q] = rho * walls.volume[q];
-            walls.p_over_rho2[q] = pressureOverDensity2(p, rho);
-        }
+        wallPressureRange<Kernel, kMoving>(begin, end, s, k, support2, cfg.physics, pairs, pressure,
+                                           walls);
     });
 }
 

@@ -8,9 +8,12 @@
 #include "sph/rates.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <gtest/gtest.h>
 #include <random>
+#include <vector>
 
 namespace {
 
@@ -47,6 +50,33 @@ TEST(WallPressure, ReproducesAHydrostaticFieldBelowTheFluid) {
             den += W;
         }
     EXPECT_NEAR(sph::wallPressure(num, den), rho0 * g * (H - yw), 1e-9);
+}
+
+// The wall pressures' pair loop takes the kernel's value from kernelValueBranchFree, which must
+// be Kernel::W bit for bit (the sums are to be those of W): every r on a fine grid across the
+// support and beyond it, and r = h (the spline's knot) and r = 2h (the support's edge) with the
+// doubles next to them. Exact equality: the same operations in the same order.
+template <class Kernel> void expectBranchFreeValueIsW(double h) {
+    const Kernel k(h);
+    std::vector<double> rs;
+    for (int n = 0; n <= 30000; ++n)
+        rs.push_back(2.5 * h * n / 30000.0);
+    for (const double edge : {h, Kernel::kSupport * h}) {
+        rs.push_back(std::nextafter(edge, 0.0));
+        rs.push_back(edge);
+        rs.push_back(std::nextafter(edge, 2.0 * edge));
+    }
+    for (const double r : rs)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(sph::kernelValueBranchFree(k, r)),
+                  std::bit_cast<std::uint64_t>(k.W(r)))
+            << "r = " << r << ", h = " << h;
+}
+
+TEST(KernelValueBranchFree, IsTheKernelsValueBitForBit) {
+    for (const double h : {0.013, 0.0065, 1.0, 3.7e-4}) {
+        expectBranchFreeValueIsW<sph::CubicSplineKernel>(h);
+        expectBranchFreeValueIsW<sph::WendlandC2Kernel>(h);
+    }
 }
 
 TEST(WallVolume, LayerForALineInverseNumberDensityWhereDenser) {

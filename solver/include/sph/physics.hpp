@@ -3,6 +3,7 @@
 // Each is what the unit tests call; the loops of fluid_pairs.cpp and wall_terms.cpp drive them
 // (all inline, so the loops compile to the same arithmetic as if written out). Units are SI; "per
 // unit mass" forces are accelerations (m/s^2).
+#include "sph/kernel.hpp"
 #include "sph/params.hpp"
 
 #include <Eigen/Core>
@@ -110,6 +111,24 @@ inline FluidPair reversedPair(const FluidPair& p, double inv_rho_i) {
 /// particles (r == 0) have no direction and get F = 0, hence no pair force.
 template <class Kernel> inline double kernelGradientFactor(const Kernel& kernel, double r) {
     return kernel.gradientFactor(r);
+}
+
+/// The kernel's value W(r) (1/m^2) for 0 <= r, as Kernel::W computes it, with each piece
+/// computed and the one for r chosen by a select rather than a branch, so that a loop over pairs
+/// vectorises: the same bits as Kernel::W (test_wall_terms checks them over the support).
+template <class Kernel> inline double kernelValueBranchFree(const Kernel& k, double r) {
+    const double q = r * k.inv_h;
+    if constexpr (Kernel::type == KernelType::CubicSpline) {
+        const double inner = k.sigma * (1.0 - Kernel::kA * q * q + Kernel::kB * q * q * q);
+        const double t = Kernel::kSupport - q;
+        const double outer = k.sigma * Kernel::kC * t * t * t;
+        const double beyond_knot = q < Kernel::kSupport ? outer : 0.0;
+        return q < Kernel::kKnot ? inner : beyond_knot;
+    } else {
+        const double t = 1.0 - Kernel::kInvSupport * q;
+        const double w = k.sigma * t * t * t * t * (Kernel::kSlope * q + 1.0);
+        return q >= Kernel::kSupport ? 0.0 : w;
+    }
 }
 
 /// Continuity, eq. (1), evaluated as drho_i/dt = rho_i m sum_j u_ij . grad_i W_ij / rho_j (each
