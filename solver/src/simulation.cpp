@@ -139,8 +139,8 @@ inline void raiseMaximaBits(std::size_t i, const std::uint8_t* __restrict lost,
                             std::int64_t& ub, std::int64_t& ab) {
     const double uu = u[i] * u[i] + v[i] * v[i], aa = ax[i] * ax[i] + ay[i] * ay[i];
     const bool in = lost[i] == 0;
-    const double uc = in & (uu >= 0.0) ? uu : 0.0; // NaN: 0
-    const double ac = in & (aa >= 0.0) ? aa : 0.0;
+    const double uc = (in & (uu >= 0.0)) ? uu : 0.0; // NaN: 0
+    const double ac = (in & (aa >= 0.0)) ? aa : 0.0;
     ub = std::max(ub, std::bit_cast<std::int64_t>(uc));
     ab = std::max(ab, std::bit_cast<std::int64_t>(ac));
 }
