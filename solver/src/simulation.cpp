@@ -128,21 +128,25 @@ void Simulation::moveBodies(double t) {
 
 namespace {
 
-/// Raises the running maxima `ub` and `ab` of |u|^2 and |a|^2 (as bits) by particle i's values,
-/// a lost particle's and a NaN as 0. The values are >= 0 and not NaN (nor -0.0, as sums of
-/// squares), whose order is that of their bits as integers: the maxima are taken of those, an
-/// integer maximum, which the compiler vectorises (a maximum of doubles it keeps in order),
-/// without a branch. The result is the same whatever the grouping.
-inline void raiseMaximaBits(std::size_t i, const std::uint8_t* __restrict lost,
-                            const double* __restrict u, const double* __restrict v,
-                            const double* __restrict ax, const double* __restrict ay,
+/// All ones for a particle in the flow (`lost` 0), zero for a lost one: a mask as wide as the
+/// doubles it selects, so that a loop over doubles that tests the lost flags this way vectorises
+/// without packing and unpacking the comparisons' masks.
+inline std::uint64_t inFlowMask(std::uint8_t lost) {
+    return 0 - static_cast<std::uint64_t>(lost == 0);
+}
+
+/// Raises the running maxima `ub` and `ab` of |u|^2 and |a|^2 (as bits) by a particle's values,
+/// a NaN and a lost particle's (`in_flow` inFlowMask) as 0. The values are >= 0 and not NaN (nor
+/// -0.0, as sums of squares), whose order is that of their bits as integers: the maxima are
+/// taken of those, an integer maximum, which the compiler vectorises (a maximum of doubles it
+/// keeps in order), without a branch. The result is the same whatever the grouping.
+inline void raiseMaximaBits(double u, double v, double ax, double ay, std::uint64_t in_flow,
                             std::int64_t& ub, std::int64_t& ab) {
-    const double uu = u[i] * u[i] + v[i] * v[i], aa = ax[i] * ax[i] + ay[i] * ay[i];
-    const bool in = lost[i] == 0;
-    const double uc = (in & (uu >= 0.0)) ? uu : 0.0; // NaN: 0
-    const double ac = (in & (aa >= 0.0)) ? aa : 0.0;
-    ub = std::max(ub, std::bit_cast<std::int64_t>(uc));
-    ab = std::max(ab, std::bit_cast<std::int64_t>(ac));
+    const double uu = u * u + v * v, aa = ax * ax + ay * ay;
+    const std::uint64_t uc = uu >= 0.0 ? std::bit_cast<std::uint64_t>(uu) : 0; // NaN: 0
+    const std::uint64_t ac = aa >= 0.0 ? std::bit_cast<std::uint64_t>(aa) : 0;
+    ub = std::max(ub, static_cast<std::int64_t>(uc & in_flow));
+    ab = std::max(ab, static_cast<std::int64_t>(ac & in_flow));
 }
 
 /// The largest of |u|^2 and of |a|^2 over [begin, end) (raiseMaximaBits) into `um` and `am`
@@ -153,7 +157,7 @@ SPH_ISA_CLONES void raiseMaxima(std::size_t begin, std::size_t end,
                                 const double* __restrict ay, double& um, double& am) {
     std::int64_t ub = 0, ab = 0; // the bits of +0.0
     for (std::size_t i = begin; i < end; ++i)
-        raiseMaximaBits(i, lost, u, v, ax, ay, ub, ab);
+        raiseMaximaBits(u[i], v[i], ax[i], ay[i], inFlowMask(lost[i]), ub, ab);
     um = std::max(um, std::bit_cast<double>(ub));
     am = std::max(am, std::bit_cast<double>(ab));
 }
@@ -384,16 +388,18 @@ namespace {
 /// The three guards of a fluid particle, each written once and without a branch (so that a scan
 /// over many particles vectorises): every value finite, the density within the guard, the
 /// position inside the walls' particle lines `c`. Returns a bit set for each that the particle
-/// fails (kNotFinite, kDensity, kBeyond).
+/// fails (kNotFinite, kDensity, kBeyond), in `Bits` (64 bits in a loop over doubles, which then
+/// vectorises without narrowing the comparisons' masks).
 enum : unsigned { kNotFinite = 1, kDensity = 2, kBeyond = 4 };
-inline unsigned guardFailures(double x, double y, double u, double v, double rho, double rho0,
-                              double guard, const Bounds& c) {
+template <class Bits = unsigned>
+inline Bits guardFailures(double x, double y, double u, double v, double rho, double rho0,
+                          double guard, const Bounds& c) {
     // Finite: x - x is 0 for a finite x, NaN for an infinite or NaN one.
     const double all = (x - x) + (y - y) + (u - u) + (v - v) + (rho - rho);
-    return (static_cast<unsigned>(!(all == 0.0)) * kNotFinite) |
-           (static_cast<unsigned>(std::abs(rho / rho0 - 1.0) > guard) * kDensity) |
-           ((static_cast<unsigned>(x < c.xmin) | static_cast<unsigned>(x > c.xmax) |
-             static_cast<unsigned>(y < c.ymin)) *
+    return (static_cast<Bits>(!(all == 0.0)) * kNotFinite) |
+           (static_cast<Bits>(std::abs(rho / rho0 - 1.0) > guard) * kDensity) |
+           ((static_cast<Bits>(x < c.xmin) | static_cast<Bits>(x > c.xmax) |
+             static_cast<Bits>(y < c.ymin)) *
             kBeyond);
 }
 
@@ -426,10 +432,12 @@ SPH_ISA_CLONES bool anyFailsOn(std::size_t lo, std::size_t hi, const std::uint8_
     std::uint64_t any = 0;
     std::int64_t ub = 0, ab = 0;
     for (std::size_t i = lo; i < hi; ++i) {
-        const bool failed = guardFailures(x[i], y[i], u[i], v[i], rho[i], rho0, guard, c) != 0;
-        any |= static_cast<std::uint64_t>(failed & (lost[i] == 0));
+        // The guards' bits as wide as the doubles (as the mask): no packing of masks.
+        const std::uint64_t in_flow = inFlowMask(lost[i]);
+        any |=
+            guardFailures<std::uint64_t>(x[i], y[i], u[i], v[i], rho[i], rho0, guard, c) & in_flow;
         if constexpr (kMaxima)
-            raiseMaximaBits(i, lost, u, v, ax, ay, ub, ab);
+            raiseMaximaBits(u[i], v[i], ax[i], ay[i], in_flow, ub, ab);
     }
     if constexpr (kMaxima) {
         um = std::max(um, std::bit_cast<double>(ub));
