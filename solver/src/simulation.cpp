@@ -76,23 +76,16 @@ Simulation::Simulation(const SolverConfig& cfg, ParticleSet initial, const Bound
 }
 
 void Simulation::renumberFluid(const std::vector<std::uint32_t>& from, bool rates_made_again) {
-    // The arrays are renumbered through one spare array, which each renumber() swaps with the
-    // array it renumbers: the rates' ax, whose values this evaluation makes again after the
-    // build (the pair loop writes every fluid particle's rates), so that the renumbering needs
-    // no array of its own. The array left over becomes ax (holding room for every particle
-    // once the first renumbering has grown it), its values to be written.
-    std::vector<double> spare;
-    if (rates_made_again)
-        spare = std::move(rates_.ax);
-    renumberParticles(state_, from, spare);
+    // The particles' arrays and the integrator's copies on one team (Renumbering), through one
+    // spare: the rates' ax when this evaluation makes it again after the build (the pair loop
+    // writes every fluid particle's rates), so that the renumbering needs no array of its own.
+    Renumbering r(from);
+    addParticleArrays(state_, r);
     for (std::vector<double>* a :
          {&scratch_.x, &scratch_.y, &scratch_.u, &scratch_.v, &scratch_.rho, &scratch_.e})
-        if (a->size() >= from.size())
-            renumber(*a, from, spare);
-    if (rates_made_again) {
-        spare.resize(std::min(spare.size(), rates_.ay.size()));
-        rates_.ax = std::move(spare);
-    }
+        r.add(*a);
+    std::vector<double> spare;
+    r.run(rates_made_again ? rates_.ax : spare);
 }
 
 void Simulation::declareMovingBoundary() {

@@ -6,6 +6,7 @@
 // in the grid's order either way).
 #include "sph/integrator.hpp"
 #include "sph/neighbour_grid.hpp"
+#include "sph/particles.hpp"
 #include "sph/rates.hpp"
 #include "sph/scene.hpp"
 #include "sph/simulation.hpp"
@@ -14,6 +15,10 @@
 #include <cstring>
 #include <gtest/gtest.h>
 #include <numeric>
+#include <omp.h>
+#include <random>
+#include <string>
+#include <utility>
 
 namespace {
 
@@ -125,6 +130,75 @@ TEST(FluidOrder, OutputsAreInIdOrderAndTheSameBits) {
     back.step();
     sim.step();
     EXPECT_TRUE(sameBits(back.storedParticles().rho, sim.storedParticles().rho));
+}
+
+} // namespace
+
+namespace {
+
+// Renumbering (reference: renumber() of each array, one at a time): the same arrays on teams of
+// 1 to 4 threads, for a renumbering that moves a few entries a short way (a list rebuild's, whose
+// entries mostly stay in their thread's range) and for a shuffle (most entries come from another
+// thread's range); the entries after the renumbered ones, and the flags all equal, unchanged.
+TEST(FluidOrder, RenumberingIsRenumberOfEachArrayOnEveryTeamSize) {
+    const std::size_t n = 6000, m = 5000;
+    std::mt19937 rng(9);
+    std::vector<std::uint32_t> local(m), shuffled(m);
+    std::iota(local.begin(), local.end(), 0u);
+    for (std::size_t k = 0; k + 40 < m; k += 37) // swaps of entries up to 40 apart
+        std::swap(local[k], local[k + rng() % 40]);
+    std::iota(shuffled.begin(), shuffled.end(), 0u);
+    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    sph::ParticleSet p;
+    p.resize(n);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        p.x[i] = u(rng);
+        p.y[i] = u(rng);
+        p.u[i] = u(rng);
+        p.v[i] = u(rng);
+        p.rho[i] = 1000 + u(rng);
+        p.e[i] = u(rng);
+        p.lost[i] = rng() % 5 == 0;
+        p.kind[i] = i < m ? sph::ParticleKind::Fluid : sph::ParticleKind::Boundary;
+    }
+    std::vector<double> fluid_only(m); // an array of the fluid particles only
+    for (double& v : fluid_only)
+        v = u(rng);
+    const int threads = omp_get_max_threads();
+    for (const std::vector<std::uint32_t>* from : {&local, &shuffled}) {
+        sph::ParticleSet want = p;
+        std::vector<double> want_fluid = fluid_only, spare;
+        for (std::vector<double>* a : {&want.x, &want.y, &want.u, &want.v, &want.rho, &want.e})
+            sph::renumber(*a, *from, spare);
+        std::vector<std::uint8_t> spare8;
+        sph::renumber(want.lost, *from, spare8);
+        sph::renumber(want_fluid, *from, spare);
+        for (int nt = 1; nt <= 4; ++nt) {
+            omp_set_num_threads(nt);
+            sph::ParticleSet got = p;
+            std::vector<double> got_fluid = fluid_only, ax(3, 7.0);
+            sph::Renumbering r(*from);
+            sph::addParticleArrays(got, r);
+            r.add(got_fluid);
+            r.run(ax);
+            EXPECT_EQ(ax.size(), 3u);
+            const std::string where =
+                std::to_string(nt) + " threads, " + (from == &local ? "local" : "shuffled");
+            for (auto [g, w] : {std::pair{&got.x, &want.x},
+                                {&got.y, &want.y},
+                                {&got.u, &want.u},
+                                {&got.v, &want.v},
+                                {&got.rho, &want.rho},
+                                {&got.e, &want.e},
+                                {&got_fluid, &want_fluid}})
+                ASSERT_TRUE(sameBits(*g, *w)) << where;
+            ASSERT_EQ(got.lost, want.lost) << where;
+            ASSERT_EQ(got.kind, p.kind) << where;
+            ASSERT_EQ(got.gate, p.gate) << where;
+        }
+    }
+    omp_set_num_threads(threads);
 }
 
 } // namespace

@@ -1,12 +1,15 @@
 // Cell-list neighbour search against brute force (reference: the O(N^2) definition).
 #include "sph/neighbour_grid.hpp"
 #include "sph/neighbour_list.hpp"
+#include "sph/wall_pairs.hpp"
 
 #include <algorithm>
 #include <cstdint>
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <random>
 #include <set>
+#include <utility>
 
 namespace {
 
@@ -107,6 +110,72 @@ TEST(NeighbourGrid, SkippedParticlesAreNotFound) {
     EXPECT_EQ(seen, (std::vector<std::size_t>{0, 2}));
 }
 
+/// The order a grid gives, the row starts included.
+std::vector<std::uint32_t> orderOf(const sph::NeighbourGrid& g) {
+    std::vector<std::uint32_t> out = g.sorted();
+    for (int r = 0; r <= g.rows(); ++r)
+        out.push_back(g.rowBegin(r));
+    return out;
+}
+
+TEST(NeighbourGrid, TheOrderIsTheSameOnEveryTeamSize) {
+    // Reference: the build on one thread (the serial counting sort). A team sorts by its own
+    // counts when its particles' cells span few cells (particles numbered in grid order, or
+    // dense in a small grid) and serially when they span many (a few scattered over a large
+    // grid): each must give the one thread's order, with and without a key and skipped
+    // particles, on teams of 2 to 4 (more threads than cores: the order may not depend on
+    // which thread runs when).
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    const std::size_t n = 5000;
+    std::vector<double> x(n), y(n);
+    std::vector<std::uint32_t> key(n);
+    std::vector<std::uint8_t> skip(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = u01(rng);
+        y[i] = 0.6 * u01(rng);
+        key[i] = static_cast<std::uint32_t>(i);
+        skip[i] = u01(rng) < 0.1;
+    }
+    std::shuffle(key.begin(), key.end(), rng);
+    sph::NeighbourGrid by_cell;
+    by_cell.build(x.data(), y.data(), n, nullptr, 0.03, {0, 0, 1, 0.6});
+    std::vector<double> gx(n), gy(n); // the same particles numbered in grid order
+    for (std::size_t k = 0; k < n; ++k) {
+        gx[k] = x[by_cell.sorted()[k]];
+        gy[k] = y[by_cell.sorted()[k]];
+    }
+    struct Case {
+        const std::vector<double>*px, *py;
+        double cell;
+        sph::Bounds box;
+    };
+    const Case cases[] = {{&gx, &gy, 0.03, {0, 0, 1, 0.6}}, // grid order
+                          {&x, &y, 0.03, {0, 0, 1, 0.6}},   // random order, few cells
+                          {&x, &y, 0.001, {-1, -1, 3, 2}}}; // random order, many cells
+    const int threads = omp_get_max_threads();
+    for (const Case& c : cases)
+        for (const std::uint8_t* sk :
+             {static_cast<const std::uint8_t*>(nullptr), std::as_const(skip).data()})
+            for (const std::uint32_t* k :
+                 {static_cast<const std::uint32_t*>(nullptr), std::as_const(key).data()}) {
+                omp_set_num_threads(1);
+                sph::NeighbourGrid ref;
+                ref.build(c.px->data(), c.py->data(), n, sk, c.cell, c.box, k);
+                for (int nt = 2; nt <= 4; ++nt) {
+                    omp_set_num_threads(nt);
+                    sph::NeighbourGrid g;
+                    for (int again = 0; again < 2; ++again) { // fresh, then reusing its buffers
+                        g.build(c.px->data(), c.py->data(), n, sk, c.cell, c.box, k);
+                        ASSERT_EQ(orderOf(g), orderOf(ref))
+                            << "cell " << c.cell << ", " << nt << " threads, skip "
+                            << (sk != nullptr) << ", key " << (k != nullptr);
+                    }
+                }
+            }
+    omp_set_num_threads(threads);
+}
+
 } // namespace
 
 namespace {
@@ -200,6 +269,78 @@ TEST(NeighbourList, ListIsTheGridOrderWithinReach) {
         for (std::size_t k = 0; k < list.count(i); ++k)
             ASSERT_EQ(restored.list(i)[k], list.list(i)[k]) << "particle " << i << ", entry " << k;
     }
+}
+
+// The wall pairs (reference: the definition, each wall particle's fluid candidates in the grid
+// within reach, and the same pairs by fluid particle in ascending wall order), the same on
+// teams of 1 to 4 threads.
+TEST(WallPairs, ArePairsWithinReachInGridOrderOnEveryTeamSize) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> ux(0.0, 1.0), uy(0.0, 0.5);
+    const std::size_t n = 3000;
+    std::vector<double> x(n), y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = ux(rng);
+        y[i] = uy(rng);
+    }
+    std::vector<double> wx, wy; // a floor and a side wall, 400 wall particles
+    for (int k = 0; k < 250; ++k) {
+        wx.push_back(-0.01 + 0.0042 * k);
+        wy.push_back(-0.004);
+    }
+    for (int k = 0; k < 150; ++k) {
+        wx.push_back(-0.004);
+        wy.push_back(0.0035 * k);
+    }
+    const double radius = 0.026, skin = 0.005, reach2 = (radius + skin) * (radius + skin);
+    sph::NeighbourList list;
+    list.build(x.data(), y.data(), n, nullptr, 0, radius, skin, {-0.02, -0.02, 1.02, 0.52});
+    const std::size_t nq = wx.size();
+    const int threads = omp_get_max_threads();
+    std::vector<std::vector<std::uint32_t>> first;
+    for (int nt = 1; nt <= 4; ++nt) {
+        omp_set_num_threads(nt);
+        sph::WallPairs pairs;
+        for (int again = 0; again < 2; ++again) { // fresh, then reusing its buffers
+            pairs.build(list, wx, wy, n);
+            std::vector<std::vector<std::uint32_t>> got{pairs.wall_start, pairs.fluid_of,
+                                                        pairs.fluid_start, pairs.wall_of,
+                                                        pairs.near_fluid};
+            if (first.empty())
+                first = got;
+            ASSERT_EQ(got, first) << nt << " threads";
+        }
+    }
+    omp_set_num_threads(threads);
+    const std::vector<std::uint32_t>&wall_start = first[0], &fluid_of = first[1],
+          &fluid_start = first[2], &wall_of = first[3], &near_fluid = first[4];
+    ASSERT_EQ(wall_start.size(), nq + 1);
+    std::vector<std::vector<std::uint32_t>> by_fluid(n);
+    for (std::size_t q = 0; q < nq; ++q) {
+        std::vector<std::size_t> want;
+        list.grid().forEachCandidate(wx[q], wy[q], [&](std::size_t j) {
+            const double dx = wx[q] - x[j], dy = wy[q] - y[j];
+            if (dx * dx + dy * dy < reach2)
+                want.push_back(j);
+        });
+        const std::vector<std::size_t> have(fluid_of.begin() + wall_start[q],
+                                            fluid_of.begin() + wall_start[q + 1]);
+        ASSERT_EQ(have, want) << "wall particle " << q;
+        for (const std::size_t f : want)
+            by_fluid[f].push_back(static_cast<std::uint32_t>(q));
+    }
+    EXPECT_GT(fluid_of.size(), 4 * nq); // the test is not empty
+    ASSERT_EQ(fluid_start.size(), n + 1);
+    std::vector<std::uint32_t> near;
+    for (std::size_t f = 0; f < n; ++f) {
+        ASSERT_EQ(std::vector<std::uint32_t>(wall_of.begin() + fluid_start[f],
+                                             wall_of.begin() + fluid_start[f + 1]),
+                  by_fluid[f])
+            << "fluid particle " << f;
+        if (!by_fluid[f].empty())
+            near.push_back(static_cast<std::uint32_t>(f));
+    }
+    EXPECT_EQ(near_fluid, near);
 }
 
 // The list's memory (the bulk of a large run's): after the first build the buffers hold the

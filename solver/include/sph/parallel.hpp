@@ -83,6 +83,25 @@ template <class B> void team(bool parallel, B&& body) {
         team_wait_seconds += 1e-9 * static_cast<double>(threads * last.load() - sum.load());
 }
 
+/// team() for a body of several passes, each reading what the others wrote in the one before:
+/// body(t, nt, sync) calls sync() between passes, a barrier of the team (nothing in a team of
+/// one). The threads' time in the barriers is added to team_wait_seconds with the team's wait
+/// at its end.
+template <class B> void syncedTeam(bool parallel, B&& body) {
+    std::atomic<std::int64_t> barrier_ns{0};
+    team(parallel, [&](std::size_t t, std::size_t nt) {
+        const auto sync = [&barrier_ns, nt] {
+            if (nt < 2)
+                return;
+            const std::int64_t arrived = nowNs();
+#pragma omp barrier
+            barrier_ns.fetch_add(nowNs() - arrived, std::memory_order_relaxed);
+        };
+        body(t, nt, sync);
+    });
+    team_wait_seconds += 1e-9 * static_cast<double>(barrier_ns.load());
+}
+
 } // namespace detail
 
 /// Runs f(begin, end) over [0, n), one contiguous range per thread (all of it on the calling
