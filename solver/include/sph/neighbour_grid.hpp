@@ -125,21 +125,12 @@ private:
                                    : dense_[std::size_t(d) * kOffsetBlock + c % kOffsetBlock];
     }
     static constexpr std::uint32_t kConstantBlock = UINT32_MAX;
-    /// cell_of_'s entry for a particle left out of the grid.
-    static constexpr std::uint32_t kOutside = UINT32_MAX;
-    /// build's serial counting sort of the particles [0, n) by cell_of_: start_ and sorted_;
-    /// returns the particles in the grid.
-    std::size_t countSerially(std::size_t n, std::size_t ncells);
-    /// Sorts the particles of the cells [c_begin, c_end) by key.
-    void sortCells(std::size_t c_begin, std::size_t c_end, const std::uint32_t* key);
 
     double x0_ = 0, y0_ = 0, inv_cell_ = 1;
     int nx_ = 1, ny_ = 1;
-    std::vector<std::uint32_t> start_;   ///< nx*ny + 1 offsets into sorted_
-    std::vector<std::uint32_t> sorted_;  ///< particle indices grouped by cell
-    std::vector<std::uint32_t> cell_of_; ///< build scratch: each particle's cell (or kOutside)
-    /// build scratch: each thread's counts, then places, over the span of its particles' cells.
-    std::vector<std::vector<std::uint32_t>> counts_;
+    std::vector<std::uint32_t> start_;    ///< nx*ny + 1 offsets into sorted_
+    std::vector<std::uint32_t> sorted_;   ///< particle indices grouped by cell
+    std::vector<std::uint32_t> cell_of_;  ///< build scratch: the cells of the particles in the grid
     std::vector<std::uint64_t> occupied_; ///< see markOccupied, bit c % 64 of word c / 64
     /// The compact offsets (markOccupied; empty: start_ holds them): block b's offsets are
     /// all block_base_[b] where block_dense_[b] = kConstantBlock, else dense_[block_dense_[b] *

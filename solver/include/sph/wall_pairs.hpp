@@ -32,11 +32,6 @@ public:
 private:
     /// The search's buffers, one a chunk of wall particles, kept from one build to the next.
     std::vector<std::vector<std::uint32_t>> chunks_;
-    /// The pairs of each chunk.
-    std::vector<std::uint32_t> chunk_pairs_;
-    /// Each thread's pairs by fluid particle, then its places in wall_of, over the span of the
-    /// fluid particles of its pairs.
-    std::vector<std::vector<std::uint32_t>> counts_;
 };
 
 } // namespace sph
