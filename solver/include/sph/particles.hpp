@@ -101,9 +101,6 @@ public:
             return;
         const std::size_t size0 = spare.size();
         spare.resize(std::max(size0, m));
-        std::size_t bytes = 0; // a particle's entries in all the arrays
-        for (const Array& a : arrays_)
-            bytes += a.size;
         const std::uint32_t* f = from_.data();
         double* const spare_data = spare.data();
         detail::syncedTeam(
@@ -115,11 +112,19 @@ public:
                     for (std::size_t k = begin; k < end; ++k)
                         if (f[k] - begin >= end - begin)
                             outside.push_back(static_cast<std::uint32_t>(k));
-                std::vector<unsigned char> taken(outside.size() * bytes);
-                std::size_t at = 0;
+                // Each array's values in a segment of whole doubles, so that a segment of doubles
+                // after one of bytes stays aligned.
+                const auto segment = [&](const Array& a) {
+                    return (outside.size() * a.size + sizeof(double) - 1) / sizeof(double);
+                };
+                std::size_t doubles = 0;
+                for (const Array& a : arrays_)
+                    doubles += segment(a);
+                std::vector<double> taken(doubles);
+                std::size_t at = 0; // in doubles
                 for (const Array& a : arrays_) {
                     a.pick(a.data, f, outside.data(), outside.size(), taken.data() + at);
-                    at += outside.size() * a.size;
+                    at += segment(a);
                 }
                 sync();
                 // This thread's range of the spare (8 bytes an entry, room for any array's).
@@ -129,7 +134,7 @@ public:
                     std::memcpy(mine, static_cast<const unsigned char*>(a.data) + begin * a.size,
                                 (end - begin) * a.size);
                     a.gather(a.data, mine, taken.data() + at, f, begin, end);
-                    at += outside.size() * a.size;
+                    at += segment(a);
                 }
             });
         spare.resize(size0);
