@@ -2,6 +2,7 @@ sph_add_gtest(unit_tests LABEL unit
     SOURCES test_kernel.cpp test_neighbours.cpp test_physics.cpp test_integrator.cpp
             test_cases.cpp test_snapshot_io.cpp test_analytic.cpp test_optional_terms.cpp
             test_sweep.cpp test_pair_terms.cpp test_wall_terms.cpp test_checkpoint.cpp test_vtk.cpp
+            test_append_file.cpp
             test_metrics.cpp test_shifting.cpp test_fluid_rates.cpp test_motion.cpp test_gauges.cpp
             test_fluid_polygon.cpp test_gauge_output.cpp
             test_case_gauges.cpp test_settings.cpp test_compare.cpp test_moving_walls.cpp

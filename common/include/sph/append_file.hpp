@@ -18,6 +18,14 @@
 
 namespace sph {
 
+/// A failed write's errno in the words a user acts on: a full disk or quota as "disk full"
+/// (with the system's own words), anything else as the system says it.
+inline std::string writeFailure(int err) {
+    if (err == ENOSPC || err == EDQUOT)
+        return std::string("disk full (") + std::strerror(err) + ")";
+    return std::strerror(err);
+}
+
 class AppendFile {
 public:
     /// Creates (or replaces) `path` holding `header` then `trailer`.
@@ -55,7 +63,7 @@ public:
                 if (::ftruncate(fd_, before + off_t(trailer_.size())) == 0 && !trailer_.empty())
                     (void)::pwrite(fd_, trailer_.data(), trailer_.size(), before);
                 throw IoError("cannot write " + path_.string() + ": " +
-                              (n < 0 ? std::strerror(err) : "disk full") +
+                              (n < 0 ? writeFailure(err) : std::string("disk full")) +
                               " (the file keeps its records up to this one)");
             }
             done += std::size_t(n);
