@@ -12,6 +12,7 @@
 #include "run_command.hpp"
 #include "sph/error.hpp"
 #include "sph/media/png.hpp"
+#include "sph/parallel.hpp"
 #include "sph/scene.hpp"
 #include "sweep_command.hpp"
 #include "version.hpp"
@@ -39,7 +40,8 @@ constexpr int kExitUnstable = 3;  // the simulation went unstable
 constexpr int kExitIo = 4;        // a file-system or I/O fault (the path and the fix are named)
 constexpr int kExitResources = 6; // out of memory or threads
 constexpr int kExitInternal = 70; // a bug, or a broken installation (EX_SOFTWARE)
-constexpr int kMaxThreads = 1024; // -j/--threads limit, checked before anything is written
+constexpr int kMaxThreads =
+    sph::kMaxTeamSize; // -j/--threads limit, checked before anything is written
 
 const std::string kExitCodes = fmt::format(
     "Exit codes:\n"

@@ -2,6 +2,7 @@
 
 #include "binary_io.hpp"
 #include "sph/atomic_file.hpp"
+#include "sph/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,8 +21,8 @@ namespace {
 constexpr char kMagic[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '4'};
 constexpr char kMagicV3[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '3'};
 constexpr char kMagicV2[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '2'};
-/// The largest team a run may have (-j 1..1024).
-constexpr std::uint32_t kMaxTeam = 1024;
+/// The largest team a run may have (-j's limit).
+constexpr auto kMaxTeam = static_cast<std::uint32_t>(kMaxTeamSize);
 constexpr char kMagicV1[8] = {'S', 'P', 'H', 'C', 'H', 'K', '0', '1'};
 
 template <class T> void putVec(binary::Writer& w, const std::vector<T>& v) {

@@ -27,6 +27,10 @@ namespace sph {
 /// minima and counts.
 inline constexpr std::ptrdiff_t kParallelMinParticles = 1024;
 
+/// The largest team of threads a run may have: the limit of -j/--threads and --jobs, and the
+/// longest team row a checkpoint may carry (a longer one is a damaged file).
+inline constexpr int kMaxTeamSize = 1024;
+
 /// The `min_particles` argument for a loop over items of several particles each (blocks, groups
 /// of four) that `particles` particles make: shared among threads when the particles are.
 inline std::ptrdiff_t minItemsFor(std::size_t particles) {
