@@ -477,12 +477,19 @@ __attribute__((target(SPH_AVX512), always_inline)) inline void addHigh(RecordSum
     addTo(sums, _mm512_extractf64x4_pd(add, 1));
 }
 
+/// Particle i's values, eight copies each (Centre4's are their low halves).
+struct Centre8 {
+    __m512d xi, yi, ui, vi, rho_i, p_i, inv_rho_i;
+};
+
 /// pairStep4 for the eight neighbours j[0 .. 8), `lanes` (> 4; >= 8 when kFull) of them in the
-/// list; i's partial sums take the low half's terms, then the high half's.
+/// list, i's values from `i8`; i's partial sums take the low half's terms, then the high
+/// half's.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kFull, class P>
 __attribute__((target(SPH_AVX512), always_inline)) inline void
-pairStep8(const PairConstants8& c, Centre4& ci, const std::uint32_t* j, std::size_t lanes,
-          const P& places, const PairRecord* rec, RecordSums* acc, RecordSums* sink) {
+pairStep8(const PairConstants8& c, const Centre8& i8, Centre4& ci, const std::uint32_t* j,
+          std::size_t lanes, const P& places, const PairRecord* rec, RecordSums* acc,
+          RecordSums* sink) {
     const __m512d zero = _mm512_setzero_pd();
     std::uint32_t q[8];
     __m512d r[8];
@@ -493,11 +500,8 @@ pairStep8(const PairConstants8& c, Centre4& ci, const std::uint32_t* j, std::siz
     __m512d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j;
     transpose8(r, x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j);
     const __mmask8 in_list = kFull ? 0xff : static_cast<__mmask8>((1u << lanes) - 1);
-    const __m512d xi = _mm512_broadcast_f64x4(ci.xi), yi = _mm512_broadcast_f64x4(ci.yi);
-    const __m512d ui = _mm512_broadcast_f64x4(ci.ui), vi = _mm512_broadcast_f64x4(ci.vi);
-    const __m512d rho_i = _mm512_broadcast_f64x4(ci.rho_i);
-    const __m512d p_i = _mm512_broadcast_f64x4(ci.p_i);
-    const __m512d inv_rho_i = _mm512_broadcast_f64x4(ci.inv_rho_i);
+    const __m512d xi = i8.xi, yi = i8.yi, ui = i8.ui, vi = i8.vi;
+    const __m512d rho_i = i8.rho_i, p_i = i8.p_i, inv_rho_i = i8.inv_rho_i;
     const __m512d dx = _mm512_sub_pd(xi, x_j);
     const __m512d dy = _mm512_sub_pd(yi, y_j);
     const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
@@ -573,16 +577,34 @@ fluidRowAvx512(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* 
     RecordSums sink{}; // where the padding's lanes add their terms
     for (std::uint32_t k = k_begin; k < k_end; ++k) {
         const std::size_t i = kIdentity ? k : sorted[k];
-        Centre4 ci = centre4(rec[k]);
+        // i's values broadcast once to eight lanes, the four-pair step taking their low halves
+        // (no second copy of each in registers, no broadcasts from four lanes to eight).
+        const PairRecord& ri = rec[k];
+        const Centre8 i8{_mm512_set1_pd(ri.x),      _mm512_set1_pd(ri.y),
+                         _mm512_set1_pd(ri.u),      _mm512_set1_pd(ri.v),
+                         _mm512_set1_pd(ri.rho),    _mm512_set1_pd(ri.p_over_rho2),
+                         _mm512_set1_pd(ri.inv_rho)};
+        const __m256d zero = _mm256_setzero_pd();
+        Centre4 ci{_mm512_castpd512_pd256(i8.xi),
+                   _mm512_castpd512_pd256(i8.yi),
+                   _mm512_castpd512_pd256(i8.ui),
+                   _mm512_castpd512_pd256(i8.vi),
+                   _mm512_castpd512_pd256(i8.rho_i),
+                   _mm512_castpd512_pd256(i8.p_i),
+                   _mm512_castpd512_pd256(i8.inv_rho_i),
+                   zero,
+                   zero,
+                   zero,
+                   zero};
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
         std::size_t e = 0;
         for (; e + 8 <= count; e += 8)
-            pairStep8<Kernel, kViscosity, kDiffusion, true>(c8, ci, list + e, count - e, places,
+            pairStep8<Kernel, kViscosity, kDiffusion, true>(c8, i8, ci, list + e, count - e, places,
                                                             rec, acc, &sink);
         if (e + 4 < count)
-            pairStep8<Kernel, kViscosity, kDiffusion, false>(c8, ci, list + e, count - e, places,
-                                                             rec, acc, &sink);
+            pairStep8<Kernel, kViscosity, kDiffusion, false>(c8, i8, ci, list + e, count - e,
+                                                             places, rec, acc, &sink);
         else if (e < count)
             pairStep4<Kernel, kViscosity, kDiffusion, false>(c4, ci, list + e, count - e, places,
                                                              rec, acc, &sink);
