@@ -412,26 +412,43 @@ BENCHMARK(BM_RealRunWavemaker)
     ->Iterations(realRunSteps(200));
 
 /// The fluid neighbour list's build alone (the grid's counting sort, then every particle's
-/// search), on the dam break at dx = range(0) um and range(1) threads, at t = range(2) ms: a
-/// moving flow (run there first, after a 0.05 s relaxation), or at t = 0 the loaded lattice, whose
-/// regular pattern of neighbours within reach a branch predictor learns (a moving flow's it
-/// does not). A run rebuilds the list every few steps (run.json's neighbour_builds): the
-/// default dam break (dx = 0.01 m), 1 306 times in 5 889 steps.
+/// search), on the dam break at dx = range(0) um and range(1) threads, at t = range(2) ms: the
+/// moving flow of the default run (no relaxation; startFromCache's cache, as BM_RealRun's), or
+/// at t = 0 the loaded lattice, whose regular pattern of neighbours within reach a branch
+/// predictor learns (a moving flow's it does not). A run rebuilds the list every few steps
+/// (run.json's neighbour_builds): the default dam break (dx = 0.01 m), 1 306 times in 5 889
+/// steps. range(3) = 1: the particles stored in the grid's order first, and each build
+/// preceded by gridOrder, as a Simulation rebuilds (its renumbering left out: the order stays
+/// the same); 0: the particles as they are stored, the grid sorted by the build.
 void BM_NeighbourBuild(benchmark::State& state) {
     omp_set_num_threads(int(state.range(1)));
     const double dx = double(state.range(0)) * 1e-6;
     MovingCase c;
     if (state.range(2) > 0) {
-        c = movingCase("dam_break", double(state.range(2)) * 1e-3,
-                       {"particles.dx=" + std::to_string(dx)});
+        CachedCase cached =
+            cachedCase("dam_break", long(state.range(0)), long(state.range(2)), {"time.relax=0"});
+        c.scene = std::move(cached.scene);
+        c.driver = std::move(cached.driver);
     } else {
         c.scene = std::make_unique<sph::Scene>(damBreakAt(dx));
         c.driver = std::make_unique<sph::run::Driver>(*c.scene);
     }
-    const sph::ParticleSet& s = c->particles();
+    sph::ParticleSet s = c->particles();
     const double h = c->config().h();
     sph::NeighbourList list;
+    const bool ordered = state.range(3) == 1;
+    std::vector<std::uint32_t> order;
+    if (ordered) {
+        list.gridOrder(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 2.0 * h,
+                       sph::kNeighbourSkin * h, c->domain(), nullptr, order);
+        order.resize(s.n_fluid);
+        std::vector<double> spare;
+        sph::renumberParticles(s, order, spare);
+    }
     for (auto _ : state) {
+        if (ordered)
+            list.gridOrder(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 2.0 * h,
+                           sph::kNeighbourSkin * h, c->domain(), nullptr, order);
         list.build(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
                    sph::kNeighbourSkin * h, c->domain());
         benchmark::ClobberMemory();
@@ -442,13 +459,13 @@ void BM_NeighbourBuild(benchmark::State& state) {
     omp_set_num_threads(omp_get_num_procs());
 }
 BENCHMARK(BM_NeighbourBuild)
-    ->ArgsProduct({{10000, 5000}, {1, 2}, {0, 300}})
-    ->ArgNames({"dx_um", "threads", "t_ms"})
+    ->ArgsProduct({{10000, 5000}, {1, 2}, {0, 300}, {0, 1}})
+    ->ArgNames({"dx_um", "threads", "t_ms", "ordered"})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 BENCHMARK(BM_NeighbourBuild)
-    ->ArgsProduct({{500}, {1, 2}, {0}})
-    ->ArgNames({"dx_um", "threads", "t_ms"})
+    ->ArgsProduct({{500}, {1, 2}, {0}, {0, 1}})
+    ->ArgNames({"dx_um", "threads", "t_ms", "ordered"})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 

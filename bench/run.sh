@@ -135,14 +135,14 @@ for b in rows:
 print()
 print("The Verlet list's build alone (BM_NeighbourBuild): t = 0 the loaded lattice, t > 0 the moving flow")
 print()
-print("| dx (m) | threads | t (s) | fluid particles | ms per build | M particles/s |")
-print("|---|---|---|---|---|---|")
+print("| dx (m) | threads | t (s) | grid order first | fluid particles | ms per build | M particles/s |")
+print("|---|---|---|---|---|---|---|")
 for b in builds:
     if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
         continue
     parts = dict(p.split(":") for p in b["run_name"].split("/")[1:] if ":" in p)
     print(f"| {int(parts['dx_um']) * 1e-6:g} | {parts['threads']} | {int(parts['t_ms']) * 1e-3:g} | "
-          f"{b['particles']:.0f} | {b['real_time'] / 1e3:.3g} | {b['particles/s'] / 1e6:.2f} |")
+          f"{'yes' if parts.get('ordered') == '1' else 'no'} | {b['particles']:.0f} | {b['real_time'] / 1e3:.3g} | {b['particles/s'] / 1e6:.2f} |")
 print()
 print("One rate evaluation's phases alone (BM_RatePhases), the moving flow at t = 0.3 s, us an evaluation")
 print()
