@@ -40,23 +40,46 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     start_.assign(ncells + 1, 0);
     // The cells of the particles in the grid, in index order: a grid of a few particles among
     // many (the boundary grids skip the fluid) keeps a few.
+    // Particles stored in an earlier grid's order come in runs of the same cell: a run's count
+    // is added to its cell once (not one increment after another to the same counter).
     cell_of_.clear();
+    std::uint32_t run_cell = 0, run_count = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (skip && skip[i])
             continue;
         const auto c =
             static_cast<std::uint32_t>(static_cast<std::size_t>(cellY(y[i])) * nx_ + cellX(x[i]));
         cell_of_.push_back(c);
-        ++start_[c + 1];
+        if (c != run_cell) {
+            start_[run_cell] += run_count;
+            run_cell = c;
+            run_count = 0;
+        }
+        ++run_count;
     }
-    for (std::size_t c = 0; c < ncells; ++c)
-        start_[c + 1] += start_[c];
+    start_[run_cell] += run_count;
+    // A stable counting sort in place of the offsets: start_[c] the end of cell c, then the
+    // particles placed from the last one back, each cell's end moved down to its start (kept in
+    // `at` while a run of one cell's particles lasts).
+    for (std::size_t c = 1; c < ncells; ++c)
+        start_[c] += start_[c - 1];
+    start_[ncells] = start_[ncells - 1];
     sorted_.resize(start_[ncells]);
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        if (!(skip && skip[i]))
-            sorted_[fill[cell_of_[k++]]++] = static_cast<std::uint32_t>(i);
+    std::size_t k = cell_of_.size();
+    run_cell = 0;
+    std::uint32_t at = start_[0];
+    for (std::size_t i = n; i-- > 0;) {
+        if (skip && skip[i])
+            continue;
+        const std::uint32_t c = cell_of_[--k];
+        if (c != run_cell) {
+            start_[run_cell] = at;
+            run_cell = c;
+            at = start_[c];
+        }
+        sorted_[--at] = static_cast<std::uint32_t>(i);
+    }
+    start_[run_cell] = at;
     if (!key)
         return;
     // Each cell's particles by key: an insertion sort, a few particles a cell and, for particles

@@ -122,18 +122,31 @@ bool canSearchWith(SearchForm form) {
 #endif
 }
 
-std::size_t searchRun(double xi, double yi, std::uint32_t self, const double* xs, const double* ys,
-                      const std::uint32_t* sorted, std::uint32_t begin, std::uint32_t end,
-                      double reach2, std::uint32_t* out, std::size_t c, SearchForm form) {
+namespace {
+
+using SearchFn = std::size_t (*)(double, double, std::uint32_t, const double*, const double*,
+                                 const std::uint32_t*, std::uint32_t, std::uint32_t, double,
+                                 std::uint32_t*, std::size_t);
+
+/// The search searchRun runs for `form` (chosen once for a build's many runs).
+SearchFn searchFor(SearchForm form) {
 #ifdef SPH_SEARCH_AVX2
     if ((form == SearchForm::Widest || form == SearchForm::Avx512) && kHaveAvx512)
-        return searchRunAvx512(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
+        return &searchRunAvx512;
     if ((form == SearchForm::Widest || form == SearchForm::Avx2) && kHaveAvx2)
-        return searchRunAvx2(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
+        return &searchRunAvx2;
 #else
     (void)form;
 #endif
-    return searchRunScalar(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
+    return &searchRunScalar;
+}
+
+} // namespace
+
+std::size_t searchRun(double xi, double yi, std::uint32_t self, const double* xs, const double* ys,
+                      const std::uint32_t* sorted, std::uint32_t begin, std::uint32_t end,
+                      double reach2, std::uint32_t* out, std::size_t c, SearchForm form) {
+    return searchFor(form)(xi, yi, self, xs, ys, sorted, begin, end, reach2, out, c);
 }
 
 bool NeighbourList::update(const double* x, const double* y, std::size_t n,
@@ -214,37 +227,66 @@ void NeighbourList::restore(const State& st, double radius, double skin, const B
 void NeighbourList::build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                           std::size_t skipped, double radius, double skin, const Bounds& box) {
     const double reach = radius + skin, reach2 = reach * reach;
-    if (n_ordered_ == n && n > 0)
-        grid_.renumbered(); // gridOrder's grid, the particles renumbered into its order
+    // Particles renumbered into gridOrder's grid: the grid's order is the index order
+    // (sorted[k] = k for the particles in the grid), so x, y are the build positions in grid
+    // order as they are, and a particle's place is its index.
+    const bool in_order = n_ordered_ == n && n > 0;
+    if (in_order)
+        grid_.renumbered();
     else
         grid_.build(x, y, n, skip, reach, box);
     n_ordered_ = 0;
     const std::uint32_t* sorted = grid_.sorted().data();
-    const auto m = static_cast<std::ptrdiff_t>(grid_.sorted().size());
-    xs_.resize(grid_.sorted().size());
-    ys_.resize(grid_.sorted().size());
-    count_.assign(n, 0);
+    const std::size_t m = grid_.sorted().size();
+    xs_.resize(m);
+    ys_.resize(m);
+    count_.resize(n); // every entry written below
     first_.resize(n);
-    rank_.assign(n, 0);
+    if (in_order)
+        std::vector<std::uint32_t>().swap(rank_); // the identity (see ranks())
+    else
+        rank_.assign(n, 0);
     double* __restrict xs = xs_.data();
     double* __restrict ys = ys_.data();
     std::uint32_t* __restrict rank = rank_.data();
+    // The searches read the positions in grid order: x, y themselves when the particles are in
+    // it, else the copies xs, ys (all of them made before any search).
+    const double* gx = in_order ? x : xs;
+    const double* gy = in_order ? y : ys;
+    const SearchFn search = searchFor(SearchForm::Widest);
+    // One buffer a thread, made before the team starts (no thread waits for another's).
+    const auto max_team = static_cast<std::size_t>(std::max(omp_get_max_threads(), 1));
+    if (parts_.size() < max_team)
+        parts_.resize(max_team);
+    std::size_t team = 1;
     // One search per particle: each thread appends the lists of its own contiguous range of
     // particles to its own buffer, which then stays the storage of those lists. A particle's
     // list is in grid order whatever the thread count, so the sums over it are too.
 #pragma omp parallel
     {
-#pragma omp for schedule(static)
-        for (std::ptrdiff_t kk = 0; kk < m; ++kk) {
-            const auto k = static_cast<std::size_t>(kk);
-            xs[k] = x[sorted[k]];
-            ys[k] = y[sorted[k]];
-            rank[sorted[k]] = static_cast<std::uint32_t>(k);
-        }
         const auto nt = static_cast<std::size_t>(omp_get_num_threads());
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
-#pragma omp single
-        parts_.resize(nt);
+        if (t == 0)
+            team = nt;
+        const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+        if (in_order) {
+            // This thread's own places, which no search reads: no wait for the other threads.
+            for (std::size_t k = begin; k < std::min(end, m); ++k) {
+                xs[k] = x[k];
+                ys[k] = y[k];
+            }
+        } else {
+#pragma omp for schedule(static)
+            for (std::ptrdiff_t kk = 0; kk < static_cast<std::ptrdiff_t>(m); ++kk) {
+                const auto k = static_cast<std::size_t>(kk);
+                xs[k] = x[sorted[k]];
+                ys[k] = y[sorted[k]];
+                rank[sorted[k]] = static_cast<std::uint32_t>(k);
+            }
+        }
+        const auto place = [&](std::size_t i) {
+            return in_order ? static_cast<std::uint32_t>(i) : rank[i];
+        };
         std::vector<std::uint32_t>& part = parts_[t];
         // The buffer is written through a pointer, with room made for a particle's candidates
         // before its search. From the second build on it starts at the last list plus 10 %
@@ -252,7 +294,6 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
         // buffer that is too small, or more than 1.25 times that, is given back before a new
         // one is taken: the buffer is never copied nor held twice (at a million particles the
         // list is 100 MB).
-        const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
         const std::size_t last = part.size();
         std::size_t want = last + last / 10;
         if (last == 0) {
@@ -262,10 +303,10 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
                 if (skip && skip[i])
                     continue;
                 const double xi = x[i], yi = y[i];
-                grid_.forEachForwardRun(xi, yi, rank[i], [&](std::uint32_t b, std::uint32_t e) {
+                grid_.forEachForwardRun(xi, yi, place(i), [&](std::uint32_t b, std::uint32_t e) {
                     if (scratch.size() < e - b + kSearchOverwrite)
                         scratch.resize(e - b + kSearchOverwrite);
-                    want += searchRun(xi, yi, static_cast<std::uint32_t>(i), xs, ys, sorted, b, e,
+                    want += searchRun(xi, yi, static_cast<std::uint32_t>(i), gx, gy, sorted, b, e,
                                       reach2, scratch.data(), 0);
                 });
             }
@@ -277,27 +318,59 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             std::vector<std::uint32_t>().swap(part);
         part.resize(want);
         std::size_t used = 0;
-        for (std::size_t i = begin; i < end; ++i) {
-            if (skip && skip[i])
-                continue;
-            const double xi = x[i], yi = y[i];
-            std::uint32_t* out = part.data() + used;
-            std::size_t c = 0;
-            const auto self = static_cast<std::uint32_t>(i);
-            // (The same test, on the same values, as a search through x, y.)
-            grid_.forEachForwardRun(xi, yi, rank[i], [&](std::uint32_t b, std::uint32_t e) {
-                // Room for every candidate of the run (the first build's count is exact: it
-                // needs no check).
-                static_assert(kSearchOverwrite <= kListPadding);
-                const std::size_t need = used + c + (e - b) + kListPadding;
-                if (last > 0 && need > part.size()) {
-                    part.resize(std::max(part.size() + part.size() / 2, need));
-                    out = part.data() + used;
+        std::uint32_t* out = part.data();
+        std::size_t c = 0;
+        // Particle i's search in the run [b, e) of the grid's order, its list so far c entries
+        // at out.
+        const auto run = [&](std::size_t i, std::uint32_t b, std::uint32_t e) {
+            // Room for every candidate of the run (the first build's count is exact: it needs
+            // no check).
+            static_assert(kSearchOverwrite <= kListPadding);
+            const std::size_t need = used + c + (e - b) + kListPadding;
+            if (last > 0 && need > part.size()) {
+                part.resize(std::max(part.size() + part.size() / 2, need));
+                out = part.data() + used;
+            }
+            c = search(x[i], y[i], static_cast<std::uint32_t>(i), gx, gy, sorted, b, e, reach2, out,
+                       c);
+        };
+        if (in_order) {
+            // Places in index order: the runs of each cell's particles taken once a cell (the
+            // runs forEachForwardRun gives them; the particles after the grid's, skipped, none),
+            // room for both runs' candidates made at once.
+            NeighbourGrid::ForwardRuns cell{0, 0, 0, 0};
+            for (std::size_t i = begin; i < end; ++i) {
+                std::size_t kept = 0;
+                if (i < m) {
+                    if (i >= cell.cell_end)
+                        cell = grid_.forwardRuns(x[i], y[i]);
+                    const auto self = static_cast<std::uint32_t>(i);
+                    const std::size_t need = used + (cell.own_end - self - 1) +
+                                             (cell.next_end - cell.next_begin) + kListPadding;
+                    if (last > 0 && need > part.size())
+                        part.resize(std::max(part.size() + part.size() / 2, need));
+                    std::uint32_t* const at = part.data() + used;
+                    const double xi = x[i], yi = y[i];
+                    kept =
+                        search(xi, yi, self, x, y, sorted, self + 1, cell.own_end, reach2, at, 0);
+                    kept = search(xi, yi, self, x, y, sorted, cell.next_begin, cell.next_end,
+                                  reach2, at, kept);
                 }
-                c = searchRun(xi, yi, self, xs, ys, sorted, b, e, reach2, out, c);
-            });
-            count_[i] = static_cast<std::uint32_t>(c);
-            used += c;
+                count_[i] = static_cast<std::uint32_t>(kept);
+                used += kept;
+            }
+        } else {
+            for (std::size_t i = begin; i < end; ++i) {
+                c = 0;
+                if (!(skip && skip[i])) {
+                    out = part.data() + used;
+                    grid_.forEachForwardRun(
+                        x[i], y[i], rank[i],
+                        [&](std::uint32_t b, std::uint32_t e) { run(i, b, e); });
+                }
+                count_[i] = static_cast<std::uint32_t>(c);
+                used += c;
+            }
         }
         part.resize(used);
         part.insert(part.end(), kListPadding, pad_); // see list(); within the capacity
@@ -307,6 +380,7 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             list += count_[i];
         }
     }
+    parts_.resize(team); // the buffers of a larger team given back
     if (skip)
         skip0_.assign(skip, skip + n);
     else

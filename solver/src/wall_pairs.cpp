@@ -38,6 +38,10 @@ void WallPairs::build(const NeighbourList& fluid, const std::vector<double>& wal
              ++q) {
             const double xw = wall_x[q], yw = wall_y[q];
             const std::size_t candidates = grid.candidateCount(xw, yw);
+            if (candidates == 0) { // most of the walls, away from the water
+                wall_start[q + 1] = 0;
+                continue;
+            }
             if (buf.size() < used + candidates + kSearchOverwrite)
                 buf.resize(std::max(used + candidates + kSearchOverwrite, 2 * buf.size()));
             // The fluid list's search (no particle is the wall particle itself).
@@ -60,25 +64,26 @@ void WallPairs::build(const NeighbourList& fluid, const std::vector<double>& wal
         std::copy_n(chunks_[chunk].begin(), wall_start[last] - wall_start[first],
                     fluid_of.begin() + wall_start[first]);
     }
-    // The same pairs by fluid particle (a counting sort by fluid index, walls taken in order,
-    // so each particle's walls are in ascending q); fluid_start is first each list's insertion
-    // point, then shifted back to its start.
+    // The same pairs by fluid particle (a stable counting sort by fluid index, so each
+    // particle's walls are in ascending q): fluid_start[f] is first f's count, then the end of
+    // its list (the particles with a pair noted on the way), then, the pairs placed from the
+    // last one back, its start.
     fluid_start.assign(nf + 1, 0);
     for (const std::uint32_t f : fluid_of)
-        ++fluid_start[f + 1];
-    for (std::size_t f = 0; f < nf; ++f)
-        fluid_start[f + 1] += fluid_start[f];
-    wall_of.resize(fluid_of.size());
-    for (std::size_t q = 0; q < nq; ++q)
-        for (std::uint32_t e = wall_start[q]; e < wall_start[q + 1]; ++e)
-            wall_of[fluid_start[fluid_of[e]]++] = static_cast<std::uint32_t>(q);
-    for (std::size_t f = nf; f > 0; --f)
-        fluid_start[f] = fluid_start[f - 1];
-    fluid_start[0] = 0;
+        ++fluid_start[f];
     near_fluid.clear();
-    for (std::size_t f = 0; f < nf; ++f)
-        if (fluid_start[f + 1] > fluid_start[f])
+    std::uint32_t total = 0;
+    for (std::size_t f = 0; f < nf; ++f) {
+        if (fluid_start[f] > 0)
             near_fluid.push_back(static_cast<std::uint32_t>(f));
+        total += fluid_start[f];
+        fluid_start[f] = total;
+    }
+    fluid_start[nf] = total;
+    wall_of.resize(fluid_of.size());
+    for (std::size_t q = nq; q-- > 0;)
+        for (std::uint32_t e = wall_start[q + 1]; e-- > wall_start[q];)
+            wall_of[--fluid_start[fluid_of[e]]] = static_cast<std::uint32_t>(q);
 }
 
 } // namespace sph

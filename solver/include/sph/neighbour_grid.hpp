@@ -79,6 +79,26 @@ public:
             f(start(next + x_lo), start(next + x_hi + 1));
         }
     }
+    /// What forEachForwardRun gives every particle of one cell: the cell's particles are
+    /// sorted()[begin(cell) .. cell_end), and a particle at place k of them has the runs [k + 1,
+    /// own_end) and [next_begin, next_end) (empty when the cell is in the top row). A loop over
+    /// the grid's order takes it once a cell instead of twice a particle.
+    struct ForwardRuns {
+        std::uint32_t cell_end, own_end, next_begin, next_end;
+    };
+    /// forEachForwardRun's runs for the cell of (px, py), a particle's position in the grid.
+    ForwardRuns forwardRuns(double px, double py) const {
+        const int cx = cellX(px), cy = cellY(py);
+        const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
+        const std::size_t row = static_cast<std::size_t>(cy) * nx_;
+        ForwardRuns r{start(row + cx + 1), start(row + x_hi + 1), 0, 0};
+        if (cy + 1 < ny_) {
+            const std::size_t next = row + nx_;
+            r.next_begin = start(next + x_lo);
+            r.next_end = start(next + x_hi + 1);
+        }
+        return r;
+    }
     /// How many candidates forEachCandidate(px, py, f) visits: the room a search around the
     /// point needs.
     std::size_t candidateCount(double px, double py) const {
@@ -101,20 +121,17 @@ public:
     std::uint32_t rowBegin(int row) const { return start(static_cast<std::size_t>(row) * nx_); }
 
 private:
-    int cellX(double px) const {
-        // NaN compares false both ways and lands in cell 0: the guards report it after the step.
-        const double c = std::floor((px - x0_) * inv_cell_);
-        if (!(c > 0.0))
+    // The cell floor((p - origin) / cell) clamped to [0, cells - 1], without the floor: below
+    // 1 the cell is 0 and from there on the floor is the truncation, and floor(v) < k for an
+    // integer k where v < k. NaN compares false both ways and lands in cell 0: the guards report
+    // it after the step.
+    static int cellOf(double v, int cells) {
+        if (!(v >= 1.0))
             return 0;
-        return c < double(nx_ - 1) ? static_cast<int>(c) : nx_ - 1;
+        return v < double(cells - 1) ? static_cast<int>(v) : cells - 1;
     }
-    int cellY(double py) const {
-        // NaN compares false both ways and lands in cell 0: the guards report it after the step.
-        const double c = std::floor((py - y0_) * inv_cell_);
-        if (!(c > 0.0))
-            return 0;
-        return c < double(ny_ - 1) ? static_cast<int>(c) : ny_ - 1;
-    }
+    int cellX(double px) const { return cellOf((px - x0_) * inv_cell_, nx_); }
+    int cellY(double py) const { return cellOf((py - y0_) * inv_cell_, ny_); }
 
     /// The offset into sorted_ of cell c's first particle (c = ncells: the end).
     std::uint32_t start(std::size_t c) const {

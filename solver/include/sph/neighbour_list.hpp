@@ -75,7 +75,8 @@ public:
     const std::uint32_t* list(std::size_t i) const { return first_[i]; }
     std::size_t count(std::size_t i) const { return count_[i]; }
     /// Each particle's place in the grid's order at the last build: grid().sorted()[ranks()[i]]
-    /// = i for a particle in the grid, 0 for a skipped one.
+    /// = i for a particle in the grid, 0 for a skipped one. Empty after a build of particles
+    /// renumbered into gridOrder's order, where a particle's place is its index.
     const std::vector<std::uint32_t>& ranks() const { return rank_; }
 
     /// Every particle's neighbours both ways: those before it in the grid's order, then its
