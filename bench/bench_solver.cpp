@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <omp.h>
 #include <string>
 #include <utility>
@@ -418,8 +419,9 @@ BENCHMARK(BM_RealRunWavemaker)
 /// predictor learns (a moving flow's it does not). A run rebuilds the list every few steps
 /// (run.json's neighbour_builds): the default dam break (dx = 0.01 m), 1 306 times in 5 889
 /// steps. range(3) = 1: the particles stored in the grid's order first, and each build
-/// preceded by gridOrder, as a Simulation rebuilds (its renumbering left out: the order stays
-/// the same); 0: the particles as they are stored, the grid sorted by the build.
+/// preceded by gridOrder with their ids as the key, as a Simulation rebuilds (its renumbering
+/// left out: the order stays the same); 0: the particles as they are stored, the grid sorted
+/// by the build.
 void BM_NeighbourBuild(benchmark::State& state) {
     omp_set_num_threads(int(state.range(1)));
     const double dx = double(state.range(0)) * 1e-6;
@@ -437,18 +439,22 @@ void BM_NeighbourBuild(benchmark::State& state) {
     const double h = c->config().h();
     sph::NeighbourList list;
     const bool ordered = state.range(3) == 1;
-    std::vector<std::uint32_t> order;
+    // The particles' ids, which order each cell as a Simulation's do: their indices as stored,
+    // then carried through the renumbering.
+    std::vector<std::uint32_t> order, ids(s.n_fluid);
+    std::iota(ids.begin(), ids.end(), 0u);
     if (ordered) {
         list.gridOrder(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 2.0 * h,
-                       sph::kNeighbourSkin * h, c->domain(), nullptr, order);
+                       sph::kNeighbourSkin * h, c->domain(), ids.data(), order);
         order.resize(s.n_fluid);
         std::vector<double> spare;
         sph::renumberParticles(s, order, spare);
+        ids = order;
     }
     for (auto _ : state) {
         if (ordered)
             list.gridOrder(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 2.0 * h,
-                           sph::kNeighbourSkin * h, c->domain(), nullptr, order);
+                           sph::kNeighbourSkin * h, c->domain(), ids.data(), order);
         list.build(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 0, 2.0 * h,
                    sph::kNeighbourSkin * h, c->domain());
         benchmark::ClobberMemory();

@@ -39,25 +39,35 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     dense_.clear();
     start_.assign(ncells + 1, 0);
     // The cells of the particles in the grid, in index order: a grid of a few particles among
-    // many (the boundary grids skip the fluid) keeps a few.
-    // Particles stored in an earlier grid's order come in runs of the same cell: a run's count
-    // is added to its cell once (not one increment after another to the same counter).
-    cell_of_.clear();
+    // many (the boundary grids skip the fluid) keeps a few. Particles stored in an earlier
+    // grid's order come in runs of the same cell: a run's count is added to its cell once (not
+    // one increment after another to the same counter).
+    std::size_t in_grid = n;
+    if (skip)
+        for (std::size_t i = 0; i < n; ++i)
+            in_grid -= skip[i] != 0;
+    cell_of_.resize(in_grid);
+    std::uint32_t* const cell_of = cell_of_.data();
+    std::uint32_t* const counts = start_.data();
+    const double x0 = x0_, y0 = y0_, inv_cell = inv_cell_;
+    const int nx = nx_, ny = ny_;
     std::uint32_t run_cell = 0, run_count = 0;
+    std::size_t k = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (skip && skip[i])
             continue;
-        const auto c =
-            static_cast<std::uint32_t>(static_cast<std::size_t>(cellY(y[i])) * nx_ + cellX(x[i]));
-        cell_of_.push_back(c);
+        const auto c = static_cast<std::uint32_t>(
+            static_cast<std::size_t>(cellOf((y[i] - y0) * inv_cell, ny)) * nx +
+            cellOf((x[i] - x0) * inv_cell, nx));
+        cell_of[k++] = c;
         if (c != run_cell) {
-            start_[run_cell] += run_count;
+            counts[run_cell] += run_count;
             run_cell = c;
             run_count = 0;
         }
         ++run_count;
     }
-    start_[run_cell] += run_count;
+    counts[run_cell] += run_count;
     // A stable counting sort in place of the offsets: start_[c] the end of cell c, then the
     // particles placed from the last one back, each cell's end moved down to its start (kept in
     // `at` while a run of one cell's particles lasts).
@@ -65,13 +75,12 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
         start_[c] += start_[c - 1];
     start_[ncells] = start_[ncells - 1];
     sorted_.resize(start_[ncells]);
-    std::size_t k = cell_of_.size();
     run_cell = 0;
     std::uint32_t at = start_[0];
     for (std::size_t i = n; i-- > 0;) {
         if (skip && skip[i])
             continue;
-        const std::uint32_t c = cell_of_[--k];
+        const std::uint32_t c = cell_of[--k];
         if (c != run_cell) {
             start_[run_cell] = at;
             run_cell = c;
