@@ -5,6 +5,7 @@
 #include "sph/physics.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -263,6 +264,38 @@ wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel
     }
 }
 
+/// Where thread t's share of the near-wall particles (pairs.near_fluid) starts, of nt shares
+/// (nt for the end): equal shares of their work, counted as their wall pairs and
+/// kNearParticleWork for each particle (its boundary force's search and its own loads), each
+/// particle's pair count the difference of successive fluid_start offsets, so that the share's
+/// start is a binary search. Which thread does a particle changes no result.
+std::size_t nearShareStart(const WallPairs& pairs, std::size_t t, std::size_t nt) {
+    constexpr std::size_t kNearParticleWork = 4;
+    const std::vector<std::uint32_t>& near = pairs.near_fluid;
+    const std::size_t n = near.size();
+    if (t == 0 || n == 0)
+        return 0;
+    if (t >= nt)
+        return n;
+    // Work before near[k]: the particles before it in the fluid order that have no pairs add
+    // nothing to fluid_start.
+    const auto before = [&](std::size_t k) {
+        return static_cast<std::size_t>(pairs.fluid_start[near[k]]) + kNearParticleWork * k;
+    };
+    const std::size_t total =
+        static_cast<std::size_t>(pairs.fluid_start.back()) + kNearParticleWork * n;
+    const std::size_t target = total * t / nt;
+    std::size_t lo = 0, hi = n; // the first k with before(k) >= target, in [lo, hi]
+    while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (before(mid) < target)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 /// The boundary forces (boundaryRange) and, when `pairs` is given (the wall pressure on), the
 /// wall terms (wallRange) on every fluid particle, in one pass over each thread's range of
 /// particles: the range's boundary forces, then its wall terms, added in that order as two
@@ -277,24 +310,30 @@ double boundaryAndWallForcesFor(const ParticleSet& s, const SolverConfig& cfg,
                                 const RateEvaluator::WallArrays& walls, Rates& out) {
     const Kernel k(cfg.h());
     const double support2 = k.support() * k.support();
+    const auto range = [&](std::size_t begin, std::size_t end, const std::uint32_t* which) {
+        const double dmin2 =
+            boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
+        if (pairs)
+            wallRange<Kernel, kMoving>(begin, end, s, k, support2, *pairs, pressure, walls, which,
+                                       out);
+        return dmin2;
+    };
+    if (!(near_only && pairs))
+        return minOverRanges(
+            s.n_fluid,
+            [&](std::size_t begin, std::size_t end) { return range(begin, end, nullptr); }, 0);
     // Near the walls only: the rest have no boundary particle within r0 nor a wall in their
     // support. One contiguous share of them per thread: they are bunched (the floor's rows are
     // the first particles), so shares of all the fluid would leave one thread most of the work,
-    // while equal shares of the near-wall ones are as even as their pair counts (and cheaper
-    // than small chunks handed to the next free thread: docs/PERFORMANCE.md, "Work sharing").
-    const std::uint32_t* which = near_only && pairs ? pairs->near_fluid.data() : nullptr;
-    const std::size_t n = which ? pairs->near_fluid.size() : s.n_fluid;
-    return minOverRanges(
-        n,
-        [&](std::size_t begin, std::size_t end) {
-            const double dmin2 =
-                boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
-            if (pairs)
-                wallRange<Kernel, kMoving>(begin, end, s, k, support2, *pairs, pressure, walls,
-                                           which, out);
-            return dmin2;
-        },
-        0);
+    // while shares of the near-wall ones by their pairs (nearShareStart) are about as even as
+    // the work, and cheaper than small chunks handed to the next free thread
+    // (docs/PERFORMANCE.md, "Work sharing").
+    std::atomic<double> dmin2{std::numeric_limits<double>::infinity()};
+    detail::team(true, [&](std::size_t t, std::size_t nt) {
+        atomicMin(dmin2, range(nearShareStart(*pairs, t, nt), nearShareStart(*pairs, t + 1, nt),
+                               pairs->near_fluid.data()));
+    });
+    return dmin2.load();
 }
 
 /// boundaryAndWallForces for moving walls: the same passes with the walls' velocities.
