@@ -4,6 +4,7 @@
 #include "run_lock.hpp"
 
 #include "sph/error.hpp"
+#include "sph/parallel.hpp"
 #include "sph/run/run_directory.hpp"
 #include "sph/run/sweep.hpp"
 #include "subprocess.hpp"
@@ -35,7 +36,7 @@ using Clock = std::chrono::steady_clock;
 // its own, so that a terminal's Ctrl-C reaches them once, through here): the first stops them
 // at the end of a step with a checkpoint, as `run` does, and the sweep starts no more; a second
 // stops them, and the sweep, at once.
-constexpr std::size_t kMaxChildren = 1024; // --jobs' limit
+constexpr auto kMaxChildren = static_cast<std::size_t>(sph::kMaxTeamSize); // --jobs' limit
 std::atomic<pid_t> g_children[kMaxChildren];
 volatile std::sig_atomic_t g_sweep_signal = 0;
 
@@ -293,13 +294,13 @@ int sweepCommand(const SweepOptions& opt) {
     if (opt.case_file.empty())
         throw InputError("sweep needs a case file (or --collect DIR), e.g. sphmovie sweep "
                          "cases/dam_break.toml --vary particles.dx=0.02,0.01 -o out/sweep");
-    if (opt.threads < 0 || opt.threads > 1024)
-        throw InputError(
-            fmt::format("sweep --threads {}: give 1 to 1024 OpenMP threads per run", opt.threads));
-    if (opt.jobs < 0 || opt.jobs > 1024)
-        throw InputError(fmt::format("sweep --jobs {}: give 1 to 1024 runs at once (0: cores / "
+    if (opt.threads < 0 || opt.threads > sph::kMaxTeamSize)
+        throw InputError(fmt::format("sweep --threads {}: give 1 to {} OpenMP threads per run",
+                                     opt.threads, sph::kMaxTeamSize));
+    if (opt.jobs < 0 || opt.jobs > sph::kMaxTeamSize)
+        throw InputError(fmt::format("sweep --jobs {}: give 1 to {} runs at once (0: cores / "
                                      "threads per run)",
-                                     opt.jobs));
+                                     opt.jobs, sph::kMaxTeamSize));
     run::SweepPlan plan;
     plan.case_file = opt.case_file;
     plan.sets = opt.sets;

@@ -577,8 +577,8 @@ fluidRowAvx512(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* 
     RecordSums sink{}; // where the padding's lanes add their terms
     for (std::uint32_t k = k_begin; k < k_end; ++k) {
         const std::size_t i = kIdentity ? k : sorted[k];
-        // i's values broadcast once to eight lanes, the four-pair step taking their low halves
-        // (no second copy of each in registers, no broadcasts from four lanes to eight).
+        // i's values broadcast once to eight lanes: one copy in registers, whose low halves
+        // the four-pair step at the list's end takes.
         const PairRecord& ri = rec[k];
         const Centre8 i8{_mm512_set1_pd(ri.x),      _mm512_set1_pd(ri.y),
                          _mm512_set1_pd(ri.u),      _mm512_set1_pd(ri.v),

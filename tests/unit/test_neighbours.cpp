@@ -4,8 +4,10 @@
 #include "sph/wall_pairs.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <gtest/gtest.h>
+#include <limits>
 #include <omp.h>
 #include <random>
 #include <set>
@@ -118,6 +120,27 @@ std::vector<std::uint32_t> orderOf(const sph::NeighbourGrid& g) {
     return out;
 }
 
+/// n particles at uniform random positions within `spread`, each skipped with probability
+/// p_skip, and distinct keys 0 .. n-1 in random order.
+struct Cloud {
+    std::vector<double> x, y;
+    std::vector<std::uint32_t> key;
+    std::vector<std::uint8_t> skip;
+};
+Cloud randomCloud(std::mt19937& rng, std::size_t n, const sph::Bounds& spread, double p_skip) {
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    Cloud c{std::vector<double>(n), std::vector<double>(n), std::vector<std::uint32_t>(n),
+            std::vector<std::uint8_t>(n)};
+    for (std::size_t i = 0; i < n; ++i) {
+        c.x[i] = spread.xmin + spread.width() * u01(rng);
+        c.y[i] = spread.ymin + spread.height() * u01(rng);
+        c.key[i] = static_cast<std::uint32_t>(i);
+        c.skip[i] = u01(rng) < p_skip;
+    }
+    std::shuffle(c.key.begin(), c.key.end(), rng);
+    return c;
+}
+
 TEST(NeighbourGrid, TheOrderIsTheSameOnEveryTeamSize) {
     // Reference: the build on one thread (the serial counting sort). A team sorts by its own
     // counts when its particles' cells span few cells (particles numbered in grid order, or
@@ -126,18 +149,8 @@ TEST(NeighbourGrid, TheOrderIsTheSameOnEveryTeamSize) {
     // particles, on teams of 2 to 4 (more threads than cores: the order may not depend on
     // which thread runs when).
     std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u01(0.0, 1.0);
     const std::size_t n = 5000;
-    std::vector<double> x(n), y(n);
-    std::vector<std::uint32_t> key(n);
-    std::vector<std::uint8_t> skip(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        x[i] = u01(rng);
-        y[i] = 0.6 * u01(rng);
-        key[i] = static_cast<std::uint32_t>(i);
-        skip[i] = u01(rng) < 0.1;
-    }
-    std::shuffle(key.begin(), key.end(), rng);
+    auto [x, y, key, skip] = randomCloud(rng, n, {0.0, 0.0, 1.0, 0.6}, 0.1);
     sph::NeighbourGrid by_cell;
     by_cell.build(x.data(), y.data(), n, nullptr, 0.03, {0, 0, 1, 0.6});
     std::vector<double> gx(n), gy(n); // the same particles numbered in grid order
@@ -458,4 +471,53 @@ TEST(NeighbourList, SearchRunVectorFormMatchesOneAtATime) {
                     ASSERT_EQ(out[e], kSentinel) << "length " << len << ": written past the bound";
             }
         }
+}
+
+TEST(NeighbourList, BuildOfParticlesInGridOrderIsTheListOfAPlainBuild) {
+    // Reference: a plain build (the grid sorted from the positions, the ranks made) of the same
+    // renumbered particles. The build after gridOrder takes the grid as it stands, makes no
+    // ranks and searches x, y themselves: each particle's list must be the same entries in the
+    // same order, on every team size, with skipped particles and with particles outside the box
+    // (clamped to its edge cells) and at non-finite positions (skipped, as a lost particle is).
+    std::mt19937 rng(11);
+    const std::size_t n = 4000;
+    auto [x, y, key, skip] = randomCloud(rng, n, {-0.05, -0.05, 1.05, 0.65}, 0.05);
+    x[3] = std::numeric_limits<double>::quiet_NaN();
+    y[5] = std::numeric_limits<double>::infinity();
+    skip[3] = skip[5] = 1;
+    const std::size_t skipped = static_cast<std::size_t>(std::count(skip.begin(), skip.end(), 1));
+    const sph::Bounds box{0.0, 0.0, 1.0, 0.6};
+    const double radius = 0.02, skin = 0.004;
+    const int threads_before = omp_get_max_threads();
+    for (const int team : {1, 2, 3}) {
+        omp_set_num_threads(team);
+        sph::NeighbourList ordered;
+        std::vector<std::uint32_t> order;
+        ordered.gridOrder(x.data(), y.data(), n, skip.data(), radius, skin, box, key.data(), order);
+        ASSERT_EQ(order.size(), n);
+        std::vector<double> xo(n), yo(n);
+        std::vector<std::uint8_t> so(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            xo[k] = x[order[k]];
+            yo[k] = y[order[k]];
+            so[k] = skip[order[k]];
+        }
+        ordered.build(xo.data(), yo.data(), n, so.data(), skipped, radius, skin, box);
+        EXPECT_TRUE(ordered.ranks().empty()) << "team " << team;
+        sph::NeighbourList plain;
+        plain.build(xo.data(), yo.data(), n, so.data(), skipped, radius, skin, box);
+        ASSERT_EQ(plain.ranks().size(), n);
+        ASSERT_EQ(ordered.grid().sorted(), plain.grid().sorted()) << "team " << team;
+        std::size_t entries = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(ordered.count(i), plain.count(i)) << "particle " << i << ", team " << team;
+            for (std::size_t e = 0; e < plain.count(i); ++e)
+                ASSERT_EQ(ordered.list(i)[e], plain.list(i)[e])
+                    << "particle " << i << " entry " << e << ", team " << team;
+            entries += plain.count(i);
+        }
+        // About 9 particles within reach of each at this density, half of them forward.
+        EXPECT_GT(entries, 3 * (n - skipped)) << "the lists are not empty";
+    }
+    omp_set_num_threads(threads_before);
 }

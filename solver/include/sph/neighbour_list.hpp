@@ -144,7 +144,9 @@ private:
     std::vector<std::vector<std::uint32_t>> parts_;
     std::vector<const std::uint32_t*> first_;
     std::vector<std::uint32_t> count_;
-    /// The particles' places in the grid's order at the last build (rank_[sorted()[k]] = k).
+    /// The particles' places in the grid's order at the last build (rank_[sorted()[k]] = k);
+    /// empty after a build of particles renumbered into gridOrder's order (a place is then the
+    /// particle's index).
     std::vector<std::uint32_t> rank_;
     /// The positions at the last build, in grid order (xs_[k] = x[grid_.sorted()[k]]): the
     /// build's searches read them as runs of consecutive values, and update() compares them
