@@ -481,6 +481,27 @@ __attribute__((target(SPH_AVX512), always_inline)) inline void addHigh(RecordSum
 struct Centre8 {
     __m512d xi, yi, ui, vi, rho_i, p_i, inv_rho_i;
 };
+__attribute__((target(SPH_AVX512), always_inline)) inline Centre8 centre8(const PairRecord& ri) {
+    return {_mm512_set1_pd(ri.x),      _mm512_set1_pd(ri.y),   _mm512_set1_pd(ri.u),
+            _mm512_set1_pd(ri.v),      _mm512_set1_pd(ri.rho), _mm512_set1_pd(ri.p_over_rho2),
+            _mm512_set1_pd(ri.inv_rho)};
+}
+/// centre4() of the same particle from its eight copies: their low halves (one copy of each
+/// value in registers), the sums zero.
+__attribute__((target(SPH_AVX512), always_inline)) inline Centre4 centre4(const Centre8& i8) {
+    const __m256d zero = _mm256_setzero_pd();
+    return {_mm512_castpd512_pd256(i8.xi),
+            _mm512_castpd512_pd256(i8.yi),
+            _mm512_castpd512_pd256(i8.ui),
+            _mm512_castpd512_pd256(i8.vi),
+            _mm512_castpd512_pd256(i8.rho_i),
+            _mm512_castpd512_pd256(i8.p_i),
+            _mm512_castpd512_pd256(i8.inv_rho_i),
+            zero,
+            zero,
+            zero,
+            zero};
+}
 
 /// pairStep4 for the eight neighbours j[0 .. 8), `lanes` (> 4; >= 8 when kFull) of them in the
 /// list, i's values from `i8`; i's partial sums take the low half's terms, then the high
@@ -577,25 +598,10 @@ fluidRowAvx512(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* 
     RecordSums sink{}; // where the padding's lanes add their terms
     for (std::uint32_t k = k_begin; k < k_end; ++k) {
         const std::size_t i = kIdentity ? k : sorted[k];
-        // i's values broadcast once to eight lanes: one copy in registers, whose low halves
-        // the four-pair step at the list's end takes.
-        const PairRecord& ri = rec[k];
-        const Centre8 i8{_mm512_set1_pd(ri.x),      _mm512_set1_pd(ri.y),
-                         _mm512_set1_pd(ri.u),      _mm512_set1_pd(ri.v),
-                         _mm512_set1_pd(ri.rho),    _mm512_set1_pd(ri.p_over_rho2),
-                         _mm512_set1_pd(ri.inv_rho)};
-        const __m256d zero = _mm256_setzero_pd();
-        Centre4 ci{_mm512_castpd512_pd256(i8.xi),
-                   _mm512_castpd512_pd256(i8.yi),
-                   _mm512_castpd512_pd256(i8.ui),
-                   _mm512_castpd512_pd256(i8.vi),
-                   _mm512_castpd512_pd256(i8.rho_i),
-                   _mm512_castpd512_pd256(i8.p_i),
-                   _mm512_castpd512_pd256(i8.inv_rho_i),
-                   zero,
-                   zero,
-                   zero,
-                   zero};
+        // i's values broadcast once to eight lanes, whose low halves the four-pair step at the
+        // list's end takes.
+        const Centre8 i8 = centre8(rec[k]);
+        Centre4 ci = centre4(i8);
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
         std::size_t e = 0;
