@@ -70,14 +70,10 @@ public:
     /// before it, so each pair is in one run of one of the two.
     template <class F>
     void forEachForwardRun(double px, double py, std::uint32_t rank, F&& f) const {
-        const int cx = cellX(px), cy = cellY(py);
-        const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
-        const std::size_t row = static_cast<std::size_t>(cy) * nx_;
-        f(rank + 1, start(row + x_hi + 1));
-        if (cy + 1 < ny_) {
-            const std::size_t next = row + nx_;
-            f(start(next + x_lo), start(next + x_hi + 1));
-        }
+        const ForwardRuns r = forwardRuns(px, py);
+        f(rank + 1, r.own_end);
+        if (r.next_begin != r.next_end)
+            f(r.next_begin, r.next_end);
     }
     /// What forEachForwardRun gives every particle of one cell: the cell's particles are
     /// sorted()[begin(cell) .. cell_end), and a particle at place k of them has the runs [k + 1,
