@@ -5,7 +5,6 @@
 #include "sph/physics.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -328,12 +327,13 @@ double boundaryAndWallForcesFor(const ParticleSet& s, const SolverConfig& cfg,
     // while shares of the near-wall ones by their pairs (nearShareStart) are about as even as
     // the work, and cheaper than small chunks handed to the next free thread
     // (docs/PERFORMANCE.md, "Work sharing").
-    std::atomic<double> dmin2{std::numeric_limits<double>::infinity()};
-    detail::team(true, [&](std::size_t t, std::size_t nt) {
-        atomicMin(dmin2, range(nearShareStart(*pairs, t, nt), nearShareStart(*pairs, t + 1, nt),
-                               pairs->near_fluid.data()));
-    });
-    return dmin2.load();
+    return reduceOverShares(
+        true, [&](std::size_t t, std::size_t nt) { return nearShareStart(*pairs, t, nt); },
+        std::numeric_limits<double>::infinity(),
+        [&](std::size_t begin, std::size_t end) {
+            return range(begin, end, pairs->near_fluid.data());
+        },
+        [](double a, double b) { return std::min(a, b); });
 }
 
 /// boundaryAndWallForces for moving walls: the same passes with the walls' velocities.

@@ -117,6 +117,20 @@ void forRanges(std::size_t n, F&& f, std::ptrdiff_t min_particles = kParallelMin
                  [&](std::size_t t, std::size_t nt) { f(n * t / nt, n * (t + 1) / nt); });
 }
 
+/// reduceOverRanges with the threads' ranges given by `share`: thread t of nt takes
+/// [share(t, nt), share(t + 1, nt)), with share(0, nt) the first item and share(nt, nt) the
+/// end, for work that is not spread evenly over the items (one team when `parallel`).
+template <class T, class S, class F, class C>
+T reduceOverShares(bool parallel, S&& share, T identity, F&& f, C&& combine) {
+    T result = identity;
+    detail::team(parallel, [&](std::size_t t, std::size_t nt) {
+        const T mine = f(share(t, nt), share(t + 1, nt));
+#pragma omp critical(sph_reduce_over_ranges)
+        result = combine(result, mine);
+    });
+    return result;
+}
+
 /// forRanges for an f that returns a T: the values of the threads' ranges combined by
 /// `combine(a, b)` (`identity` for none). For a combination such as a minimum or a maximum,
 /// whose result does not depend on how the values are grouped, the result is the same whatever
@@ -124,14 +138,10 @@ void forRanges(std::size_t n, F&& f, std::ptrdiff_t min_particles = kParallelMin
 template <class T, class F, class C>
 T reduceOverRanges(std::size_t n, T identity, F&& f, C&& combine,
                    std::ptrdiff_t min_particles = kParallelMinParticles) {
-    T result = identity;
-    detail::team(static_cast<std::ptrdiff_t>(n) >= min_particles,
-                 [&](std::size_t t, std::size_t nt) {
-                     const T mine = f(n * t / nt, n * (t + 1) / nt);
-#pragma omp critical(sph_reduce_over_ranges)
-                     result = combine(result, mine);
-                 });
-    return result;
+    return reduceOverShares(
+        static_cast<std::ptrdiff_t>(n) >= min_particles,
+        [n](std::size_t t, std::size_t nt) { return n * t / nt; }, identity, std::forward<F>(f),
+        std::forward<C>(combine));
 }
 
 /// forRanges for an f that returns a double: the smallest value any thread's range returned
