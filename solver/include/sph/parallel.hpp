@@ -155,12 +155,15 @@ double minOverRanges(std::size_t n, F&& f, std::ptrdiff_t min_particles = kParal
 
 } // namespace sph
 
-// Loop bodies compiled twice on x86-64 with GCC: for any x86-64 and for AVX2 (chosen at run time
-// by the CPU, through an ifunc). Floating-point contraction is off for the whole library
-// (solver/CMakeLists.txt), so AVX2 only changes the encoding (three-operand VEX instructions,
-// wider vectors, no FMA): both give the same bits, on every CPU.
+// Loop bodies compiled three times on x86-64 with GCC: for any x86-64, for AVX2 and for x86-64-v4
+// (AVX-512 F/BW/CD/DQ/VL), chosen at run time by the CPU through an ifunc. Floating-point
+// contraction is off for the whole library (solver/CMakeLists.txt), so a wider ISA only changes
+// the encoding (three-operand VEX or EVEX instructions, wider vectors, masked tails, no FMA): all
+// three give the same bits, on every CPU. The clones are the integrator's stages, the guards'
+// scan and the step's maxima, the boundary force and the wall terms' blocks, and the portable
+// pair loop (the AVX2 and AVX-512 pair loops and the list's search are written with intrinsics).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SPH_NO_ISA_CLONES)
-#define SPH_ISA_CLONES __attribute__((target_clones("avx2", "default")))
+#define SPH_ISA_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #else
 #define SPH_ISA_CLONES
 #endif
