@@ -5,11 +5,13 @@
 # it; pass --fixed-threads after THREADS to pin the team). Prints each run's wall seconds, steps
 # and the steps by team size from its run.json, each pair's ratio OLD / NEW and the load
 # average, then the medians. On a shared or noisy machine only the pairwise ratios compare.
+# bench/host_probe.sh's line (the machine's state, from build/) comes before the first pair and
+# after each pair, so that each pair's state can be read beside it.
 # Usage: bench/ab.sh OLD_SPHMOVIE NEW_SPHMOVIE [PAIRS=5] [DX=0.005] [THREADS=2] [extra run args]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ $# -lt 2 ]; then
-    sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
 fi
 OLD=$1 NEW=$2 PAIRS=${3:-5} DX=${4:-0.005} THREADS=${5:-2}
@@ -27,6 +29,7 @@ args=(run cases/dam_break.toml --set particles.dx="$DX" --set time.relax=0
     --set output.movie=false --set output.figure=false --set output.vtk=false
     --set 'output.times=[]' --set output.checkpoint_interval=0 -j "$THREADS" -q "$@")
 echo "# bench/ab.sh: dam break dx = $DX, -j $THREADS $*, $PAIRS pairs, $(date -u +%FT%TZ)"
+bench/host_probe.sh build
 walls_old=() walls_new=()
 for p in $(seq "$PAIRS"); do
     for side in old new; do
@@ -50,6 +53,7 @@ print(f'pair {sys.argv[2]} {sys.argv[3]}: {d[\"wall_s\"]:.3f} s, {d[\"steps\"]} 
     done
     echo "pair $p: ratio old / new $(python3 -c "print(f'{${walls_old[-1]} / $w:.3f}')")," \
         "load average $(cut -d' ' -f1-3 /proc/loadavg)"
+    bench/host_probe.sh build
 done
 python3 - "${walls_old[*]}" "${walls_new[*]}" <<'EOF'
 import statistics, sys

@@ -12,7 +12,8 @@
 # Each pair is one DualSPHysics run, then one sphmovie run; the ratio of a pair is sphmovie's
 # wall time over DualSPHysics'. Printed: each time (wall, and CPU of all threads), the ratios and
 # their median, the median ratio a step (the codes' step-size rules differ), both codes' particle
-# and step counts, and the load average at the start and after each pair.
+# and step counts, and the load average at the start and after each pair, with
+# bench/host_probe.sh's line (the machine's state) before the first pair and after each pair.
 # Both processes run with the same libgomp wait policy: GOMP_SPINCOUNT=5000, the value sphmovie
 # sets for itself (docs/PERFORMANCE.md "Threads at barriers"), unless GOMP_SPINCOUNT or
 # OMP_WAIT_POLICY is already set.
@@ -98,6 +99,7 @@ wall() {
 echo "# sphmovie $(git rev-parse --short HEAD 2>/dev/null || echo '?') against DualSPHysics in $DSPH," \
     "$(date -u '+%Y-%m-%d %H:%M UTC'), $PAIRS pairs a dx, $THREADS threads, GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-unset}" \
     "OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-unset}, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+bench/host_probe.sh build
 for dx in "${DXS[@]}"; do
     dir=$work/dx$dx
     mkdir -p "$dir"
@@ -136,6 +138,7 @@ for dx in "${DXS[@]}"; do
         sph_s+=("$w") sph_cpu+=("$(awk "BEGIN{print $u + $s}")")
         echo "dx = $dx pair $p: DualSPHysics ${dsph_s[-1]} s (CPU ${dsph_cpu[-1]} s), sphmovie" \
             "${sph_s[-1]} s (CPU ${sph_cpu[-1]} s), load average $(cut -d' ' -f1-3 /proc/loadavg)"
+        bench/host_probe.sh build
     done
     # The summary at the end of DualSPHysics' log (Run.out).
     dsph_steps=$(sed -nE 's/^Steps of simulation\.*: *([0-9,]+).*/\1/p' "$dir/dsph.log" | tail -1)

@@ -17,6 +17,7 @@
 #      flow (BM_RatePhases).
 # The whole `./run.sh` job, media included, is bench/pipeline.sh. Timings are noisy on a shared
 # machine: run it on a quiet one; --benchmark_repetitions=N (passed through) reports medians.
+# The first line printed is bench/host_probe.sh's, the machine's state as the benchmarks start.
 # Usage: bench/run.sh [BUILD_DIR] [extra bench_solver arguments]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,6 +25,7 @@ BUILD=${1:-build}
 shift $(( $# > 0 ? 1 : 0 ))
 [ -x "$BUILD/bench/bench_solver" ] || cmake --build "$BUILD" --target bench_solver -j "$(nproc)"
 [ -x "$BUILD/app/sphmovie" ] || cmake --build "$BUILD" --target sphmovie -j "$(nproc)"
+bench/host_probe.sh "$BUILD"
 json=$(mktemp)
 big=$(mktemp)
 real=$(mktemp)
