@@ -231,38 +231,53 @@ double loadAverage() {
 
 // ---- Measurements ------------------------------------------------------------------------------
 
-// Runs `trial` (which returns its own seconds) at least `min_trials` times and until `slice`
-// seconds have gone; the best trial.
-template <class Trial> double best(double slice, int min_trials, Trial trial) {
+// A trial's length: short, so that the best of a slice's trials is one that no other process
+// interrupted (a time slice is a few ms) even on a loaded machine.
+constexpr double kTrial = 5e-4;
+
+// Runs `trial(place)` (which returns its own seconds) for place = 0, 1, ..., places - 1, 0, 1,
+// ... for at least `min_rounds` rounds and until `slice` seconds have gone; the sum over the
+// places of each one's best trial. Other processes only ever lengthen a trial, and a trial of
+// each place keeps its share: a place that stays in a cache counts once, as in a whole pass.
+template <class Trial> double best(double slice, int min_rounds, std::size_t places, Trial trial) {
+    std::vector<double> b(places, 1e30);
     const double start = now();
-    double b = 1e30;
-    for (int i = 0; i < min_trials || now() - start < slice; ++i)
-        b = std::min(b, trial());
-    return b;
+    const std::size_t min_trials = static_cast<std::size_t>(min_rounds) * places;
+    for (std::size_t i = 0; i < min_trials || now() - start < slice; ++i)
+        b[i % places] = std::min(b[i % places], trial(i % places));
+    double sum = 0;
+    for (double t : b)
+        sum += t;
+    return sum;
 }
 
 // The same on 2 threads at once: a trial runs from a barrier to the barrier after both threads'
-// `work(thread)`, timed by the master, which alone decides when to stop.
-template <class Work> double bestTwoThreads(double slice, int min_trials, Work work) {
-    double b = 1e30;
+// `work(thread, place)`, timed by the master, which alone decides when to stop.
+template <class Work>
+double bestTwoThreads(double slice, int min_rounds, std::size_t places, Work work) {
+    std::vector<double> b(places, 1e30);
     bool stop = false;
     const double start = now();
+    const std::size_t min_trials = static_cast<std::size_t>(min_rounds) * places;
 #pragma omp parallel num_threads(2)
-    for (int i = 0;; ++i) {
+    for (std::size_t i = 0;; ++i) {
 #pragma omp barrier
         const double t0 = now();
-        work(omp_get_thread_num());
+        work(omp_get_thread_num(), i % places);
 #pragma omp barrier
 #pragma omp master
         {
-            b = std::min(b, now() - t0);
+            b[i % places] = std::min(b[i % places], now() - t0);
             stop = i + 1 >= min_trials && now() - start >= slice;
         }
 #pragma omp barrier
         if (stop)
             break;
     }
-    return b;
+    double sum = 0;
+    for (double t : b)
+        sum += t;
+    return sum;
 }
 
 // The kernels' results, one a thread, so that no call is left out as unused.
@@ -273,8 +288,8 @@ struct ComputeResult {
 };
 
 ComputeResult measureCompute(Isa isa, double slice) {
-    // Steps for a trial of about a fifth of the slice, from a first short run (which also
-    // brings the core out of any low-power state).
+    // Steps for a trial of `kTrial`, from a first short run (which also brings the core out of
+    // any low-power state).
     long steps = 1L << 12;
     const auto one = [&] {
         const double t0 = now();
@@ -284,12 +299,12 @@ ComputeResult measureCompute(Isa isa, double slice) {
     double t = one();
     for (; t < 2e-4 && steps < (1L << 30); t = one())
         steps *= 4;
-    steps = std::max(steps, static_cast<long>(static_cast<double>(steps) * slice / 5 / t));
+    steps = std::max(steps, static_cast<long>(static_cast<double>(steps) * kTrial / t));
     const double flops = 2.0 * kChains * lanes(isa) * static_cast<double>(steps);
     ComputeResult r;
-    const double t1 = best(slice, 2, one);
+    const double t1 = best(slice, 2, 1, [&](std::size_t) { return one(); });
     r.gflops1 = flops / t1 / 1e9;
-    const double t2 = bestTwoThreads(slice, 2, [&](int thread) {
+    const double t2 = bestTwoThreads(slice, 2, 1, [&](int thread, std::size_t) {
         g_sink[thread] = g_sink[thread] + compute(isa, steps, thread + 1.0);
     });
     r.gflops2 = 2 * flops / t2 / 1e9;
@@ -314,38 +329,41 @@ struct TriadResult {
     double gbs1 = 0, gbs2 = 0;
 };
 
-// `elements` of each array per thread (a multiple of 8): 1 thread streams set 0 (`both_sets`:
-// both sets, one after the other), 2 threads each their own.
-TriadResult measureTriad(Isa isa, TriadBuffers& buf, std::size_t elements, bool both_sets,
-                         double slice) {
-    const double bytes_per_pass = 24.0 * static_cast<double>(elements);
-    // Passes for a trial of about a fifth of the slice, from a first pass over set 0 (which
-    // also brings its arrays into the caches they fit).
-    const double first = now();
-    triad(isa, buf.set[0].c, buf.set[0].a, buf.set[0].b, elements);
-    const double pass_s = now() - first;
-    const long passes = std::max(1L, static_cast<long>(slice / 5 / pass_s));
-    TriadResult r;
-    const int sets1 = both_sets ? 2 : 1;
-    const double t1 = best(slice, 2, [&] {
-        const double t0 = now();
-        for (long p = 0; p < passes; ++p)
-            for (int s = 0; s < sets1; ++s) {
-                const Arrays& x = buf.set[s];
-                triad(isa, x.c, x.a, x.b, elements);
-                asm volatile("" ::: "memory");
-            }
-        return now() - t0;
-    });
-    r.gbs1 = sets1 * bytes_per_pass * static_cast<double>(passes) / t1 / 1e9;
-    const double t2 = bestTwoThreads(slice, 2, [&](int thread) {
-        const Arrays& x = buf.set[static_cast<std::size_t>(thread)];
+// A trial streams `chunk` elements of each array (a multiple of 8) `passes` times, at one of the
+// chunk-sized places of a thread's first `total` elements, in turn: 1 thread goes through
+// `sets1` threads' sets, 2 threads each through its own. With `chunk` = `total`, L2- and
+// L3-sized arrays stay in their cache from trial to trial; with `chunk` below `total` (the
+// DRAM-sized arrays), a place comes round again only after more than the L3 has been streamed,
+// yet a trial is short.
+TriadResult measureTriad(Isa isa, TriadBuffers& buf, std::size_t total, std::size_t chunk,
+                         int sets1, double slice) {
+    const std::size_t places = total / chunk;
+    const auto stream = [&](int set, std::size_t place, long passes) {
+        const Arrays& x = buf.set[static_cast<std::size_t>(set)];
+        const std::size_t o = place * chunk;
         for (long p = 0; p < passes; ++p) {
-            triad(isa, x.c, x.a, x.b, elements);
+            triad(isa, x.c + o, x.a + o, x.b + o, chunk);
             asm volatile("" ::: "memory");
         }
+    };
+    // Passes for a trial of `kTrial`, from a first pass (which also brings the arrays into the
+    // caches they fit).
+    const double first = now();
+    stream(0, 0, 1);
+    const double pass_s = now() - first;
+    const long passes = chunk < total ? 1 : std::max(1L, static_cast<long>(kTrial / pass_s));
+    const double bytes = 24.0 * static_cast<double>(chunk) * static_cast<double>(passes);
+    TriadResult r;
+    const auto sets = static_cast<std::size_t>(sets1);
+    const double t1 = best(slice, 3, places * sets, [&](std::size_t at) {
+        const double t0 = now();
+        stream(static_cast<int>(at / places), at % places, passes);
+        return now() - t0;
     });
-    r.gbs2 = 2 * bytes_per_pass * static_cast<double>(passes) / t2 / 1e9;
+    r.gbs1 = bytes * static_cast<double>(places * sets) / t1 / 1e9;
+    const double t2 = bestTwoThreads(
+        slice, 3, places, [&](int thread, std::size_t at) { stream(thread, at, passes); });
+    r.gbs2 = 2 * bytes * static_cast<double>(places) / t2 / 1e9;
     return r;
 }
 
@@ -481,9 +499,9 @@ int main(int argc, char** argv) {
 
     // The budget's shares; each slice is spent once on 1 thread and once on 2.
     const ComputeResult comp = measureCompute(isa, budget * 0.07);
-    const TriadResult l2 = measureTriad(isa, buf, n_l2, false, budget * 0.07);
-    const TriadResult l3 = measureTriad(isa, buf, n_l3, false, budget * 0.08);
-    const TriadResult dram = measureTriad(isa, buf, n_dram, true, budget * 0.18);
+    const TriadResult l2 = measureTriad(isa, buf, n_l2, n_l2, 1, budget * 0.07);
+    const TriadResult l3 = measureTriad(isa, buf, n_l3, n_l3, 1, budget * 0.08);
+    const TriadResult dram = measureTriad(isa, buf, n_dram, n_dram / 8, 2, budget * 0.18);
     const OmpResult omp = measureOmp(budget * 0.2);
     const double total_s = now() - begin;
     const char* spin = std::getenv("GOMP_SPINCOUNT");
