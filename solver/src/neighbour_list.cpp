@@ -225,7 +225,8 @@ void NeighbourList::restore(const State& st, double radius, double skin, const B
 }
 
 void NeighbourList::build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
-                          std::size_t skipped, double radius, double skin, const Bounds& box) {
+                          std::size_t skipped, double radius, double skin, const Bounds& box,
+                          const TeamWork* work) {
     const double reach = radius + skin, reach2 = reach * reach;
     // Particles renumbered into gridOrder's grid: the grid's order is the index order
     // (sorted[k] = k for the particles in the grid), so x, y are the build positions in grid
@@ -269,6 +270,8 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
         if (t == 0)
             team = nt;
         const std::size_t begin = n * t / nt, end = n * (t + 1) / nt;
+        if (work && work->ranges)
+            work->ranges(begin, end);
         if (in_order) {
             // This thread's own places, which no search reads: no wait for the other threads.
             for (std::size_t k = begin; k < std::min(end, m); ++k) {
@@ -379,6 +382,8 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             first_[i] = list;
             list += count_[i];
         }
+        if (work && work->after)
+            work->after(gx, gy);
     }
     parts_.resize(team); // the buffers of a larger team given back
     if (skip)

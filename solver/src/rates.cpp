@@ -8,6 +8,7 @@
 #include "wall_terms.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <numeric>
@@ -21,29 +22,59 @@ RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial
     rebuildBoundaryGrid(initial);
 }
 
-void RateEvaluator::reorderFluid(const ParticleSet& s, const FluidReorder& reorder) {
+void RateEvaluator::rebuildFluidList(const ParticleSet& s, std::size_t lost,
+                                     const FluidReorder& reorder, bool with_wall_pairs) {
     const std::size_t nf = s.n_fluid;
-    std::vector<std::uint32_t> from; // given back before the build
-    fluid_list_.gridOrder(s.x.data(), s.y.data(), nf, s.lost.data(), 2.0 * cfg_.h(),
-                          kNeighbourSkin * cfg_.h(), box_, ids_.data(), from);
-    bool same = true;
-    for (std::size_t k = 0; k < nf && same; ++k)
-        same = from[k] == k;
-    if (same)
-        return;
-    reorder(from);
-    // The pressures the stage before this evaluation may have computed (pressures_done): made
-    // again from the renumbered densities (the same values, element by element, and no array
-    // to renumber them through).
-    if (pressure_.size() == nf)
-        forRanges(nf, pressurePass(s));
-    // from becomes the new ids.
-    for (std::size_t k = 0; k < nf; ++k) {
-        from[k] = ids_[from[k]];
-        if (from[k] == 0) // the list's padding names particle 0 of the case, as unordered
-            fluid_list_.setPadding(static_cast<std::uint32_t>(k));
+    const double radius = 2.0 * cfg_.h(), skin = kNeighbourSkin * cfg_.h();
+    std::vector<std::uint32_t> from; // becomes the new ids
+    bool renumbered = false;
+    if (reorder) {
+        fluid_list_.gridOrder(s.x.data(), s.y.data(), nf, s.lost.data(), radius, skin, box_,
+                              ids_.data(), from);
+        bool same = true;
+        for (std::size_t k = 0; k < nf && same; ++k)
+            same = from[k] == k;
+        if (!same) {
+            reorder(from);
+            renumbered = true;
+        }
     }
-    ids_.swap(from);
+    NeighbourList::TeamWork work;
+    std::function<void(std::size_t, std::size_t)> pressures;
+    if (renumbered) {
+        // The list's padding names the particle of id 0 of the case, as unordered: its new
+        // index is the place of its old one.
+        fluid_list_.setPadding(static_cast<std::uint32_t>(
+            std::find(from.begin(), from.end(), fluid_list_.padding()) - from.begin()));
+        // The pressures the stage before this evaluation may have computed (pressures_done):
+        // made again from the renumbered densities (the same values, element by element, and no
+        // array to renumber them through); from made the new ids.
+        if (pressure_.size() == nf)
+            pressures = pressurePass(s);
+        std::uint32_t* const f = from.data();
+        const std::uint32_t* const ids = ids_.data();
+        work.ranges = [&pressures, f, ids](std::size_t begin, std::size_t end) {
+            if (pressures)
+                pressures(begin, end);
+            for (std::size_t k = begin; k < end; ++k)
+                f[k] = ids[f[k]];
+        };
+    }
+    std::atomic<std::size_t> next_chunk{0};
+    if (with_wall_pairs) {
+        wall_pairs_.begin(walls_.x.size());
+        work.after = [&](const double* gx, const double* gy) {
+            wall_pairs_.search(fluid_list_.grid(), gx, gy, radius + skin, walls_.x, walls_.y,
+                               next_chunk);
+        };
+    }
+    fluid_list_.build(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius, skin, box_, &work);
+    if (with_wall_pairs) {
+        wall_pairs_.finish(nf);
+        wall_pairs_stale_ = false;
+    }
+    if (renumbered)
+        ids_.swap(from);
 }
 
 void RateEvaluator::sortBoundary(const ParticleSet& s, bool with_wall_grid) {
@@ -202,10 +233,7 @@ bool RateEvaluator::moveBoundary(const ParticleSet& s, std::size_t lost, bool re
             far = dx * dx + dy * dy > half_skin * half_skin;
         }
         if (far) {
-            if (reorder)
-                reorderFluid(s, reorder);
-            fluid_list_.build(s.x.data(), s.y.data(), nf, s.lost.data(), lost, 2.0 * cfg_.h(),
-                              kNeighbourSkin * cfg_.h(), box_);
+            rebuildFluidList(s, lost, reorder, false);
             rebuilt = true;
         }
     }
@@ -248,14 +276,12 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         const double radius = 2.0 * cfg_.h(), skin = kNeighbourSkin * cfg_.h();
         bool rebuilt = false;
         if (fluid_list_.stale(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius, skin)) {
-            if (reorder)
-                reorderFluid(s, reorder);
-            fluid_list_.build(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius, skin, box_);
+            rebuildFluidList(s, lost, reorder, !moving_ && terms_.wall_pressure);
             rebuilt = true;
         }
         if (moving_)
             rebuilt = moveBoundary(s, lost, rebuilt, reorder);
-        else if (terms_.wall_pressure && (rebuilt || wall_pairs_stale_)) {
+        else if (terms_.wall_pressure && wall_pairs_stale_) {
             wall_pairs_.build(fluid_list_, walls_.x, walls_.y, nf);
             wall_pairs_stale_ = false;
         }

@@ -1,6 +1,7 @@
 #include "sph/wall_pairs.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <limits>
 
@@ -14,24 +15,34 @@ constexpr std::size_t kWallPairChunk = 64;
 
 void WallPairs::build(const NeighbourList& fluid, const std::vector<double>& wall_x,
                       const std::vector<double>& wall_y, std::size_t n_fluid) {
+    begin(wall_x.size());
+    std::atomic<std::size_t> next{0};
+#pragma omp parallel
+    search(fluid.grid(), fluid.gridX().data(), fluid.gridY().data(), fluid.reach(), wall_x, wall_y,
+           next);
+    finish(n_fluid);
+}
+
+void WallPairs::begin(std::size_t n_wall) {
+    wall_start.assign(n_wall + 1, 0);
+    chunk_count_ = (n_wall + kWallPairChunk - 1) / kWallPairChunk;
+    if (chunks_.size() < chunk_count_)
+        chunks_.resize(chunk_count_);
+}
+
+void WallPairs::search(const NeighbourGrid& grid, const double* gx, const double* gy, double reach,
+                       const std::vector<double>& wall_x, const std::vector<double>& wall_y,
+                       std::atomic<std::size_t>& next) {
     // Each wall particle's fluid candidates in the fluid grid (cells as wide as the list's
-    // reach, so its 3x3 cells hold every fluid particle within reach), kept when within it.
-    const NeighbourGrid& grid = fluid.grid();
+    // reach, so its 3x3 cells hold every fluid particle within reach), kept when within it. In
+    // chunks of wall particles taken in turn by the threads (only those near the water have
+    // work), each into its own buffer; finish() sums the counts into offsets and joins the
+    // buffers in order, so the result is the same whatever the threads' shares.
     const std::uint32_t* sorted = grid.sorted().data();
-    const double* gx = fluid.gridX().data();
-    const double* gy = fluid.gridY().data();
-    const double reach2 = fluid.reach() * fluid.reach();
-    const std::size_t nq = wall_x.size(), nf = n_fluid;
-    wall_start.assign(nq + 1, 0);
-    // In chunks of wall particles shared among the threads (only those near the water have
-    // work), each into its own buffer; then the counts summed into offsets and the buffers
-    // joined in order. The result is the same whatever the threads' shares.
-    const std::size_t chunks = (nq + kWallPairChunk - 1) / kWallPairChunk;
-    if (chunks_.size() < chunks)
-        chunks_.resize(chunks);
-#pragma omp parallel for schedule(dynamic)
-    for (std::ptrdiff_t cc = 0; cc < static_cast<std::ptrdiff_t>(chunks); ++cc) {
-        const auto chunk = static_cast<std::size_t>(cc);
+    const double reach2 = reach * reach;
+    const std::size_t nq = wall_x.size();
+    for (std::size_t chunk = next.fetch_add(1, std::memory_order_relaxed); chunk < chunk_count_;
+         chunk = next.fetch_add(1, std::memory_order_relaxed)) {
         std::vector<std::uint32_t>& buf = chunks_[chunk];
         std::size_t used = 0;
         for (std::size_t q = chunk * kWallPairChunk; q < std::min(nq, (chunk + 1) * kWallPairChunk);
@@ -55,6 +66,10 @@ void WallPairs::build(const NeighbourList& fluid, const std::vector<double>& wal
             wall_start[q + 1] = static_cast<std::uint32_t>(c);
         }
     }
+}
+
+void WallPairs::finish(std::size_t n_fluid) {
+    const std::size_t nq = wall_start.size() - 1, nf = n_fluid, chunks = chunk_count_;
     for (std::size_t q = 0; q < nq; ++q)
         wall_start[q + 1] += wall_start[q];
     fluid_of.resize(wall_start[nq]);

@@ -141,41 +141,80 @@ Cloud randomCloud(std::mt19937& rng, std::size_t n, const sph::Bounds& spread, d
     return c;
 }
 
+/// The cells' offsets as the runs of the 3x3 blocks around each cell's centre give them (each
+/// cell's start is the start or end of some block's row), or, in a grid of more than 10^5
+/// cells, around the particles at (x, y) (the offsets of the cells that hold them or border
+/// them).
+std::vector<std::uint32_t> cellRunsOf(const sph::NeighbourGrid& g, double cell,
+                                      const sph::Bounds& box, const std::vector<double>& x,
+                                      const std::vector<double>& y) {
+    std::vector<std::uint32_t> out;
+    const auto runs = [&](double px, double py) {
+        g.forEachCandidateRun(px, py, [&](std::uint32_t b, std::uint32_t e) {
+            out.push_back(b);
+            out.push_back(e);
+        });
+    };
+    if (sph::NeighbourGrid::cellCount(box, cell) > 1e5) {
+        for (std::size_t i = 0; i < x.size(); ++i)
+            runs(x[i], y[i]);
+        return out;
+    }
+    for (double py = box.ymin + 0.5 * cell; py < box.ymax + cell; py += cell)
+        for (double px = box.xmin + 0.5 * cell; px < box.xmax + cell; px += cell)
+            runs(px, py);
+    return out;
+}
+
 TEST(NeighbourGrid, TheOrderIsTheSameOnEveryTeamSize) {
-    // Reference: the build on one thread (the serial counting sort). A team sorts by its own
-    // counts when its particles' cells span few cells (particles numbered in grid order, or
-    // dense in a small grid) and serially when they span many (a few scattered over a large
-    // grid): each must give the one thread's order, with and without a key and skipped
-    // particles, on teams of 2 to 4 (more threads than cores: the order may not depend on
-    // which thread runs when).
+    // Reference: the build on one thread. The grid's order and every cell's offsets may not
+    // depend on the team the build is given (a sort shared among it must give the one thread's
+    // order): particles numbered in grid order, and in random order over few cells and over many,
+    // with and without a key and skipped particles, with empty cells, particles outside the box
+    // (in its edge cells) and at NaN and infinite positions (cell 0), on teams of 1 to 4 (more
+    // threads than cores: the order may not depend on which thread runs when).
     std::mt19937 rng(7);
     const std::size_t n = 5000;
     auto [x, y, key, skip] = randomCloud(rng, n, {0.0, 0.0, 1.0, 0.6}, 0.1);
+    for (std::size_t i = 0; i < n; i += 97) // outside the box, on every side
+        (i % 2 ? x : y)[i] = i % 3 ? -0.2 - 1e-4 * double(i) : 1.5 + 1e-4 * double(i);
+    x[10] = std::numeric_limits<double>::quiet_NaN();
+    y[20] = std::numeric_limits<double>::quiet_NaN();
+    x[30] = std::numeric_limits<double>::infinity();
+    y[40] = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) // a band of empty cells across the box
+        if (x[i] > 0.4 && x[i] < 0.5)
+            x[i] += 0.2;
     sph::NeighbourGrid by_cell;
-    by_cell.build(x.data(), y.data(), n, nullptr, 0.03, {0, 0, 1, 0.6});
+    by_cell.build(x.data(), y.data(), n, nullptr, 0.03, {0, 0, 1, 0.6}, key.data());
     std::vector<double> gx(n), gy(n); // the same particles numbered in grid order
+    std::vector<std::uint32_t> gkey(n);
     for (std::size_t k = 0; k < n; ++k) {
         gx[k] = x[by_cell.sorted()[k]];
         gy[k] = y[by_cell.sorted()[k]];
+        gkey[k] = key[by_cell.sorted()[k]];
     }
     struct Case {
         const std::vector<double>*px, *py;
+        const std::vector<std::uint32_t>* key;
         double cell;
         sph::Bounds box;
     };
-    const Case cases[] = {{&gx, &gy, 0.03, {0, 0, 1, 0.6}}, // grid order
-                          {&x, &y, 0.03, {0, 0, 1, 0.6}},   // random order, few cells
-                          {&x, &y, 0.001, {-1, -1, 3, 2}}}; // random order, many cells
+    const Case cases[] = {{&gx, &gy, &gkey, 0.03, {0, 0, 1, 0.6}}, // grid order
+                          {&x, &y, &key, 0.03, {0, 0, 1, 0.6}},    // random order, few cells
+                          {&x, &y, &key, 0.001, {-1, -1, 3, 2}}};  // random order, many cells
     const int threads = omp_get_max_threads();
     for (const Case& c : cases)
         for (const std::uint8_t* sk :
              {static_cast<const std::uint8_t*>(nullptr), std::as_const(skip).data()})
             for (const std::uint32_t* k :
-                 {static_cast<const std::uint32_t*>(nullptr), std::as_const(key).data()}) {
+                 {static_cast<const std::uint32_t*>(nullptr), c.key->data()}) {
                 omp_set_num_threads(1);
                 sph::NeighbourGrid ref;
                 ref.build(c.px->data(), c.py->data(), n, sk, c.cell, c.box, k);
-                for (int nt = 2; nt <= 4; ++nt) {
+                const std::vector<std::uint32_t> runs =
+                    cellRunsOf(ref, c.cell, c.box, *c.px, *c.py);
+                for (int nt = 1; nt <= 4; ++nt) {
                     omp_set_num_threads(nt);
                     sph::NeighbourGrid g;
                     for (int again = 0; again < 2; ++again) { // fresh, then reusing its buffers
@@ -183,10 +222,57 @@ TEST(NeighbourGrid, TheOrderIsTheSameOnEveryTeamSize) {
                         ASSERT_EQ(orderOf(g), orderOf(ref))
                             << "cell " << c.cell << ", " << nt << " threads, skip "
                             << (sk != nullptr) << ", key " << (k != nullptr);
+                        ASSERT_EQ(cellRunsOf(g, c.cell, c.box, *c.px, *c.py), runs)
+                            << "cell " << c.cell << ", " << nt << " threads, skip "
+                            << (sk != nullptr) << ", key " << (k != nullptr);
                     }
                 }
             }
     omp_set_num_threads(threads);
+}
+
+TEST(NeighbourList, GridOrderIsTheSameOnEveryTeamSize) {
+    // Reference: gridOrder on one thread. On teams of 2 and 3 the same order (the skipped
+    // particles last, by key), from particles in random order and in the order of an earlier
+    // gridOrder moved a little (a Simulation's), with particles outside the box and at NaN
+    // positions (skipped, as the guards leave a lost particle).
+    std::mt19937 rng(5);
+    const std::size_t n = 6000;
+    auto [x, y, key, skip] = randomCloud(rng, n, {-0.05, -0.05, 1.05, 0.65}, 0.02);
+    x[7] = std::numeric_limits<double>::quiet_NaN();
+    y[9] = std::numeric_limits<double>::quiet_NaN();
+    skip[7] = skip[9] = 1;
+    const sph::Bounds box{0.0, 0.0, 1.0, 0.6};
+    const double radius = 0.02, skin = 0.004;
+    const int threads_before = omp_get_max_threads();
+    omp_set_num_threads(1);
+    std::vector<std::uint32_t> ref;
+    sph::NeighbourList one;
+    one.gridOrder(x.data(), y.data(), n, skip.data(), radius, skin, box, key.data(), ref);
+    ASSERT_EQ(ref.size(), n);
+    // The particles renumbered by that order, then moved a little.
+    std::vector<double> xo(n), yo(n);
+    std::vector<std::uint32_t> ko(n);
+    std::vector<std::uint8_t> so(n);
+    std::uniform_real_distribution<double> jitter(-0.004, 0.004);
+    for (std::size_t k = 0; k < n; ++k) {
+        xo[k] = x[ref[k]] + jitter(rng);
+        yo[k] = y[ref[k]] + jitter(rng);
+        ko[k] = key[ref[k]];
+        so[k] = skip[ref[k]];
+    }
+    std::vector<std::uint32_t> ref_moved;
+    one.gridOrder(xo.data(), yo.data(), n, so.data(), radius, skin, box, ko.data(), ref_moved);
+    for (const int team : {2, 3}) {
+        omp_set_num_threads(team);
+        sph::NeighbourList list;
+        std::vector<std::uint32_t> order;
+        list.gridOrder(x.data(), y.data(), n, skip.data(), radius, skin, box, key.data(), order);
+        EXPECT_EQ(order, ref) << "team " << team;
+        list.gridOrder(xo.data(), yo.data(), n, so.data(), radius, skin, box, ko.data(), order);
+        EXPECT_EQ(order, ref_moved) << "team " << team << ", moved";
+    }
+    omp_set_num_threads(threads_before);
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 #include "sph/neighbour_grid.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace sph {
@@ -69,6 +70,7 @@ public:
     /// read there still computes with it, and a non-finite value there would spread (0 NaN is
     /// NaN) to whichever particles end a buffer.
     void setPadding(std::uint32_t i) { pad_ = i; }
+    std::uint32_t padding() const { return pad_; }
     /// Particle i's forward neighbours, list(i)[0 .. count(i)): those after it in the grid's
     /// order, in that order. Each pair is in the list of whichever of the two comes first; a
     /// forward neighbour lies in i's row of cells or the next (grid().rowBegin).
@@ -131,10 +133,21 @@ public:
     /// Rebuilds from `st` (radius, skin and box as update() takes them).
     void restore(const State& st, double radius, double skin, const Bounds& box);
 
+    /// Work a caller runs on the build's team, so that a rebuild starts one team for it all:
+    /// `ranges(begin, end)` on each thread's range of particles before its searches (the range
+    /// element-wise loops take, forRanges'), `after(gx, gy)` on each thread after its own lists
+    /// are made, with the build positions in the grid's order (gridX(), gridY() once the build
+    /// has returned; other threads may still be searching, and reach() and the lists are the
+    /// last build's until it returns). Either may be empty.
+    struct TeamWork {
+        std::function<void(std::size_t, std::size_t)> ranges;
+        std::function<void(const double*, const double*)> after;
+    };
     /// Builds the list from scratch for these positions (update() calls it when the list is
-    /// out of date); the arguments are update()'s.
+    /// out of date); the arguments are update()'s, and `work` run on its team (may be null).
     void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
-               std::size_t skipped, double radius, double skin, const Bounds& box);
+               std::size_t skipped, double radius, double skin, const Bounds& box,
+               const TeamWork* work = nullptr);
 
 private:
     NeighbourGrid grid_;

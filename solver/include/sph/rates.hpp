@@ -138,9 +138,13 @@ private:
 
     /// Fluid particle storage index -> id (see ids()).
     std::vector<std::uint32_t> ids_;
-    /// The fluid particles of `s` and the evaluator's per-particle arrays renumbered into the
-    /// grid order of a build at their current positions (evaluate's `reorder`).
-    void reorderFluid(const ParticleSet& s, const FluidReorder& reorder);
+    /// The fluid list built again for the current positions (`lost` particles lost), the fluid
+    /// particles of `s` and the evaluator's per-particle arrays first renumbered into the grid
+    /// order of that build (with `reorder`, evaluate's), and, `with_wall_pairs`, the wall pairs
+    /// of the fixed walls made again: the pressures made again after a renumbering, the ids'
+    /// renumbering and the wall pairs' search on the build's team.
+    void rebuildFluidList(const ParticleSet& s, std::size_t lost, const FluidReorder& reorder,
+                          bool with_wall_pairs);
 
     /// The active boundary particles into boundary_grid_ and, `with_wall_grid`, wall_grid_.
     void sortBoundary(const ParticleSet& s, bool with_wall_grid);

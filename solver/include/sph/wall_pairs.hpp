@@ -8,6 +8,7 @@
 // candidates are beyond the support, and add the same terms in the same order.
 #include "sph/neighbour_list.hpp"
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -23,6 +24,17 @@ public:
     void build(const NeighbourList& fluid, const std::vector<double>& wall_x,
                const std::vector<double>& wall_y, std::size_t n_fluid);
 
+    /// build() in three parts, for a search on a team the caller has started (the fluid
+    /// list's build, NeighbourList::TeamWork): begin() before the team, search() on each of its
+    /// threads with the fluid grid's build positions gx, gy in its order and its reach (the
+    /// threads take chunks of wall particles in turn from `next`, which begins at 0), finish()
+    /// after it. The same pairs as build().
+    void begin(std::size_t n_wall);
+    void search(const NeighbourGrid& grid, const double* gx, const double* gy, double reach,
+                const std::vector<double>& wall_x, const std::vector<double>& wall_y,
+                std::atomic<std::size_t>& next);
+    void finish(std::size_t n_fluid);
+
     std::vector<std::uint32_t> wall_start; ///< Q + 1 offsets into fluid_of
     std::vector<std::uint32_t> fluid_of;
     std::vector<std::uint32_t> fluid_start; ///< n_fluid + 1 offsets into wall_of
@@ -32,6 +44,7 @@ public:
 private:
     /// The search's buffers, one a chunk of wall particles, kept from one build to the next.
     std::vector<std::vector<std::uint32_t>> chunks_;
+    std::size_t chunk_count_ = 0;
 };
 
 } // namespace sph
