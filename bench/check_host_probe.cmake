@@ -18,7 +18,7 @@ foreach(key cpus l2_bytes l3_bytes compute_gflops_1t compute_gflops_2t compute_r
             triad_l2_bytes_per_thread triad_l2_gbs_1t triad_l2_gbs_2t
             triad_l3_bytes_per_thread triad_l3_gbs_1t triad_l3_gbs_2t
             triad_dram_bytes_per_thread triad_dram_gbs_1t triad_dram_gbs_2t
-            omp_region_us omp_region_after_idle_us first_touch_s seconds)
+            cpu_share_1t omp_region_us omp_region_after_idle_us first_touch_s seconds)
     string(JSON v ERROR_VARIABLE json_err GET "${out}" ${key})
     if(json_err)
         message(FATAL_ERROR "host_probe --json has no field ${key}:\n${out}")

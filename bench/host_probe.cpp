@@ -31,6 +31,13 @@
 
 namespace {
 
+// The calling thread's CPU time (s): what it ran of the wall time.
+double threadCpu() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double now() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
         .count();
@@ -239,12 +246,19 @@ constexpr double kTrial = 5e-4;
 // ... for at least `min_rounds` rounds and until `slice` seconds have gone; the sum over the
 // places of each one's best trial. Other processes only ever lengthen a trial, and a trial of
 // each place keeps its share: a place that stays in a cache counts once, as in a whole pass.
+// What the other processes took shows instead in the thread's CPU time against the wall time.
+// The 1-thread measurements' thread CPU and wall seconds, added up by best().
+double g_cpu_s = 0, g_wall_s = 0;
+
 template <class Trial> double best(double slice, int min_rounds, std::size_t places, Trial trial) {
     std::vector<double> b(places, 1e30);
+    const double cpu0 = threadCpu();
     const double start = now();
     const std::size_t min_trials = static_cast<std::size_t>(min_rounds) * places;
     for (std::size_t i = 0; i < min_trials || now() - start < slice; ++i)
         b[i % places] = std::min(b[i % places], trial(i % places));
+    g_wall_s += now() - start;
+    g_cpu_s += threadCpu() - cpu0;
     double sum = 0;
     for (double t : b)
         sum += t;
@@ -504,6 +518,9 @@ int main(int argc, char** argv) {
     const TriadResult dram = measureTriad(isa, buf, n_dram, n_dram / 8, 2, budget * 0.18);
     const OmpResult omp = measureOmp(budget * 0.2);
     const double total_s = now() - begin;
+    // The share of the wall time the 1-thread measurements' thread ran: below 1 when other
+    // processes took its CPU (a 1-thread timing's wall time is its CPU time over this).
+    const double share = g_cpu_s / g_wall_s;
     const char* spin = std::getenv("GOMP_SPINCOUNT");
     const char* policy = std::getenv("OMP_WAIT_POLICY");
     const std::string wait = policy ? std::string("OMP_WAIT_POLICY=") + policy
@@ -519,20 +536,22 @@ int main(int argc, char** argv) {
             "\"triad_l3_bytes_per_thread\": %zu, \"triad_l3_gbs_1t\": %.2f, "
             "\"triad_l3_gbs_2t\": %.2f, \"triad_dram_bytes_per_thread\": %zu, "
             "\"triad_dram_gbs_1t\": %.2f, \"triad_dram_gbs_2t\": %.2f, "
-            "\"omp_region_us\": %.3f, \"omp_region_after_idle_us\": %.3f, \"wait_policy\": "
+            "\"cpu_share_1t\": %.3f, \"omp_region_us\": %.3f, \"omp_region_after_idle_us\": %.3f, "
+            "\"wait_policy\": "
             "\"%s\", \"load_average\": %.2f, \"first_touch_s\": %.4f, \"seconds\": %.4f}\n",
             isaName(isa), omp_get_num_procs(), caches.l2, caches.l3, caches.source.c_str(),
             comp.gflops1, comp.gflops2, comp.gflops2 / comp.gflops1, 24 * n_l2, l2.gbs1, l2.gbs2,
-            24 * n_l3, l3.gbs1, l3.gbs2, 24 * n_dram, dram.gbs1, dram.gbs2, omp.hot_us, omp.idle_us,
-            wait.c_str(), load, touch_s, total_s);
+            24 * n_l3, l3.gbs1, l3.gbs2, 24 * n_dram, dram.gbs1, dram.gbs2, share, omp.hot_us,
+            omp.idle_us, wait.c_str(), load, touch_s, total_s);
     } else {
         std::printf("host_probe: compute %.1f Gflop/s 1 thread, %.1f 2 threads (x%.2f); triad "
                     "GB/s 1/2 threads: L2 %.2g MB %.0f/%.0f, L3 %.2g MB %.0f/%.0f, DRAM %.3g MB "
-                    "%.0f/%.0f (a thread's arrays); omp region %.2f us, after 1 ms alone %.2f "
+                    "%.0f/%.0f (a thread's arrays); 1 thread ran %.0f %% of the time; omp region "
+                    "%.2f us, after 1 ms alone %.2f "
                     "us; %s, %d CPUs, L2 %.3g MB L3 %.3g MB (%s), %s, load %.2f, %.2f s\n",
                     comp.gflops1, comp.gflops2, comp.gflops2 / comp.gflops1, mb(n_l2), l2.gbs1,
                     l2.gbs2, mb(n_l3), l3.gbs1, l3.gbs2, mb(n_dram), dram.gbs1, dram.gbs2,
-                    omp.hot_us, omp.idle_us, isaName(isa), omp_get_num_procs(),
+                    100 * share, omp.hot_us, omp.idle_us, isaName(isa), omp_get_num_procs(),
                     static_cast<double>(caches.l2) / (1 << 20),
                     static_cast<double>(caches.l3) / (1 << 20), caches.source.c_str(), wait.c_str(),
                     load, total_s);
