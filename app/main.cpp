@@ -12,6 +12,7 @@
 #include "run_command.hpp"
 #include "sph/error.hpp"
 #include "sph/media/png.hpp"
+#include "sph/openmp_spinning.hpp"
 #include "sph/parallel.hpp"
 #include "sph/scene.hpp"
 #include "sweep_command.hpp"
@@ -343,7 +344,7 @@ CLI::Validator threadCount() {
 } // namespace
 
 int main(int argc, char** argv) {
-    sph::app::boundOpenMpSpinning(argv);
+    sph::boundOpenMpSpinning(argv);
     on_exit(exitGuard, nullptr);
     CLI::App app{"sphmovie: 2D free-surface SPH (Tang & Mao boundary force) rendered headless "
                  "into figures, PNG sequences and movies",

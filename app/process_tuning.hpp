@@ -1,19 +1,12 @@
 #pragma once
 // Process-wide settings of the libraries sphmovie uses, in one place: how long OpenMP threads
-// spin at a barrier, whether llvmpipe starts rasteriser threads, and transparent huge pages.
+// spin at a barrier (sph/openmp_spinning.hpp, shared with the host probe), whether llvmpipe
+// starts rasteriser threads, and transparent huge pages.
 // They change how fast a run is on a machine it shares, never a byte of what it writes. The
 // measurements behind them: docs/PERFORMANCE.md, "Measured facts behind the defaults".
 #include "sph/render_settings.hpp"
 
 namespace sph::app {
-
-/// First thing in main, for every command. libgomp's waiting threads spin at a barrier for up
-/// to 300 000 iterations before they sleep, which keeps a core busy while the thread they wait
-/// for is preempted: with another busy process on the machine every barrier of a step then
-/// costs a time slice. So unless the user chose (GOMP_SPINCOUNT or OMP_WAIT_POLICY set), the
-/// process sets GOMP_SPINCOUNT=5000 and executes itself again, once: libgomp reads the variable
-/// when it is loaded, before main. Returns when nothing is to be done or the exec failed.
-void boundOpenMpSpinning(char** argv);
 
 /// Once, before the thread that draws `plan`'s pictures starts. `beside_solver`: the solver
 /// steps on the other cores meanwhile (`run`, not `render`).

@@ -11,7 +11,7 @@ endif()
 # host_probe (no Google Benchmark): the machine's state in well under a second, printed by the
 # bench scripts beside their timings (docs/PERFORMANCE.md "How to measure").
 add_executable(host_probe host_probe.cpp)
-target_link_libraries(host_probe PRIVATE OpenMP::OpenMP_CXX sph_warnings)
+target_link_libraries(host_probe PRIVATE sph_common OpenMP::OpenMP_CXX sph_warnings)
 if(SPH_BUILD_TESTS)
     # Every field present and positive with a tiny budget; the values themselves are not judged.
     add_test(NAME HostProbe.JsonFields

@@ -10,6 +10,8 @@
 //   - a 2-thread OpenMP region's start and join from the master, back to back and after the
 //     master has worked alone for long enough that the worker has gone to sleep.
 // Usage: host_probe [--json] [--budget SECONDS] [--isa avx512|avx2|baseline]
+#include "sph/openmp_spinning.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -434,12 +436,8 @@ OmpResult measureOmp(double slice) {
 } // namespace
 
 int main(int argc, char** argv) {
-    // The wait policy sphmovie runs with (app/process_tuning.hpp): unless the user chose one,
-    // GOMP_SPINCOUNT=5000, which libgomp reads when it is loaded, so the process executes itself
-    // again once with it set.
-    if (!std::getenv("GOMP_SPINCOUNT") && !std::getenv("OMP_WAIT_POLICY") &&
-        setenv("GOMP_SPINCOUNT", "5000", 0) == 0)
-        execv("/proc/self/exe", argv); // returns only on failure: then measure as we are
+    // The wait policy sphmovie runs with, unless the user chose one.
+    sph::boundOpenMpSpinning(argv);
 
     bool json = false;
     double budget = 0.3;
