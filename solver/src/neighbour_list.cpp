@@ -1,8 +1,11 @@
 #include "sph/neighbour_list.hpp"
 
+#include "sph/error.hpp"
 #include "sph/parallel.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <fmt/format.h>
 #include <omp.h>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(SPH_NO_ISA_CLONES)
@@ -188,16 +191,51 @@ void NeighbourList::gridOrder(const double* x, const double* y, std::size_t n,
     full_valid_ = false;
     grid_.build(x, y, n, skip, radius + skin, box, key);
     n_ordered_ = n;
+    ordered_reach_ = radius + skin;
+    ordered_box_ = box;
     order.assign(grid_.sorted().begin(), grid_.sorted().end());
     const std::size_t in_grid = order.size();
-    if (in_grid == n)
+    if (in_grid != n) {
+        for (std::size_t i = 0; i < n; ++i)
+            if (skip && skip[i])
+                order.push_back(static_cast<std::uint32_t>(i));
+        if (key)
+            std::sort(order.begin() + static_cast<std::ptrdiff_t>(in_grid), order.end(),
+                      [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    }
+    order_checks_.clear();
+    if (n == 0)
         return;
-    for (std::size_t i = 0; i < n; ++i)
-        if (skip && skip[i])
-            order.push_back(static_cast<std::uint32_t>(i));
-    if (key)
-        std::sort(order.begin() + static_cast<std::ptrdiff_t>(in_grid), order.end(),
-                  [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    const std::size_t checks = std::min(n, kOrderChecks);
+    for (std::size_t c = 0; c < checks; ++c) {
+        const std::size_t place = checks == 1 ? 0 : c * (n - 1) / (checks - 1);
+        order_checks_.push_back({place, x[order[place]], y[order[place]]});
+    }
+}
+
+void NeighbourList::checkRenumbered(const double* x, const double* y, std::size_t n, double reach,
+                                    const Bounds& box) const {
+    // Bit for bit, so that NaN positions (skipped particles) compare equal to themselves.
+    const auto same = [](double a, double b) {
+        return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+    };
+    if (!same(reach, ordered_reach_) || !same(box.xmin, ordered_box_.xmin) ||
+        !same(box.ymin, ordered_box_.ymin) || !same(box.xmax, ordered_box_.xmax) ||
+        !same(box.ymax, ordered_box_.ymax))
+        throw Error(fmt::format(
+            "neighbour list: the build after gridOrder was asked for reach {} over [{}, {}] x "
+            "[{}, {}], but gridOrder sorted for reach {} over [{}, {}] x [{}, {}] (an internal "
+            "error: build with gridOrder's radius, skin and box)",
+            reach, box.xmin, box.xmax, box.ymin, box.ymax, ordered_reach_, ordered_box_.xmin,
+            ordered_box_.xmax, ordered_box_.ymin, ordered_box_.ymax));
+    for (const OrderCheck& c : order_checks_)
+        if (!same(x[c.place], c.x) || !same(y[c.place], c.y))
+            throw Error(fmt::format(
+                "neighbour list: the build after gridOrder was given particle {} of {} at ({}, "
+                "{}), but gridOrder put the particle at ({}, {}) there (an internal error: "
+                "renumber the particles by gridOrder's order, new index k for order[k], before "
+                "the build)",
+                c.place, n, x[c.place], y[c.place], c.x, c.y));
 }
 
 NeighbourList::State NeighbourList::state() const {
@@ -232,9 +270,11 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
     // (sorted[k] = k for the particles in the grid), so x, y are the build positions in grid
     // order as they are, and a particle's place is its index.
     const bool in_order = n_ordered_ == n && n > 0;
-    if (in_order)
+    if (in_order) {
+        n_ordered_ = 0; // a throw below leaves no order for a later build to trust
+        checkRenumbered(x, y, n, reach, box);
         grid_.renumbered();
-    else
+    } else
         grid_.build(x, y, n, skip, reach, box);
     n_ordered_ = 0;
     const std::uint32_t* sorted = grid_.sorted().data();

@@ -1,4 +1,5 @@
 // Cell-list neighbour search against brute force (reference: the O(N^2) definition).
+#include "sph/error.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/neighbour_list.hpp"
 #include "sph/wall_pairs.hpp"
@@ -606,4 +607,66 @@ TEST(NeighbourList, BuildOfParticlesInGridOrderIsTheListOfAPlainBuild) {
         EXPECT_GT(entries, 3 * (n - skipped)) << "the lists are not empty";
     }
     omp_set_num_threads(threads_before);
+}
+
+TEST(NeighbourList, BuildAfterGridOrderRefusesParticlesNotRenumbered) {
+    // The build after gridOrder takes gridOrder's grid as it stands (NeighbourGrid::renumbered),
+    // so particles not renumbered into its order would get another particle's cell and a wrong
+    // list without a word. Reference: the contract in neighbour_list.hpp; the build must throw
+    // for the particles as they were (a cloud in random order, so the order is not the
+    // identity), for one pair of particles swapped, and for another reach or box, and must
+    // accept the particles renumbered.
+    std::mt19937 rng(5);
+    const std::size_t n = 2000;
+    auto [x, y, key, skip] = randomCloud(rng, n, {0.0, 0.0, 1.0, 0.6}, 0.0);
+    const sph::Bounds box{0.0, 0.0, 1.0, 0.6};
+    const double radius = 0.02, skin = 0.004;
+    const std::size_t skipped = 0;
+    std::vector<std::uint32_t> order;
+    std::vector<double> xo(n), yo(n);
+    const auto ordered = [&] {
+        sph::NeighbourList list;
+        list.gridOrder(x.data(), y.data(), n, skip.data(), radius, skin, box, key.data(), order);
+        for (std::size_t k = 0; k < n; ++k) {
+            xo[k] = x[order[k]];
+            yo[k] = y[order[k]];
+        }
+        return list;
+    };
+    {
+        sph::NeighbourList list = ordered();
+        ASSERT_NE(xo, x) << "the cloud's order must not be the grid's";
+        EXPECT_THROW(list.build(x.data(), y.data(), n, skip.data(), skipped, radius, skin, box),
+                     sph::Error);
+    }
+    {
+        // The first and last places are among those checked.
+        sph::NeighbourList list = ordered();
+        std::swap(xo.front(), xo.back());
+        std::swap(yo.front(), yo.back());
+        EXPECT_THROW(list.build(xo.data(), yo.data(), n, skip.data(), skipped, radius, skin, box),
+                     sph::Error);
+    }
+    {
+        sph::NeighbourList list = ordered();
+        EXPECT_THROW(
+            list.build(xo.data(), yo.data(), n, skip.data(), skipped, radius, 2 * skin, box),
+            sph::Error);
+    }
+    {
+        sph::NeighbourList list = ordered();
+        const sph::Bounds other{0.0, 0.0, 1.5, 0.6};
+        EXPECT_THROW(list.build(xo.data(), yo.data(), n, skip.data(), skipped, radius, skin, other),
+                     sph::Error);
+    }
+    {
+        sph::NeighbourList list = ordered();
+        EXPECT_NO_THROW(
+            list.build(xo.data(), yo.data(), n, skip.data(), skipped, radius, skin, box));
+        EXPECT_TRUE(list.ranks().empty()) << "the build took gridOrder's grid";
+        std::size_t entries = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            entries += list.count(i);
+        EXPECT_GT(entries, n) << "the lists are not empty";
+    }
 }

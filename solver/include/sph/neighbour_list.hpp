@@ -55,7 +55,9 @@ public:
     /// order, sorted()[k] = k. Uses the list's grid: the list is invalid until the next build,
     /// which must be given these particles renumbered so (or, when the order is the identity,
     /// as they are), and which then takes the grid as it stands (NeighbourGrid::renumbered)
-    /// instead of sorting them again.
+    /// instead of sorting them again. That build checks it was given them so: the positions at
+    /// kOrderChecks places spread over the order, and the reach and box, must be gridOrder's
+    /// (bit for bit), else it throws sph::Error (a caller that skipped the renumbering).
     void gridOrder(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                    double radius, double skin, const Bounds& box, const std::uint32_t* key,
                    std::vector<std::uint32_t>& order);
@@ -170,6 +172,19 @@ private:
     std::uint32_t pad_ = 0;
     /// gridOrder has sorted n_ordered_ particles into grid_ for the next build (0: none).
     std::size_t n_ordered_ = 0;
+    /// What gridOrder sorted, for the next build's check that it was given the particles
+    /// renumbered: a place of the order and the position of the particle it put there, at
+    /// kOrderChecks places from the first to the last; the reach and box of that grid.
+    struct OrderCheck {
+        std::size_t place;
+        double x, y;
+    };
+    static constexpr std::size_t kOrderChecks = 16;
+    std::vector<OrderCheck> order_checks_;
+    double ordered_reach_ = 0;
+    Bounds ordered_box_;
+    void checkRenumbered(const double* x, const double* y, std::size_t n, double reach,
+                         const Bounds& box) const;
     double radius_ = 0, skin_ = 0;
     bool valid_ = false;
     mutable Full full_;
