@@ -6,5 +6,6 @@ cd "$(dirname "$0")"
 scripts/setup.sh --target sphmovie # the program only; ./test.sh builds the rest
 # The spin bound sphmovie otherwise sets for itself by re-executing once (docs/PERFORMANCE.md,
 # "Threads at barriers"): set here, the 150 shared libraries are loaded once, not twice (about 40 ms).
-export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-5000}
+source scripts/openmp_env.sh
+sph_bound_openmp_spinning
 build/app/sphmovie run cases/dam_break.toml -o out/dam_break "$@"

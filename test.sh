@@ -4,8 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh
-cd build
 # ctest runs tests side by side, each with OpenMP threads for every core: bounded spinning at the
-# barriers (app/main.cpp, runWithBoundedSpinning) keeps them from waiting on each other.
-export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-5000}
+# barriers (scripts/openmp_env.sh, the rule sphmovie follows) keeps them from waiting on each other.
+source scripts/openmp_env.sh
+sph_bound_openmp_spinning
+cd build
 ctest --output-on-failure -j "$(nproc)" "$@"

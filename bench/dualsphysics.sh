@@ -14,9 +14,9 @@
 # their median, the median ratio a step (the codes' step-size rules differ), both codes' particle
 # and step counts, and the load average at the start and after each pair, with
 # bench/host_probe.sh's line (the machine's state) before the first pair and after each pair.
-# Both processes run with the same libgomp wait policy: GOMP_SPINCOUNT=5000, the value sphmovie
-# sets for itself (docs/PERFORMANCE.md "Threads at barriers"), unless GOMP_SPINCOUNT or
-# OMP_WAIT_POLICY is already set.
+# Both processes run with the same libgomp wait policy: the GOMP_SPINCOUNT sphmovie sets for
+# itself (scripts/openmp_env.sh; docs/PERFORMANCE.md "Threads at barriers"), unless
+# GOMP_SPINCOUNT or OMP_WAIT_POLICY is already set.
 # DualSPHysics is not part of sphmovie: DSPH_BIN_DIR is a directory holding GenCase_linux64 (the
 # v5.0.229 binary) and DualSPHysics5.4CPU_linux64, built by the user from DualSPHysics' sources.
 # Usage: bench/dualsphysics.sh DSPH_BIN_DIR [PAIRS=5] [DX... = 0.01 0.005]
@@ -75,9 +75,8 @@ if [ ! -x "$EXE" ]; then
     fi
 fi
 DEF=bench/dualsphysics/dam_break_2d_Def.xml
-if [ -z "${GOMP_SPINCOUNT:-}" ] && [ -z "${OMP_WAIT_POLICY:-}" ]; then
-    export GOMP_SPINCOUNT=5000
-fi
+source scripts/openmp_env.sh
+sph_bound_openmp_spinning
 export LD_LIBRARY_PATH=$DSPH${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -14,7 +14,8 @@ BUILD=${1:-build}
 RUNS=${2:-5}
 shift $(( $# > 1 ? 2 : $# ))
 [ -x "$BUILD/app/sphmovie" ] || cmake --build "$BUILD" --target sphmovie -j "$(nproc)"
-export GOMP_SPINCOUNT=${GOMP_SPINCOUNT:-5000} # as ./run.sh does
+source scripts/openmp_env.sh
+sph_bound_openmp_spinning # as ./run.sh does
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 times=()
