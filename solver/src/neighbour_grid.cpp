@@ -111,18 +111,27 @@ void NeighbourGrid::markOccupied() {
         return; // marked since the last build
     const std::size_t ncells = start_.size() - 1;
     occupied_.assign((ncells + 63) / 64, 0);
-    for (int cy = 0; cy < ny_; ++cy)
-        for (int cx = 0; cx < nx_; ++cx) {
-            // The block forEachCandidate walks around cell (cx, cy), clamped to the grid.
-            const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
-            bool any = false;
-            for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy) {
-                const std::size_t row = static_cast<std::size_t>(yy) * nx_;
-                any = any || start_[row + x_hi + 1] > start_[row + x_lo];
+    // Cell c's 3x3 block (clamped to the grid, as forEachCandidate walks it) holds a particle
+    // exactly when c is within one cell of a particle's cell in both directions: each cell
+    // that holds particles marks the block around it. From the particles' cells, not by a scan
+    // of every cell's block: a grid searched often is mostly empty (the boundary particles'
+    // grid is rebuilt at every evaluation in a scene with moving walls, 20 k cells of which a
+    // few thousand hold a particle on a flume), so this is the few particles' work, not the
+    // cells'.
+    std::uint32_t last = UINT32_MAX;
+    for (const std::uint32_t c : cell_of_) {
+        if (c == last)
+            continue; // a run of one cell's particles (stored in a grid's order) marks it once
+        last = c;
+        const int cx = static_cast<int>(c % static_cast<std::uint32_t>(nx_));
+        const int cy = static_cast<int>(c / static_cast<std::uint32_t>(nx_));
+        const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);
+        for (int yy = std::max(cy - 1, 0); yy <= std::min(cy + 1, ny_ - 1); ++yy)
+            for (int xx = x_lo; xx <= x_hi; ++xx) {
+                const std::size_t m = static_cast<std::size_t>(yy) * nx_ + xx;
+                occupied_[m / 64] |= std::uint64_t(1) << (m % 64);
             }
-            const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
-            occupied_[c / 64] |= std::uint64_t(any) << (c % 64);
-        }
+    }
     // The offsets of the cells 0 .. ncells (the end included) by blocks.
     const std::size_t nblocks = ncells / kOffsetBlock + 1;
     block_base_.resize(nblocks);

@@ -103,6 +103,49 @@ TEST(NeighbourGrid, OccupiedCellsAnswerWhetherTheSearchFindsAnyCandidate) {
     EXPECT_GT(without, with);
 }
 
+TEST(NeighbourGrid, OccupiedCellsOfAScatteredSkippedAndClampedCloud) {
+    // Reference: forEachCandidate itself. Clusters of particles in a grid of 50 x 20 cells,
+    // some skipped, some outside the box (clamped into its edge cells), some in the corner
+    // cells: at every cell's centre and at probes outside the box, hasCandidates after
+    // markOccupied must say exactly whether the search visits anyone.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    std::vector<double> x, y;
+    std::vector<std::uint8_t> skip;
+    for (int cluster = 0; cluster < 12; ++cluster) {
+        const double cx = -0.05 + 0.6 * u01(rng), cy = -0.03 + 0.26 * u01(rng);
+        for (int i = 0; i < 6; ++i) {
+            x.push_back(cx + 0.01 * u01(rng));
+            y.push_back(cy + 0.01 * u01(rng));
+            skip.push_back(u01(rng) < 0.2);
+        }
+    }
+    for (const auto& [px, py] : {std::pair{0.0, 0.0}, {0.4999, 0.1999}, {0.0, 0.1999}}) {
+        x.push_back(px);
+        y.push_back(py);
+        skip.push_back(0);
+    }
+    sph::NeighbourGrid g;
+    const double cell = 0.01;
+    g.build(x.data(), y.data(), x.size(), skip.data(), cell, {0, 0, 0.5, 0.2});
+    g.markOccupied();
+    int with = 0, without = 0;
+    const auto probe = [&](double px, double py) {
+        bool any = false;
+        g.forEachCandidate(px, py, [&](std::size_t) { any = true; });
+        ASSERT_EQ(g.hasCandidates(px, py), any) << px << ", " << py;
+        (any ? with : without) += 1;
+    };
+    for (int cy = 0; cy < 20; ++cy)
+        for (int cx = 0; cx < 50; ++cx)
+            probe((cx + 0.5) * cell, (cy + 0.5) * cell);
+    for (const double px : {-0.3, -0.001, 0.25, 0.501, 0.9})
+        for (const double py : {-0.2, -0.001, 0.1, 0.201, 0.5})
+            probe(px, py);
+    EXPECT_GT(with, 50);
+    EXPECT_GT(without, 50);
+}
+
 TEST(NeighbourGrid, SkippedParticlesAreNotFound) {
     std::vector<double> x{0.1, 0.105, 0.11}, y{0.1, 0.1, 0.1};
     std::vector<std::uint8_t> skip{0, 1, 0};

@@ -141,9 +141,10 @@ private:
 
     double x0_ = 0, y0_ = 0, inv_cell_ = 1;
     int nx_ = 1, ny_ = 1;
-    std::vector<std::uint32_t> start_;    ///< nx*ny + 1 offsets into sorted_
-    std::vector<std::uint32_t> sorted_;   ///< particle indices grouped by cell
-    std::vector<std::uint32_t> cell_of_;  ///< build scratch: the cells of the particles in the grid
+    std::vector<std::uint32_t> start_;  ///< nx*ny + 1 offsets into sorted_
+    std::vector<std::uint32_t> sorted_; ///< particle indices grouped by cell
+    std::vector<std::uint32_t>
+        cell_of_; ///< the cells of the particles in the grid (build; markOccupied reads them)
     std::vector<std::uint64_t> occupied_; ///< see markOccupied, bit c % 64 of word c / 64
     /// The compact offsets (markOccupied; empty: start_ holds them): block b's offsets are
     /// all block_base_[b] where block_dense_[b] = kConstantBlock, else dense_[block_dense_[b] *
