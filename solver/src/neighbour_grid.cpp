@@ -47,6 +47,7 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
         for (std::size_t i = 0; i < n; ++i)
             in_grid -= skip[i] != 0;
     cell_of_.resize(in_grid);
+    n_built_ = n;
     std::uint32_t* const cell_of = cell_of_.data();
     std::uint32_t* const counts = start_.data();
     const double x0 = x0_, y0 = y0_, inv_cell = inv_cell_;
@@ -56,9 +57,7 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     for (std::size_t i = 0; i < n; ++i) {
         if (skip && skip[i])
             continue;
-        const auto c = static_cast<std::uint32_t>(
-            static_cast<std::size_t>(cellOf((y[i] - y0) * inv_cell, ny)) * nx +
-            cellOf((x[i] - x0) * inv_cell, nx));
+        const std::uint32_t c = cellIndex(x[i], y[i], x0, y0, inv_cell, nx, ny);
         cell_of[k++] = c;
         if (c != run_cell) {
             counts[run_cell] += run_count;
@@ -104,6 +103,23 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
             *q = v;
         }
     }
+}
+
+bool NeighbourGrid::sameCells(const double* x, const double* y, std::size_t n,
+                              const std::uint8_t* skip) const {
+    if (n != n_built_)
+        return false;
+    const double x0 = x0_, y0 = y0_, inv_cell = inv_cell_;
+    const int nx = nx_, ny = ny_;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (skip && skip[i])
+            continue;
+        if (k == cell_of_.size() || cellIndex(x[i], y[i], x0, y0, inv_cell, nx, ny) != cell_of_[k])
+            return false;
+        ++k;
+    }
+    return k == cell_of_.size();
 }
 
 void NeighbourGrid::markOccupied() {

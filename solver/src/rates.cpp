@@ -77,22 +77,33 @@ void RateEvaluator::rebuildFluidList(const ParticleSet& s, std::size_t lost,
         ids_.swap(from);
 }
 
-void RateEvaluator::sortBoundary(const ParticleSet& s, bool with_wall_grid) {
+void RateEvaluator::sortBoundary(const ParticleSet& s, bool with_wall_grid, bool keep_same) {
     // The boundary grids hold the active boundary particles only, indexed into the full arrays.
-    skip_.assign(s.size(), 0);
+    next_skip_.resize(s.size());
     for (std::size_t i = 0; i < s.size(); ++i)
-        skip_[i] = i < s.n_fluid || s.lost[i];
-    const double cell = std::max(cfg_.physics.r0, 1e-12);
-    boundary_grid_.build(s.x.data(), s.y.data(), s.size(), skip_.data(), cell, box_);
-    boundary_grid_.markOccupied();
-    if (with_wall_grid) {
-        wall_grid_.build(s.x.data(), s.y.data(), s.size(), skip_.data(), 2.0 * cfg_.h(), box_);
+        next_skip_[i] = i < s.n_fluid || s.lost[i];
+    // A grid is kept when building it again would give the same one (the same particles in it,
+    // each in the same cell): most evaluations of a scene with moving walls, whose bodies
+    // cross a cell every few hundred steps.
+    keep_same = keep_same && next_skip_ == skip_;
+    skip_.swap(next_skip_);
+    const double* x = s.x.data();
+    const double* y = s.y.data();
+    const std::uint8_t* skip = skip_.data();
+    if (!(keep_same && boundary_grid_.sameCells(x, y, s.size(), skip))) {
+        boundary_grid_.build(x, y, s.size(), skip, std::max(cfg_.physics.r0, 1e-12), box_);
+        boundary_grid_.markOccupied();
+    }
+    if (with_wall_grid &&
+        !(keep_same && wall_grid_current_ && wall_grid_.sameCells(x, y, s.size(), skip))) {
+        wall_grid_.build(x, y, s.size(), skip, 2.0 * cfg_.h(), box_);
         wall_grid_.markOccupied();
     }
+    wall_grid_current_ = with_wall_grid;
 }
 
 void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
-    sortBoundary(s, terms_.wall_pressure || terms_.shifting);
+    sortBoundary(s, terms_.wall_pressure || terms_.shifting, false);
     // The wall particles' own arrays and pairs serve the wall pressure only (shifting reads the
     // grid).
     wall_pairs_stale_ = true;
@@ -217,7 +228,7 @@ void RateEvaluator::restore(const State& st, const ParticleSet& s, const FluidRe
 
 bool RateEvaluator::moveBoundary(const ParticleSet& s, std::size_t lost, bool rebuilt,
                                  const FluidReorder& reorder) {
-    sortBoundary(s, terms_.shifting);
+    sortBoundary(s, terms_.shifting, true);
     if (!terms_.wall_pressure)
         return rebuilt;
     const std::size_t nf = s.n_fluid;

@@ -146,6 +146,75 @@ TEST(NeighbourGrid, OccupiedCellsOfAScatteredSkippedAndClampedCloud) {
     EXPECT_GT(without, 50);
 }
 
+TEST(NeighbourGrid, SameCellsSaysWhetherABuildWouldGiveTheSameGrid) {
+    // Reference: a build at the new positions. Particles moved within their cells must give
+    // true and a build the same order; one particle moved into the next cell, a particle more,
+    // or one crossing out of the box on the clamped side into the same edge cell (true: the
+    // clamped cell is the same) are each checked against what a build gives.
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    const double cell = 0.01;
+    const sph::Bounds box{0, 0, 0.5, 0.2};
+    std::vector<double> x, y;
+    std::vector<std::uint8_t> skip;
+    for (int i = 0; i < 300; ++i) {
+        // Each particle in the middle half of a cell, so that a move of a quarter cell keeps it.
+        x.push_back((std::floor(50 * u01(rng)) + 0.25 + 0.5 * u01(rng)) * cell);
+        y.push_back((std::floor(20 * u01(rng)) + 0.25 + 0.5 * u01(rng)) * cell);
+        skip.push_back(u01(rng) < 0.1);
+    }
+    x[7] = 0.0025; // in the first column, to leave the box on its left
+    sph::NeighbourGrid g;
+    g.build(x.data(), y.data(), x.size(), skip.data(), cell, box);
+    g.markOccupied();
+    const auto built = [&](const std::vector<double>& bx, const std::vector<double>& by) {
+        sph::NeighbourGrid b;
+        b.build(bx.data(), by.data(), bx.size(), skip.data(), cell, box);
+        return b.sorted();
+    };
+    std::vector<double> xm = x, ym = y;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        xm[i] += 0.24 * cell * (2 * u01(rng) - 1);
+        ym[i] += 0.24 * cell * (2 * u01(rng) - 1);
+    }
+    EXPECT_TRUE(g.sameCells(xm.data(), ym.data(), xm.size(), skip.data()));
+    EXPECT_EQ(built(xm, ym), g.sorted());
+    std::vector<double> xo = xm;
+    xo[7] = -0.003; // out of the box: clamped into the same first column
+    EXPECT_TRUE(g.sameCells(xo.data(), ym.data(), xo.size(), skip.data()));
+    EXPECT_EQ(built(xo, ym), g.sorted());
+    std::size_t moved = 0;
+    while (skip[moved])
+        ++moved;
+    std::vector<double> xc = xm;
+    const double step = xc[moved] + cell < box.xmax ? cell : -cell; // into the next cell
+    xc[moved] += step;
+    EXPECT_FALSE(g.sameCells(xc.data(), ym.data(), xc.size(), skip.data()));
+    // The build at the new positions finds it from the cell beyond its new one; g does not.
+    const auto finds = [&](const sph::NeighbourGrid& grid) {
+        bool found = false;
+        grid.forEachCandidate(xc[moved] + step, ym[moved],
+                              [&](std::size_t j) { found = found || j == moved; });
+        return found;
+    };
+    sph::NeighbourGrid rebuilt;
+    rebuilt.build(xc.data(), ym.data(), xc.size(), skip.data(), cell, box);
+    EXPECT_TRUE(finds(rebuilt));
+    EXPECT_FALSE(finds(g));
+    // A skipped particle's position is not looked at.
+    std::size_t skipped = 0;
+    while (!skip[skipped])
+        ++skipped;
+    std::vector<double> xs = xm;
+    xs[skipped] += 3 * cell;
+    EXPECT_TRUE(g.sameCells(xs.data(), ym.data(), xs.size(), skip.data()));
+    // Another particle count.
+    xm.push_back(0.1);
+    ym.push_back(0.1);
+    skip.push_back(0);
+    EXPECT_FALSE(g.sameCells(xm.data(), ym.data(), xm.size(), skip.data()));
+}
+
 TEST(NeighbourGrid, SkippedParticlesAreNotFound) {
     std::vector<double> x{0.1, 0.105, 0.11}, y{0.1, 0.1, 0.1};
     std::vector<std::uint8_t> skip{0, 1, 0};

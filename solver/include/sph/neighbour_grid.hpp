@@ -23,6 +23,15 @@ public:
     void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                double cell, const Bounds& box, const std::uint32_t* key = nullptr);
 
+    /// Whether build(x, y, n, skip, ...) again, with this grid's cell and box, no key and the
+    /// same skip flags as its last build (the caller's to ensure; a grid built without a key
+    /// and not renumbered since), would give the grid as it stands: the same n and every particle
+    /// in the grid in the cell it is in. A caller whose particles mostly stay in their cells (the
+    /// boundary particles of a scene with moving walls, rebuilt at every evaluation) then keeps the
+    /// grid and its marks: one pass over the particles instead of the build's passes over them and
+    /// over every cell.
+    bool sameCells(const double* x, const double* y, std::size_t n, const std::uint8_t* skip) const;
+
     /// The most cells a grid may have (a larger box is refused by build).
     static constexpr double kMaxCells = 50'000'000;
     /// The cells a grid of side `cell` over `box` needs, as a double (NaN or huge for boxes the
@@ -128,6 +137,14 @@ private:
     }
     int cellX(double px) const { return cellOf((px - x0_) * inv_cell_, nx_); }
     int cellY(double py) const { return cellOf((py - y0_) * inv_cell_, ny_); }
+    /// The cell of the point, row by row: build's and sameCells' arithmetic (the grid's
+    /// values as arguments, so that build's loop keeps them in registers).
+    static std::uint32_t cellIndex(double px, double py, double x0, double y0, double inv_cell,
+                                   int nx, int ny) {
+        return static_cast<std::uint32_t>(
+            static_cast<std::size_t>(cellOf((py - y0) * inv_cell, ny)) * nx +
+            cellOf((px - x0) * inv_cell, nx));
+    }
 
     /// The offset into sorted_ of cell c's first particle (c = ncells: the end).
     std::uint32_t start(std::size_t c) const {
@@ -145,6 +162,7 @@ private:
     std::vector<std::uint32_t> sorted_; ///< particle indices grouped by cell
     std::vector<std::uint32_t>
         cell_of_; ///< the cells of the particles in the grid (build; markOccupied reads them)
+    std::size_t n_built_ = 0;             ///< build's n
     std::vector<std::uint64_t> occupied_; ///< see markOccupied, bit c % 64 of word c / 64
     /// The compact offsets (markOccupied; empty: start_ holds them): block b's offsets are
     /// all block_base_[b] where block_dense_[b] = kConstantBlock, else dense_[block_dense_[b] *

@@ -146,9 +146,12 @@ private:
     void rebuildFluidList(const ParticleSet& s, std::size_t lost, const FluidReorder& reorder,
                           bool with_wall_pairs);
 
-    /// The active boundary particles into boundary_grid_ and, `with_wall_grid`, wall_grid_.
-    void sortBoundary(const ParticleSet& s, bool with_wall_grid);
-    std::vector<std::uint8_t> skip_; ///< sortBoundary's: fluid and lost particles
+    /// The active boundary particles into boundary_grid_ and, `with_wall_grid`, wall_grid_;
+    /// `keep_same`: a grid that the build would make the same as it stands is kept.
+    void sortBoundary(const ParticleSet& s, bool with_wall_grid, bool keep_same);
+    std::vector<std::uint8_t> skip_;      ///< sortBoundary's: fluid and lost particles
+    std::vector<std::uint8_t> next_skip_; ///< the same, being made
+    bool wall_grid_current_ = false;      ///< wall_grid_ made by the last sortBoundary
 
     // Moving boundary (setMovingBoundary) only.
     /// The boundary grids at the current positions, the list and the wall pairs rebuilt when a
