@@ -106,13 +106,13 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
 }
 
 bool NeighbourGrid::sameCells(const double* x, const double* y, std::size_t n,
-                              const std::uint8_t* skip) const {
-    if (n != n_built_)
+                              const std::uint8_t* skip, std::size_t first) const {
+    if (n != n_built_ || first > n)
         return false;
     const double x0 = x0_, y0 = y0_, inv_cell = inv_cell_;
     const int nx = nx_, ny = ny_;
     std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = first; i < n; ++i) {
         if (skip && skip[i])
             continue;
         if (k == cell_of_.size() || cellIndex(x[i], y[i], x0, y0, inv_cell, nx, ny) != cell_of_[k])

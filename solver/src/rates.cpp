@@ -79,9 +79,11 @@ void RateEvaluator::rebuildFluidList(const ParticleSet& s, std::size_t lost,
 
 void RateEvaluator::sortBoundary(const ParticleSet& s, bool with_wall_grid, bool keep_same) {
     // The boundary grids hold the active boundary particles only, indexed into the full arrays.
+    const std::size_t nf = s.n_fluid;
     next_skip_.resize(s.size());
-    for (std::size_t i = 0; i < s.size(); ++i)
-        next_skip_[i] = i < s.n_fluid || s.lost[i];
+    std::fill_n(next_skip_.begin(), nf, std::uint8_t(1));
+    for (std::size_t i = nf; i < s.size(); ++i)
+        next_skip_[i] = s.lost[i] != 0;
     // A grid is kept when building it again would give the same one (the same particles in it,
     // each in the same cell): most evaluations of a scene with moving walls, whose bodies
     // cross a cell every few hundred steps.
@@ -90,12 +92,12 @@ void RateEvaluator::sortBoundary(const ParticleSet& s, bool with_wall_grid, bool
     const double* x = s.x.data();
     const double* y = s.y.data();
     const std::uint8_t* skip = skip_.data();
-    if (!(keep_same && boundary_grid_.sameCells(x, y, s.size(), skip))) {
+    if (!(keep_same && boundary_grid_.sameCells(x, y, s.size(), skip, nf))) {
         boundary_grid_.build(x, y, s.size(), skip, std::max(cfg_.physics.r0, 1e-12), box_);
         boundary_grid_.markOccupied();
     }
     if (with_wall_grid &&
-        !(keep_same && wall_grid_current_ && wall_grid_.sameCells(x, y, s.size(), skip))) {
+        !(keep_same && wall_grid_current_ && wall_grid_.sameCells(x, y, s.size(), skip, nf))) {
         wall_grid_.build(x, y, s.size(), skip, 2.0 * cfg_.h(), box_);
         wall_grid_.markOccupied();
     }

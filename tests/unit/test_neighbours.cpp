@@ -208,6 +208,22 @@ TEST(NeighbourGrid, SameCellsSaysWhetherABuildWouldGiveTheSameGrid) {
     std::vector<double> xs = xm;
     xs[skipped] += 3 * cell;
     EXPECT_TRUE(g.sameCells(xs.data(), ym.data(), xs.size(), skip.data()));
+    // The particles before `first` skipped (as the fluid is in the boundary grids): not
+    // looked at, those after it are.
+    {
+        std::vector<std::uint8_t> skip_first = skip;
+        std::fill_n(skip_first.begin(), 50, std::uint8_t(1));
+        sph::NeighbourGrid f;
+        f.build(x.data(), y.data(), x.size(), skip_first.data(), cell, box);
+        std::vector<double> xf = xm;
+        xf[10] += 3 * cell;
+        EXPECT_TRUE(f.sameCells(xf.data(), ym.data(), xf.size(), skip_first.data(), 50));
+        std::size_t after = 50;
+        while (skip_first[after])
+            ++after;
+        xf[after] += xf[after] + cell < box.xmax ? cell : -cell;
+        EXPECT_FALSE(f.sameCells(xf.data(), ym.data(), xf.size(), skip_first.data(), 50));
+    }
     // Another particle count.
     xm.push_back(0.1);
     ym.push_back(0.1);

@@ -29,8 +29,10 @@ public:
     /// in the grid in the cell it is in. A caller whose particles mostly stay in their cells (the
     /// boundary particles of a scene with moving walls, rebuilt at every evaluation) then keeps the
     /// grid and its marks: one pass over the particles instead of the build's passes over them and
-    /// over every cell.
-    bool sameCells(const double* x, const double* y, std::size_t n, const std::uint8_t* skip) const;
+    /// over every cell. The particles before `first` are skipped ones (skip[i] != 0 there, as
+    /// the fluid is in the boundary grids) and not looked at.
+    bool sameCells(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+                   std::size_t first = 0) const;
 
     /// The most cells a grid may have (a larger box is refused by build).
     static constexpr double kMaxCells = 50'000'000;
