@@ -480,15 +480,23 @@ BENCHMARK(BM_NeighbourBuild)
 /// list stays valid, so "neighbours" is its validity check alone; BM_NeighbourBuild is the
 /// build), each phase's microseconds an evaluation as a counter. For A/B comparisons of one
 /// phase with less noise than a run: the cold-start BM_DamBreak hardly exercises the walls and
-/// the list, a run mixes everything.
+/// the list, a run mixes everything. range(2) = 1: the list built as a Simulation builds it,
+/// the fluid particles renumbered into its grid order first (the in-order build, the pair
+/// loop's stored-in-order path: the state a run evaluates); 0: the particles as the case
+/// stores them (a build with ranks, the loop reading through the grid's order).
 void BM_RatePhases(benchmark::State& state) {
     omp_set_num_threads(int(state.range(1)));
     MovingCase c = movingCase("dam_break", 0.3,
                               {"particles.dx=" + std::to_string(double(state.range(0)) * 1e-6)});
-    const sph::ParticleSet& s = c->particles();
+    sph::ParticleSet s = c->particles();
     sph::RateEvaluator evaluator(c->config(), s, c->domain());
     sph::Rates rates;
-    evaluator.evaluate(s, rates); // builds the list and the wall pairs
+    std::vector<double> spare;
+    const sph::FluidReorder renumber = [&](const std::vector<std::uint32_t>& from) {
+        sph::renumberParticles(s, from, spare);
+    };
+    // Builds the list and the wall pairs (renumbering the particles first, range(2) = 1).
+    evaluator.evaluate(s, rates, nullptr, false, state.range(2) ? renumber : sph::FluidReorder());
     sph::PhaseTimes times;
     for (auto _ : state) {
         evaluator.evaluate(s, rates, &times);
@@ -502,8 +510,8 @@ void BM_RatePhases(benchmark::State& state) {
     omp_set_num_threads(omp_get_num_procs());
 }
 BENCHMARK(BM_RatePhases)
-    ->ArgsProduct({{10000, 5000}, {1, 2}})
-    ->ArgNames({"dx_um", "threads"})
+    ->ArgsProduct({{10000, 5000}, {1, 2}, {1, 0}})
+    ->ArgNames({"dx_um", "threads", "ordered"})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 

@@ -148,11 +148,14 @@ for b in builds:
 print()
 print("One rate evaluation's phases alone (BM_RatePhases), the moving flow at t = 0.3 s, us an evaluation")
 print()
-print("| dx (m) | threads | particles | neighbours (check) | pressure | fluid pairs | boundary |")
-print("|---|---|---|---|---|---|---|")
+print("| dx (m) | threads | grid order first | particles | neighbours (check) | pressure | fluid pairs | boundary |")
+print("|---|---|---|---|---|---|---|---|")
 for b in phases:
+    if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+        continue
     parts = dict(p.split(":") for p in b["run_name"].split("/")[1:] if ":" in p)
-    print(f"| {int(parts['dx_um']) * 1e-6:g} | {parts['threads']} | {b['particles']:.0f} | "
+    print(f"| {int(parts['dx_um']) * 1e-6:g} | {parts['threads']} | "
+          f"{'yes' if parts.get('ordered') == '1' else 'no'} | {b['particles']:.0f} | "
           f"{b['neighbours_us']:.4g} | {b['pressure_us']:.4g} | {b['fluid_forces_us']:.4g} | "
           f"{b['boundary_force_us']:.4g} |")
 PYEOF
