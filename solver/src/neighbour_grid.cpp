@@ -134,11 +134,11 @@ void NeighbourGrid::markOccupied() {
     // grid is rebuilt at every evaluation in a scene with moving walls, 20 k cells of which a
     // few thousand hold a particle on a flume), so this is the few particles' work, not the
     // cells'.
-    std::uint32_t last = UINT32_MAX;
+    std::uint32_t previous = UINT32_MAX;
     for (const std::uint32_t c : cell_of_) {
-        if (c == last)
+        if (c == previous)
             continue; // a run of one cell's particles (stored in a grid's order) marks it once
-        last = c;
+        previous = c;
         const int cx = static_cast<int>(c % static_cast<std::uint32_t>(nx_));
         const int cy = static_cast<int>(c / static_cast<std::uint32_t>(nx_));
         const int x_lo = std::max(cx - 1, 0), x_hi = std::min(cx + 1, nx_ - 1);

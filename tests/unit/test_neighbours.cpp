@@ -746,7 +746,12 @@ TEST(NeighbourList, BuildAfterGridOrderRefusesParticlesNotRenumbered) {
     // accept the particles renumbered.
     std::mt19937 rng(5);
     const std::size_t n = 2000;
-    auto [x, y, key, skip] = randomCloud(rng, n, {0.0, 0.0, 1.0, 0.6}, 0.0);
+    Cloud cloud = randomCloud(rng, n, {0.0, 0.0, 1.0, 0.6}, 0.0);
+    // Plain references (the lambda below cannot capture structured bindings in C++20 as clang
+    // 14 implements it).
+    std::vector<double>&x = cloud.x, &y = cloud.y;
+    std::vector<std::uint32_t>& key = cloud.key;
+    std::vector<std::uint8_t>& skip = cloud.skip;
     const sph::Bounds box{0.0, 0.0, 1.0, 0.6};
     const double radius = 0.02, skin = 0.004;
     const std::size_t skipped = 0;
