@@ -131,9 +131,9 @@ void NeighbourGrid::markOccupied() {
     // exactly when c is within one cell of a particle's cell in both directions: each cell
     // that holds particles marks the block around it. From the particles' cells, not by a scan
     // of every cell's block: a grid searched often is mostly empty (the boundary particles'
-    // grid is rebuilt at every evaluation in a scene with moving walls, 20 k cells of which a
-    // few thousand hold a particle on a flume), so this is the few particles' work, not the
-    // cells'.
+    // grid, sorted again in a scene with moving walls whenever one of them changes cell: 20 k
+    // cells on a flume, of which a few thousand hold a particle), so this is the few
+    // particles' work, not the cells'.
     std::uint32_t previous = UINT32_MAX;
     for (const std::uint32_t c : cell_of_) {
         if (c == previous)

@@ -27,7 +27,7 @@ public:
     /// same skip flags as its last build (the caller's to ensure; a grid built without a key
     /// and not renumbered since), would give the grid as it stands: the same n and every particle
     /// in the grid in the cell it is in. A caller whose particles mostly stay in their cells (the
-    /// boundary particles of a scene with moving walls, rebuilt at every evaluation) then keeps the
+    /// boundary particles of a scene with moving walls, asked at every evaluation) then keeps the
     /// grid and its marks: one pass over the particles instead of the build's passes over them and
     /// over every cell. The particles before `first` are skipped ones (skip[i] != 0 there, as
     /// the fluid is in the boundary grids) and not looked at.
