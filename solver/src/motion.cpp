@@ -252,22 +252,7 @@ std::string validate(const MotionSpec& spec) {
 }
 
 Vec2 RigidState::position(Vec2 p0) const {
-    const double c = std::cos(angle), s = std::sin(angle);
-    const double rx = p0.x - centre.x, ry = p0.y - centre.y;
-    return {centre.x + displacement.x + c * rx - s * ry,
-            centre.y + displacement.y + s * rx + c * ry};
-}
-
-Vec2 RigidState::pointVelocity(Vec2 p) const {
-    const double rx = p.x - centre.x - displacement.x, ry = p.y - centre.y - displacement.y;
-    return {velocity.x - angular_velocity * ry, velocity.y + angular_velocity * rx};
-}
-
-Vec2 RigidState::pointAcceleration(Vec2 p) const {
-    const double rx = p.x - centre.x - displacement.x, ry = p.y - centre.y - displacement.y;
-    const double w2 = angular_velocity * angular_velocity;
-    return {acceleration.x - angular_acceleration * ry - w2 * rx,
-            acceleration.y + angular_acceleration * rx - w2 * ry};
+    return position(p0, std::cos(angle), std::sin(angle));
 }
 
 PrescribedMotion::PrescribedMotion(MotionSpec spec) : spec_(std::move(spec)) {

@@ -104,9 +104,11 @@ void Simulation::moveBodies(double t) {
     const std::size_t nf = state_.n_fluid;
     for (const motion::MovingBody& b : bodies_) {
         const motion::RigidState st = b.motion.at(t);
+        // The rotation's entries once a body, not once a particle.
+        const double c = std::cos(st.angle), s = std::sin(st.angle);
         for (std::size_t k = 0; k < b.particles.size(); ++k) {
             const std::size_t i = b.particles[k];
-            const motion::Vec2 p = st.position(b.case_positions[k]);
+            const motion::Vec2 p = st.position(b.case_positions[k], c, s);
             const motion::Vec2 v = st.pointVelocity(p);
             const motion::Vec2 a = st.pointAcceleration(p);
             state_.x[i] = p.x;

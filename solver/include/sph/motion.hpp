@@ -121,12 +121,28 @@ struct RigidState {
     double angular_velocity = 0;     ///< omega (rad/s)
     double angular_acceleration = 0; ///< alpha (rad/s^2)
 
-    /// Where the material point at `case_position` is: c + d + R(theta) (p0 - c).
+    /// Where the material point at `case_position` is: c + d + R(theta) (p0 - c). Compiled in
+    /// the solver's library (its floating-point flags), whichever library calls it.
     Vec2 position(Vec2 case_position) const;
+    /// position() with cos(theta) and sin(theta) given, for placing a body's many points with
+    /// one evaluation of each.
+    Vec2 position(Vec2 p0, double cos_angle, double sin_angle) const {
+        const double rx = p0.x - centre.x, ry = p0.y - centre.y;
+        return {centre.x + displacement.x + cos_angle * rx - sin_angle * ry,
+                centre.y + displacement.y + sin_angle * rx + cos_angle * ry};
+    }
     /// The velocity of the body's material point now at `position`: d' + omega x r.
-    Vec2 pointVelocity(Vec2 position) const;
+    Vec2 pointVelocity(Vec2 p) const {
+        const double rx = p.x - centre.x - displacement.x, ry = p.y - centre.y - displacement.y;
+        return {velocity.x - angular_velocity * ry, velocity.y + angular_velocity * rx};
+    }
     /// Its acceleration: d'' + alpha x r - omega^2 r.
-    Vec2 pointAcceleration(Vec2 position) const;
+    Vec2 pointAcceleration(Vec2 p) const {
+        const double rx = p.x - centre.x - displacement.x, ry = p.y - centre.y - displacement.y;
+        const double w2 = angular_velocity * angular_velocity;
+        return {acceleration.x - angular_acceleration * ry - w2 * rx,
+                acceleration.y + angular_acceleration * rx - w2 * ry};
+    }
 };
 
 /// A validated motion, ready to evaluate (a table's spline is set up once here).
