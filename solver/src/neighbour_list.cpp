@@ -270,13 +270,12 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
     // (sorted[k] = k for the particles in the grid), so x, y are the build positions in grid
     // order as they are, and a particle's place is its index.
     const bool in_order = n_ordered_ == n && n > 0;
+    n_ordered_ = 0; // gridOrder's order serves this build alone, even one that throws below
     if (in_order) {
-        n_ordered_ = 0; // a throw below leaves no order for a later build to trust
         checkRenumbered(x, y, n, reach, box);
         grid_.renumbered();
     } else
         grid_.build(x, y, n, skip, reach, box);
-    n_ordered_ = 0;
     const std::uint32_t* sorted = grid_.sorted().data();
     const std::size_t m = grid_.sorted().size();
     xs_.resize(m);

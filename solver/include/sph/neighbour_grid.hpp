@@ -53,7 +53,7 @@ public:
     bool hasCandidates(double px, double py) const {
         if (occupied_.empty())
             return true;
-        const std::size_t c = static_cast<std::size_t>(cellY(py)) * nx_ + cellX(px);
+        const std::size_t c = cellIndex(px, py, x0_, y0_, inv_cell_, nx_, ny_);
         return (occupied_[c / 64] >> (c % 64)) & 1u;
     }
     /// Calls f(j) for every particle j in the 3x3 cells around (px, py), including the particle
@@ -162,8 +162,9 @@ private:
     int nx_ = 1, ny_ = 1;
     std::vector<std::uint32_t> start_;  ///< nx*ny + 1 offsets into sorted_
     std::vector<std::uint32_t> sorted_; ///< particle indices grouped by cell
-    std::vector<std::uint32_t>
-        cell_of_; ///< the cells of the particles in the grid (build; markOccupied reads them)
+    /// The cells of the particles in the grid, in index order (build; markOccupied and
+    /// sameCells read them).
+    std::vector<std::uint32_t> cell_of_;
     std::size_t n_built_ = 0;             ///< build's n
     std::vector<std::uint64_t> occupied_; ///< see markOccupied, bit c % 64 of word c / 64
     /// The compact offsets (markOccupied; empty: start_ holds them): block b's offsets are
