@@ -1,4 +1,5 @@
 #include "fluid_pairs.hpp"
+#include "pair_simd.hpp"
 
 #include "sph/parallel.hpp"
 #include "sph/physics.hpp"
@@ -7,11 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(SPH_NO_ISA_CLONES)
-#define SPH_FLUID_AVX2 1
-#include <immintrin.h>
-#endif
 
 namespace sph {
 namespace {
@@ -156,15 +152,6 @@ SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
 // each term is the same bits, and the sums take them in fluidRow's order (four partial sums for
 // i): the same rates, bit for bit.
 
-/// The factor every pair's gradientFactor starts with: sigma / h (spline), -5 sigma / h^2
-/// (Wendland), as the scalar forms multiply it out.
-inline double gradientLead(const CubicSplineKernel& k) {
-    return k.sigma * k.inv_h;
-}
-inline double gradientLead(const WendlandC2Kernel& k) {
-    return -5.0 * k.sigma * k.inv_h * k.inv_h;
-}
-
 /// The kernel's gradientFactor for four distances; `lead` is gradientLead's, `inv_h` 1/h.
 template <class Kernel>
 __attribute__((target("avx2"))) inline __m256d gradientFactor4(__m256d r, __m256d inv_h,
@@ -241,7 +228,7 @@ pairConstants4(const SolverConfig& cfg, const Kernel& kernel) {
     const PhysicsParams& ph = cfg.physics;
     const double h = cfg.h();
     return {_mm256_set1_pd(kernel.inv_h),
-            _mm256_set1_pd(gradientLead(kernel)),
+            _mm256_set1_pd(simd::gradientLead(kernel)),
             _mm256_set1_pd(kernel.support() * kernel.support()),
             _mm256_set1_pd(0.5),
             _mm256_set1_pd(-2.0),
@@ -396,63 +383,7 @@ fluidRowAvx2(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* so
 // sums the same four partial sums, to which an eight-pair step adds its low half (neighbours
 // e .. e + 3) and then its high half (e + 4 .. e + 7), as two four-pair steps would: the same
 // bits as fluidRowAvx2.
-#define SPH_AVX512 "avx2,avx512f,avx512dq,avx512vl"
-// GCC 12's AVX-512 intrinsics start their results from a self-initialised "undefined" vector,
-// which -Wuninitialized takes for a use of an uninitialised value (GCC bug 105593).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if !defined(__clang__) // clang has no such group, and its intrinsics do not warn
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
-/// The 8 x 8 transpose of eight records (c_k[l] = r_l[k]) but for its last column (the
-/// records' diff): unpacks of pairs, then two rounds of 128-bit lane shuffles.
-__attribute__((target(SPH_AVX512), always_inline)) inline void
-transpose8(const __m512d (&r)[8], __m512d& c0, __m512d& c1, __m512d& c2, __m512d& c3, __m512d& c4,
-           __m512d& c5, __m512d& c6) {
-    const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);
-    const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
-    const __m512d t4 = _mm512_unpacklo_pd(r[4], r[5]), t5 = _mm512_unpackhi_pd(r[4], r[5]);
-    const __m512d t6 = _mm512_unpacklo_pd(r[6], r[7]), t7 = _mm512_unpackhi_pd(r[6], r[7]);
-    // 128-bit lanes 0 and 2 of a and of b (fields 0 and 4, or 1 and 5), or 1 and 3 (2 and 6,
-    // or 3 and 7).
-    constexpr int kEven = 0x88, kOdd = 0xdd;
-    const __m512d u0 = _mm512_shuffle_f64x2(t0, t2, kEven),
-                  u1 = _mm512_shuffle_f64x2(t1, t3, kEven);
-    const __m512d u2 = _mm512_shuffle_f64x2(t0, t2, kOdd), u3 = _mm512_shuffle_f64x2(t1, t3, kOdd);
-    const __m512d u4 = _mm512_shuffle_f64x2(t4, t6, kEven),
-                  u5 = _mm512_shuffle_f64x2(t5, t7, kEven);
-    const __m512d u6 = _mm512_shuffle_f64x2(t4, t6, kOdd), u7 = _mm512_shuffle_f64x2(t5, t7, kOdd);
-    c0 = _mm512_shuffle_f64x2(u0, u4, kEven);
-    c1 = _mm512_shuffle_f64x2(u1, u5, kEven);
-    c2 = _mm512_shuffle_f64x2(u2, u6, kEven);
-    c3 = _mm512_shuffle_f64x2(u3, u7, kEven);
-    c4 = _mm512_shuffle_f64x2(u0, u4, kOdd);
-    c5 = _mm512_shuffle_f64x2(u1, u5, kOdd);
-    c6 = _mm512_shuffle_f64x2(u2, u6, kOdd);
-}
-
-/// gradientFactor4 for eight distances.
-template <class Kernel>
-__attribute__((target(SPH_AVX512), always_inline)) inline __m512d
-gradientFactor8(__m512d r, __m512d inv_h, __m512d lead) {
-    const __m512d zero = _mm512_setzero_pd();
-    __m512d f;
-    if constexpr (std::is_same_v<Kernel, CubicSplineKernel>) {
-        const __m512d q = _mm512_mul_pd(r, inv_h);
-        const __m512d t = _mm512_max_pd(zero, _mm512_sub_pd(_mm512_set1_pd(Kernel::kSupport), q));
-        const __m512d a = _mm512_max_pd(zero, _mm512_sub_pd(_mm512_set1_pd(Kernel::kKnot), q));
-        const __m512d a2 = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(3.0), a), a);
-        const __m512d t2 = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(3.0 * Kernel::kC), t), t);
-        f = _mm512_div_pd(_mm512_mul_pd(lead, _mm512_sub_pd(a2, t2)), r);
-    } else {
-        const __m512d sq =
-            _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(Kernel::kInvSupport), r), inv_h);
-        const __m512d t = _mm512_max_pd(zero, _mm512_sub_pd(_mm512_set1_pd(1.0), sq));
-        f = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(lead, t), t), t);
-    }
-    return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(r, zero, _CMP_GT_OQ), f); // r > 0 ? f : 0
-}
+SPH_AVX512_BEGIN
 
 /// PairConstants4's, eight lanes each.
 struct PairConstants8 {
@@ -519,7 +450,7 @@ pairStep8(const PairConstants8& c, const Centre8& i8, Centre4& ci, const std::ui
         r[l] = _mm512_load_pd(&rec[q[l]].x);
     }
     __m512d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j;
-    transpose8(r, x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j);
+    simd::transpose8(r, x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j);
     const __mmask8 in_list = kFull ? 0xff : static_cast<__mmask8>((1u << lanes) - 1);
     const __m512d xi = i8.xi, yi = i8.yi, ui = i8.ui, vi = i8.vi;
     const __m512d rho_i = i8.rho_i, p_i = i8.p_i, inv_rho_i = i8.inv_rho_i;
@@ -528,7 +459,7 @@ pairStep8(const PairConstants8& c, const Centre8& i8, Centre4& ci, const std::ui
     const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __m512d rr = _mm512_sqrt_pd(r2);
     const __m512d F = _mm512_maskz_mov_pd(in_list & _mm512_cmp_pd_mask(r2, c.support2, _CMP_LT_OQ),
-                                          gradientFactor8<Kernel>(rr, c.inv_h, c.lead));
+                                          simd::gradientFactor8<Kernel>(rr, c.inv_h, c.lead));
     const __m512d du = _mm512_sub_pd(ui, u_j);
     const __m512d dv = _mm512_sub_pd(vi, v_j);
     const __m512d vr = _mm512_add_pd(_mm512_mul_pd(du, dx), _mm512_mul_pd(dv, dy));
@@ -618,13 +549,10 @@ fluidRowAvx512(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* 
     }
 }
 
-#pragma GCC diagnostic pop
+SPH_AVX512_END
 
-// __builtin_cpu_init first: this initialiser may run before the one that fills in the CPU's
-// features.
-const bool kHaveAvx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
-const bool kHaveAvx512 = kHaveAvx2 && __builtin_cpu_supports("avx512f") &&
-                         __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+const bool kHaveAvx2 = simd::cpuHasAvx2();
+const bool kHaveAvx512 = simd::cpuHasAvx512();
 #endif
 
 /// Whether this build and CPU can run `loop`.
