@@ -1,6 +1,7 @@
 #include "wall_terms.hpp"
 
 #include "fluid_pairs.hpp"
+#include "pair_simd.hpp"
 #include "sph/parallel.hpp"
 #include "sph/physics.hpp"
 
@@ -31,6 +32,17 @@ template <class F> void forChunks(std::size_t n, F&& f) {
             f(begin, std::min(n, begin + kChunk));
         }
     });
+}
+
+/// Whether the wall terms run wallRangeAvx512: where the fluid pairs run their AVX-512 loop
+/// (pairLoop(), which tests and benchmarks may set), the two the same bits as the portable
+/// loops.
+bool wallTermsAvx512() {
+#ifdef SPH_FLUID_AVX2
+    return pairLoop() == PairLoop::Avx512;
+#else
+    return false;
+#endif
 }
 
 /// Boundary sum of eq. (8): the repulsive force of every boundary particle within r0. Returns
@@ -182,6 +194,12 @@ SPH_ISA_CLONES void wallPressureRange(std::size_t begin, std::size_t end, const 
                                : wallStates<false>)(begin, end, sums, ph, walls.volume.data(),
                                                     walls.rho.data(), walls.inv_rho.data(),
                                                     walls.mass.data(), walls.p_over_rho2.data());
+    if (walls.records.empty())
+        return;
+    for (std::size_t q = begin; q < end; ++q)
+        walls.records[q] = {
+            walls.x[q],       walls.y[q],    kMoving ? walls.u[q] : 0.0, kMoving ? walls.v[q] : 0.0,
+            walls.inv_rho[q], walls.mass[q], walls.p_over_rho2[q],       0.0};
 }
 
 /// wallPressures for one kernel. Each wall particle's sums run over its fluid pairs, in the fluid
@@ -194,6 +212,7 @@ void wallPressuresFor(const ParticleSet& s, const SolverConfig& cfg, const WallP
     const std::size_t nq = walls.x.size();
     for (auto* v : {&walls.rho, &walls.inv_rho, &walls.mass, &walls.p_over_rho2})
         v->resize(nq);
+    walls.records.resize(wallTermsAvx512() ? nq : 0);
     // In chunks: the wall particles away from the water have no work.
     forChunks(nq, [&](std::size_t begin, std::size_t end) {
         wallPressureRange<Kernel, kMoving>(begin, end, s, k, support2, cfg.physics, pairs, pressure,
@@ -263,6 +282,71 @@ wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel
     }
 }
 
+#ifdef SPH_FLUID_AVX2
+SPH_AVX512_BEGIN
+/// wallRange in AVX-512, eight of a particle's wall pairs to a vector, the wall particles'
+/// values from their records (walls.records): each lane's terms are wallRange's, the same
+/// operations on the same operands in the same order (the pair terms of physics.hpp, no FMA;
+/// the kernel's gradient factor by simd::gradientFactor8, gradientFactor's bits; F = 0 beyond the
+/// support by a mask), and the sums take them one by one in the pairs' order, as wallRange's
+/// do: the same bits.
+template <class Kernel, bool kMoving>
+__attribute__((target(SPH_AVX512))) void
+wallRangeAvx512(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel& k,
+                double support2, const WallPairs& pairs, const std::vector<double>& pressure,
+                const RateEvaluator::WallArrays& walls, const std::uint32_t* which, Rates& out) {
+    const RateEvaluator::WallArrays::Record* rec = walls.records.data();
+    const __m512d inv_h = _mm512_set1_pd(k.inv_h), lead = _mm512_set1_pd(simd::gradientLead(k));
+    const __m512d sup2 = _mm512_set1_pd(support2), sign = _mm512_set1_pd(-0.0);
+    alignas(64) double t_ax[8], t_ay[8], t_div[8];
+    for (std::size_t at = begin; at < end; ++at) {
+        const std::size_t i = which ? which[at] : at;
+        if (s.lost[i])
+            continue;
+        const double rhoi = s.rho[i];
+        const __m512d xi = _mm512_set1_pd(s.x[i]), yi = _mm512_set1_pd(s.y[i]);
+        const __m512d ui = _mm512_set1_pd(s.u[i]), vi = _mm512_set1_pd(s.v[i]);
+        const __m512d pi_over = _mm512_set1_pd(pressureOverDensity2(pressure[i], rhoi));
+        double ax = 0, ay = 0, div = 0;
+        const std::uint32_t* walls_of_i = pairs.wall_of.data() + pairs.fluid_start[i];
+        const std::size_t count = pairs.fluid_start[i + 1] - pairs.fluid_start[i];
+        for (std::size_t e = 0; e < count; e += 8) {
+            const std::size_t lanes = std::min<std::size_t>(8, count - e);
+            __m512d r[8];
+            for (std::size_t l = 0; l < 8; ++l)
+                r[l] = _mm512_load_pd(&rec[walls_of_i[e + (l < lanes ? l : 0)]].x);
+            __m512d x_j, y_j, u_j, v_j, inv_rho_j, mass_j, por2_j;
+            simd::transpose8(r, x_j, y_j, u_j, v_j, inv_rho_j, mass_j, por2_j);
+            const __m512d dx = _mm512_sub_pd(xi, x_j), dy = _mm512_sub_pd(yi, y_j);
+            const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+            const __m512d F =
+                _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(r2, sup2, _CMP_LT_OQ),
+                                    simd::gradientFactor8<Kernel>(_mm512_sqrt_pd(r2), inv_h, lead));
+            const __m512d du = kMoving ? _mm512_sub_pd(ui, u_j) : ui;
+            const __m512d dv = kMoving ? _mm512_sub_pd(vi, v_j) : vi;
+            // momentumPair(pressurePair(P_i/rho_i^2, P_w/rho_w^2)): -(coef F) r_iw; times m_w.
+            const __m512d minus_c =
+                _mm512_xor_pd(_mm512_mul_pd(_mm512_add_pd(pi_over, por2_j), F), sign);
+            _mm512_store_pd(t_ax, _mm512_mul_pd(mass_j, _mm512_mul_pd(minus_c, dx)));
+            _mm512_store_pd(t_ay, _mm512_mul_pd(mass_j, _mm512_mul_pd(minus_c, dy)));
+            // continuityPair: (u_iw . r_iw) F / rho_w; times m_w.
+            const __m512d vr = _mm512_add_pd(_mm512_mul_pd(du, dx), _mm512_mul_pd(dv, dy));
+            _mm512_store_pd(t_div,
+                            _mm512_mul_pd(mass_j, _mm512_mul_pd(_mm512_mul_pd(vr, F), inv_rho_j)));
+            for (std::size_t l = 0; l < lanes; ++l) {
+                ax += t_ax[l];
+                ay += t_ay[l];
+                div += t_div[l];
+            }
+        }
+        out.ax[i] += ax;
+        out.ay[i] += ay;
+        out.drho[i] += rhoi * div;
+    }
+}
+SPH_AVX512_END
+#endif
+
 /// Where thread t's share of the near-wall particles (pairs.near_fluid) starts, of nt shares
 /// (nt for the end): equal shares of their work, counted as their wall pairs and
 /// kNearParticleWork for each particle (its boundary force's search and its own loads), each
@@ -312,9 +396,16 @@ double boundaryAndWallForcesFor(const ParticleSet& s, const SolverConfig& cfg,
     const auto range = [&](std::size_t begin, std::size_t end, const std::uint32_t* which) {
         const double dmin2 =
             boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
-        if (pairs)
-            wallRange<Kernel, kMoving>(begin, end, s, k, support2, *pairs, pressure, walls, which,
-                                       out);
+        if (!pairs)
+            return dmin2;
+#ifdef SPH_FLUID_AVX2
+        if (!walls.records.empty()) {
+            wallRangeAvx512<Kernel, kMoving>(begin, end, s, k, support2, *pairs, pressure, walls,
+                                             which, out);
+            return dmin2;
+        }
+#endif
+        wallRange<Kernel, kMoving>(begin, end, s, k, support2, *pairs, pressure, walls, which, out);
         return dmin2;
     };
     if (!(near_only && pairs))

@@ -274,3 +274,60 @@ TEST(PairLoops, SameBitsOnEveryListLength) {
     for (const auto& [name, c] : variants(cfg))
         compareLoops(s, c, box, x, y, name);
 }
+
+namespace {
+
+/// The whole state of `name`'s run to `end` seconds (no relaxation) with `loop`: every fluid
+/// particle's position, velocity and density, and the step count.
+struct RunEnd {
+    std::vector<double> x, y, u, v, rho;
+    std::int64_t steps = 0;
+};
+RunEnd runWith(sph::PairLoop loop, const std::string& name, const std::string& end) {
+    AutomaticLoopAfter restore;
+    EXPECT_TRUE(sph::choosePairLoop(loop));
+    sph::Scene scene =
+        sph::loadScene(kCases + name + ".toml",
+                       {sph::parseOverride("time.relax=0"), sph::parseOverride("time.end=" + end),
+                        sph::parseOverride("output.times=[]")});
+    sph::run::Driver driver(scene, std::move(scene.particles));
+    driver.run();
+    const sph::ParticleSet& p = driver.simulation().particles();
+    const std::size_t n = p.n_fluid;
+    const auto fluid = [n](const std::vector<double>& a) {
+        return std::vector<double>(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(n));
+    };
+    return {fluid(p.x), fluid(p.y),   fluid(p.u),
+            fluid(p.v), fluid(p.rho), driver.simulation().steps()};
+}
+
+} // namespace
+
+// The wall terms (the Adami wall pressure's terms in each fluid particle's sums, wall_terms.cpp)
+// run their AVX-512 loop where the fluid pairs run theirs, the portable loop otherwise: the same
+// operations lane by lane and the sums in the pairs' order, so the same bits. Compared here
+// through whole runs, which carry every bit of the wall terms into the next step, with the
+// AVX2 fluid loop (the portable wall loop) against the AVX-512 one (the same fluid bits,
+// SameBitsOnTheDamBreak): every case's pair of kernel and wall motion, the walls loaded from
+// the first step (the water at rest on the floor, against the walls and the paddle).
+TEST(PairLoops, WallTermsSameBitsInEveryLoop) {
+    if (!canRun(sph::PairLoop::Avx512))
+        GTEST_SKIP() << "this CPU has no AVX-512: the portable wall loop alone runs";
+    const std::vector<std::pair<std::string, std::string>> runs = {
+        {"dam_break", "0.01"},         // cubic spline, walls at rest
+        {"standing_wave", "0.01"},     // Wendland, walls at rest
+        {"accelerating_tank", "0.01"}, // cubic spline, the whole tank accelerating
+        {"wavemaker", "0.02"},         // Wendland, a moving paddle
+    };
+    for (const auto& [name, end] : runs) {
+        const RunEnd portable = runWith(sph::PairLoop::Avx2, name, end);
+        const RunEnd avx512 = runWith(sph::PairLoop::Avx512, name, end);
+        ASSERT_GT(portable.steps, 20u) << name;
+        EXPECT_EQ(avx512.steps, portable.steps) << name;
+        expectSameBits(avx512.x, portable.x, name + ", x");
+        expectSameBits(avx512.y, portable.y, name + ", y");
+        expectSameBits(avx512.u, portable.u, name + ", u");
+        expectSameBits(avx512.v, portable.v, name + ", v");
+        expectSameBits(avx512.rho, portable.rho, name + ", rho");
+    }
+}

@@ -120,6 +120,14 @@ public:
         /// Moving boundary only (empty otherwise): the wall particles' velocities (m/s) and the
         /// effective gravity g - a_wall (m/s^2) their pressure extrapolation uses.
         std::vector<double> u, v, gx, gy;
+        /// What the wall terms read of each wall particle, one cache line a particle (the
+        /// AVX-512 loop's two loads and a transpose for eight of them in place of seven
+        /// gathers): made with the densities, and only where that loop runs. u = v = 0 for
+        /// walls at rest.
+        struct alignas(64) Record {
+            double x, y, u, v, inv_rho, mass, p_over_rho2, unused;
+        };
+        std::vector<Record> records;
     };
 
 private:
