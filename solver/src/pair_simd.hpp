@@ -104,6 +104,38 @@ gradientFactor8(__m512d r, __m512d inv_h, __m512d lead) {
     return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(r, zero, _CMP_GT_OQ), f); // r > 0 ? f : 0
 }
 
+/// kernelValueBranchFree (physics.hpp) for eight distances: the same pieces in the same order,
+/// the selects as masks.
+template <class Kernel>
+__attribute__((target(SPH_AVX512), always_inline)) inline __m512d kernelValue8(const Kernel& k,
+                                                                               __m512d r) {
+    const __m512d q = _mm512_mul_pd(r, _mm512_set1_pd(k.inv_h));
+    const __m512d sigma = _mm512_set1_pd(k.sigma), one = _mm512_set1_pd(1.0);
+    const __m512d support = _mm512_set1_pd(Kernel::kSupport);
+    if constexpr (Kernel::type == KernelType::CubicSpline) {
+        const __m512d q2 = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(Kernel::kA), q), q);
+        const __m512d q3 =
+            _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(Kernel::kB), q), q), q);
+        const __m512d inner = _mm512_mul_pd(sigma, _mm512_add_pd(_mm512_sub_pd(one, q2), q3));
+        const __m512d t = _mm512_sub_pd(support, q);
+        const __m512d outer = _mm512_mul_pd(
+            _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(sigma, _mm512_set1_pd(Kernel::kC)), t), t),
+            t);
+        const __m512d beyond_knot =
+            _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(q, support, _CMP_LT_OQ), outer);
+        return _mm512_mask_blend_pd(
+            _mm512_cmp_pd_mask(q, _mm512_set1_pd(Kernel::kKnot), _CMP_LT_OQ), beyond_knot, inner);
+    } else {
+        const __m512d t = _mm512_sub_pd(one, _mm512_mul_pd(_mm512_set1_pd(Kernel::kInvSupport), q));
+        const __m512d t4 =
+            _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(sigma, t), t), t), t);
+        const __m512d w =
+            _mm512_mul_pd(t4, _mm512_add_pd(_mm512_mul_pd(_mm512_set1_pd(Kernel::kSlope), q), one));
+        // q >= support ? 0 : w, NaN included (a NaN q keeps w, as the scalar select does).
+        return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(q, support, _CMP_NGE_UQ), w);
+    }
+}
+
 SPH_AVX512_END
 #endif
 

@@ -87,18 +87,25 @@ void WallPairs::finish(std::size_t n_fluid) {
     for (const std::uint32_t f : fluid_of)
         ++fluid_start[f];
     near_fluid.clear();
+    near_rank_.resize(nf);
     std::uint32_t total = 0;
     for (std::size_t f = 0; f < nf; ++f) {
-        if (fluid_start[f] > 0)
+        if (fluid_start[f] > 0) {
+            near_rank_[f] = static_cast<std::uint32_t>(near_fluid.size());
             near_fluid.push_back(static_cast<std::uint32_t>(f));
+        }
         total += fluid_start[f];
         fluid_start[f] = total;
     }
     fluid_start[nf] = total;
     wall_of.resize(fluid_of.size());
+    near_of.resize(fluid_of.size());
     for (std::size_t q = nq; q-- > 0;)
-        for (std::uint32_t e = wall_start[q + 1]; e-- > wall_start[q];)
-            wall_of[--fluid_start[fluid_of[e]]] = static_cast<std::uint32_t>(q);
+        for (std::uint32_t e = wall_start[q + 1]; e-- > wall_start[q];) {
+            const std::uint32_t f = fluid_of[e];
+            wall_of[--fluid_start[f]] = static_cast<std::uint32_t>(q);
+            near_of[e] = near_rank_[f];
+        }
 }
 
 } // namespace sph

@@ -194,13 +194,77 @@ SPH_ISA_CLONES void wallPressureRange(std::size_t begin, std::size_t end, const 
                                : wallStates<false>)(begin, end, sums, ph, walls.volume.data(),
                                                     walls.rho.data(), walls.inv_rho.data(),
                                                     walls.mass.data(), walls.p_over_rho2.data());
-    if (walls.records.empty())
-        return;
+}
+
+#ifdef SPH_FLUID_AVX2
+SPH_AVX512_BEGIN
+/// wallPressureRange in AVX-512, eight of a wall particle's fluid pairs to a vector, the fluid
+/// particles' values from their records (walls.fluid_records, by WallPairs::near_of): each
+/// lane's summands are wallPressureRange's, the same operations on the same operands
+/// (simd::kernelValue8, kernelValueBranchFree's bits; the selects as masks), and the sums take
+/// them one by one in the pairs' order: the same bits.
+template <class Kernel, bool kMoving>
+__attribute__((target(SPH_AVX512))) void
+wallPressureRangeAvx512(std::size_t begin, std::size_t end, const Kernel& k, double support2,
+                        const PhysicsParams& ph, const WallPairs& pairs,
+                        RateEvaluator::WallArrays& walls) {
+    const RateEvaluator::WallArrays::FluidRecord* rec = walls.fluid_records.data();
+    const std::uint32_t* near_of = pairs.near_of.data();
+    const __m512d sup2 = _mm512_set1_pd(support2), gravity = _mm512_set1_pd(ph.gravity);
+    const __m512d zero = _mm512_setzero_pd();
+    alignas(64) double t_num[8], t_den[8];
+    WallSums sums[kChunk];
+    for (std::size_t q = begin; q < end; ++q) {
+        const __m512d xw = _mm512_set1_pd(walls.x[q]), yw = _mm512_set1_pd(walls.y[q]);
+        [[maybe_unused]] __m512d gx = zero, gy = zero;
+        if constexpr (kMoving) {
+            gx = _mm512_set1_pd(walls.gx[q]);
+            gy = _mm512_set1_pd(walls.gy[q]);
+        }
+        double num = 0, den = 0;
+        const std::size_t e0 = pairs.wall_start[q], count = pairs.wall_start[q + 1] - e0;
+        for (std::size_t e = 0; e < count; e += 8) {
+            const std::size_t lanes = std::min<std::size_t>(8, count - e);
+            __m512d r[8];
+            for (std::size_t l = 0; l < 8; ++l)
+                r[l] = _mm512_load_pd(&rec[near_of[e0 + e + (l < lanes ? l : 0)]].x);
+            __m512d x_f, y_f, rho_f, p_f, live, unused0, unused1;
+            simd::transpose8(r, x_f, y_f, rho_f, p_f, live, unused0, unused1);
+            const __m512d dx = _mm512_sub_pd(xw, x_f), dy = _mm512_sub_pd(yw, y_f);
+            const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+            const __m512d W = simd::kernelValue8(k, _mm512_sqrt_pd(r2));
+            __m512d summand;
+            if constexpr (kMoving) // movingWallPressureSummand
+                summand = _mm512_mul_pd(
+                    _mm512_add_pd(p_f, _mm512_mul_pd(rho_f, _mm512_add_pd(_mm512_mul_pd(gx, dx),
+                                                                          _mm512_mul_pd(gy, dy)))),
+                    W);
+            else // wallPressureSummand
+                summand = _mm512_mul_pd(
+                    _mm512_sub_pd(p_f, _mm512_mul_pd(_mm512_mul_pd(rho_f, gravity), dy)), W);
+            // Within the support and of a particle in the flow, else +0.0.
+            const __mmask8 in = _mm512_cmp_pd_mask(r2, sup2, _CMP_LT_OQ) &
+                                _mm512_cmp_pd_mask(live, zero, _CMP_NEQ_UQ);
+            _mm512_store_pd(t_num, _mm512_maskz_mov_pd(in, summand));
+            _mm512_store_pd(t_den, _mm512_maskz_mov_pd(in, W));
+            for (std::size_t l = 0; l < lanes; ++l) {
+                num += t_num[l];
+                den += t_den[l];
+            }
+        }
+        sums[q - begin] = {num, den};
+    }
+    (ph.eos == EosType::Linear ? wallStates<true>
+                               : wallStates<false>)(begin, end, sums, ph, walls.volume.data(),
+                                                    walls.rho.data(), walls.inv_rho.data(),
+                                                    walls.mass.data(), walls.p_over_rho2.data());
     for (std::size_t q = begin; q < end; ++q)
         walls.records[q] = {
             walls.x[q],       walls.y[q],    kMoving ? walls.u[q] : 0.0, kMoving ? walls.v[q] : 0.0,
             walls.inv_rho[q], walls.mass[q], walls.p_over_rho2[q],       0.0};
 }
+SPH_AVX512_END
+#endif
 
 /// wallPressures for one kernel. Each wall particle's sums run over its fluid pairs, in the fluid
 /// grid's order, those of lost particles and those beyond the support left out.
@@ -212,7 +276,34 @@ void wallPressuresFor(const ParticleSet& s, const SolverConfig& cfg, const WallP
     const std::size_t nq = walls.x.size();
     for (auto* v : {&walls.rho, &walls.inv_rho, &walls.mass, &walls.p_over_rho2})
         v->resize(nq);
-    walls.records.resize(wallTermsAvx512() ? nq : 0);
+#ifdef SPH_FLUID_AVX2
+    if (wallTermsAvx512()) {
+        walls.records.resize(nq);
+        const std::vector<std::uint32_t>& near = pairs.near_fluid;
+        walls.fluid_records.resize(near.size());
+        const auto n_near = static_cast<std::ptrdiff_t>(near.size());
+        const auto chunks = static_cast<std::ptrdiff_t>((nq + kChunk - 1) / kChunk);
+        // The near-wall fluid particles' records, then the wall particles in chunks, as
+        // forChunks hands them out, on one team.
+        detail::team(true, [&](std::size_t, std::size_t) {
+#pragma omp for schedule(static)
+            for (std::ptrdiff_t kk = 0; kk < n_near; ++kk) {
+                const auto kn = static_cast<std::size_t>(kk);
+                const std::size_t f = near[kn];
+                walls.fluid_records[kn] = {
+                    s.x[f], s.y[f], s.rho[f], pressure[f], s.lost[f] ? 0.0 : 1.0, {}};
+            }
+#pragma omp for schedule(dynamic) nowait
+            for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+                const auto begin = static_cast<std::size_t>(c) * kChunk;
+                wallPressureRangeAvx512<Kernel, kMoving>(begin, std::min(nq, begin + kChunk), k,
+                                                         support2, cfg.physics, pairs, walls);
+            }
+        });
+        return;
+    }
+#endif
+    walls.records.clear();
     // In chunks: the wall particles away from the water have no work.
     forChunks(nq, [&](std::size_t begin, std::size_t end) {
         wallPressureRange<Kernel, kMoving>(begin, end, s, k, support2, cfg.physics, pairs, pressure,

@@ -19,8 +19,10 @@
 #include "fluid_pairs.hpp"
 #include "sph/case_settings.hpp"
 #include "sph/physics.hpp"
+#include "sph/rates.hpp"
 #include "sph/run/driver.hpp"
 #include "sph/scene.hpp"
+#include "wall_terms.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -329,5 +331,102 @@ TEST(PairLoops, WallTermsSameBitsInEveryLoop) {
         expectSameBits(avx512.u, portable.u, name + ", u");
         expectSameBits(avx512.v, portable.v, name + ", v");
         expectSameBits(avx512.rho, portable.rho, name + ", rho");
+    }
+}
+
+// The same on one evaluation of the dam break's state at 0.2 s (the surge at the obstacle: every
+// wall loaded) with both kernels, after particles near the walls and elsewhere have been lost
+// since the evaluator's last lists (every 53rd: the wall loops leave their pairs out).
+TEST(PairLoops, WallTermsSameBitsWithLostParticles) {
+    if (!canRun(sph::PairLoop::Avx512))
+        GTEST_SKIP() << "this CPU has no AVX-512: the portable wall loop alone runs";
+    const DamBreakState& dam = damBreakAt02();
+    for (const sph::KernelType kernel :
+         {sph::KernelType::CubicSpline, sph::KernelType::WendlandC2}) {
+        sph::SolverConfig cfg = dam.config;
+        cfg.physics.kernel = kernel;
+        ASSERT_TRUE(sph::activeTerms(cfg.physics).wall_pressure);
+        std::vector<sph::Rates> rates;
+        for (const sph::PairLoop loop : {sph::PairLoop::Avx2, sph::PairLoop::Avx512}) {
+            AutomaticLoopAfter restore;
+            ASSERT_TRUE(sph::choosePairLoop(loop));
+            sph::ParticleSet s = dam.particles;
+            sph::RateEvaluator ev(cfg, s, dam.domain);
+            sph::Rates r;
+            ev.evaluate(s, r);
+            for (std::size_t i = 0; i < s.n_fluid; i += 53)
+                s.lost[i] = 1;
+            ev.evaluate(s, r);
+            rates.push_back(r);
+        }
+        const std::string what =
+            kernel == sph::KernelType::CubicSpline ? "cubic spline" : "Wendland";
+        expectSameBits(rates[1].ax, rates[0].ax, what + ", ax");
+        expectSameBits(rates[1].ay, rates[0].ay, what + ", ay");
+        expectSameBits(rates[1].drho, rates[0].drho, what + ", drho");
+    }
+}
+
+// The wall pressures' two loops (wallPressures, wall_terms.hpp) on pairs made before particles
+// were lost (an evaluator makes its pairs again when the count changes; the loops must leave
+// such pairs out whatever made them): the dam break's state at 0.2 s, every 7th fluid particle
+// lost after its wall pairs were made, some of them in pairs. Each wall particle's density,
+// 1/rho, mass and P/rho^2, and its record, the same bits.
+TEST(PairLoops, WallPressuresSameBitsWithParticlesLostAfterThePairs) {
+    if (!canRun(sph::PairLoop::Avx512))
+        GTEST_SKIP() << "this CPU has no AVX-512: the portable wall loop alone runs";
+    const DamBreakState& dam = damBreakAt02();
+    for (const sph::KernelType kernel :
+         {sph::KernelType::CubicSpline, sph::KernelType::WendlandC2}) {
+        sph::SolverConfig cfg = dam.config;
+        cfg.physics.kernel = kernel;
+        sph::ParticleSet s = dam.particles;
+        const std::size_t nf = s.n_fluid;
+        const double h = cfg.h();
+        sph::NeighbourList list;
+        list.build(s.x.data(), s.y.data(), nf, s.lost.data(), 0, 2.0 * h, sph::kNeighbourSkin * h,
+                   dam.domain);
+        std::vector<std::uint8_t> skip(s.size(), 1);
+        for (std::size_t i = nf; i < s.size(); ++i)
+            skip[i] = s.lost[i] != 0;
+        sph::NeighbourGrid wall_grid;
+        wall_grid.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * h, dam.domain);
+        wall_grid.markOccupied();
+        sph::RateEvaluator::WallArrays walls;
+        sph::wallVolumes(s, cfg, wall_grid, walls);
+        sph::WallPairs pairs;
+        pairs.build(list, walls.x, walls.y, nf);
+        std::size_t lost_in_pairs = 0;
+        for (std::size_t i = 0; i < nf; i += 7) {
+            s.lost[i] = 1;
+            lost_in_pairs += pairs.fluid_start[i + 1] > pairs.fluid_start[i];
+        }
+        ASSERT_GT(lost_in_pairs, 20u);
+        std::vector<double> pressure(nf);
+        for (std::size_t i = 0; i < nf; ++i)
+            pressure[i] = sph::pressureFromDensity(s.rho[i], cfg.physics);
+        std::vector<sph::RateEvaluator::WallArrays> got;
+        for (const sph::PairLoop loop : {sph::PairLoop::Avx2, sph::PairLoop::Avx512}) {
+            AutomaticLoopAfter restore;
+            ASSERT_TRUE(sph::choosePairLoop(loop));
+            sph::RateEvaluator::WallArrays w = walls;
+            sph::wallPressures(s, cfg, pairs, pressure, w);
+            got.push_back(w);
+        }
+        const std::string what =
+            kernel == sph::KernelType::CubicSpline ? "cubic spline" : "Wendland";
+        expectSameBits(got[1].rho, got[0].rho, what + ", wall rho");
+        expectSameBits(got[1].inv_rho, got[0].inv_rho, what + ", wall 1/rho");
+        expectSameBits(got[1].mass, got[0].mass, what + ", wall mass");
+        expectSameBits(got[1].p_over_rho2, got[0].p_over_rho2, what + ", wall P/rho^2");
+        ASSERT_EQ(got[1].records.size(), walls.x.size());
+        for (std::size_t q = 0; q < walls.x.size(); ++q) {
+            const auto& r = got[1].records[q];
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(r.p_over_rho2),
+                      std::bit_cast<std::uint64_t>(got[0].p_over_rho2[q]))
+                << what << ", record " << q;
+            ASSERT_EQ(r.x, walls.x[q]);
+            ASSERT_EQ(r.mass, got[0].mass[q]);
+        }
     }
 }

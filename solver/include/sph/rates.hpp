@@ -128,6 +128,13 @@ public:
             double x, y, u, v, inv_rho, mass, p_over_rho2, unused;
         };
         std::vector<Record> records;
+        /// The same loop's record of each fluid particle with a wall pair (WallPairs::near_fluid,
+        /// in its order), which the wall pressures read: position, density, pressure, and
+        /// live = 1 (0 for a lost particle, whose pairs add nothing).
+        struct alignas(64) FluidRecord {
+            double x, y, rho, p, live, unused[3];
+        };
+        std::vector<FluidRecord> fluid_records;
     };
 
 private:

@@ -40,11 +40,13 @@ public:
     std::vector<std::uint32_t> fluid_start; ///< n_fluid + 1 offsets into wall_of
     std::vector<std::uint32_t> wall_of;
     std::vector<std::uint32_t> near_fluid; ///< the fluid particles with a pair, ascending
+    std::vector<std::uint32_t> near_of;    ///< for each entry of fluid_of, its place in near_fluid
 
 private:
     /// The search's buffers, one a chunk of wall particles, kept from one build to the next.
     std::vector<std::vector<std::uint32_t>> chunks_;
     std::size_t chunk_count_ = 0;
+    std::vector<std::uint32_t> near_rank_; ///< finish()'s: each near fluid particle's place
 };
 
 } // namespace sph
