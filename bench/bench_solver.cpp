@@ -475,6 +475,50 @@ BENCHMARK(BM_NeighbourBuild)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
+/// The grid's counting sort alone (NeighbourGrid::build), on BM_RealRun's state (the dam break
+/// at dx = 0.005 m from t = 0.3 s, from its cache), on the main thread (the build is serial; the
+/// team waits for it in a run). The state is the one the run's next rebuild sorts: stepped
+/// until the list has been rebuilt twice, the particles as they were after the step before the
+/// second (stored in the order of the first, as the Simulation stores them, and moved since,
+/// some into other cells) with their ids. range(0) = 0: the fluid grid as gridOrder builds it
+/// at every list rebuild (cell 2h + skin, the lost particles skipped, the ids as the key); 1:
+/// the boundary grid of a scene with moving walls (the fluid skipped, no key, cell 2h). Under
+/// `valgrind --tool=callgrind --instr-atstart=no` the timed builds alone are instrumented.
+void BM_GridBuild(benchmark::State& state) {
+    CachedCase c = cachedCase("dam_break", 5000, 300, {"time.relax=0"});
+    sph::Simulation& sim = c.driver->simulation();
+    const double h = sim.config().h();
+    const double reach = 2.0 * h + sph::kNeighbourSkin * h;
+    const std::size_t builds = sim.neighbourBuilds();
+    sph::ParticleSet s;
+    std::vector<std::uint32_t> ids;
+    while (sim.neighbourBuilds() < builds + 2) {
+        s = sim.storedParticles();
+        ids = sim.fluidIds();
+        sim.step();
+    }
+    const bool boundary = state.range(0) == 1;
+    std::vector<std::uint8_t> skip(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i)
+        skip[i] = i < s.n_fluid || s.lost[i] != 0;
+    sph::NeighbourGrid grid;
+    CALLGRIND_START_INSTRUMENTATION;
+    for (auto _ : state) {
+        if (boundary)
+            grid.build(s.x.data(), s.y.data(), s.size(), skip.data(), 2.0 * h, sim.domain());
+        else
+            grid.build(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), reach, sim.domain(),
+                       ids.data());
+        benchmark::ClobberMemory();
+    }
+    CALLGRIND_STOP_INSTRUMENTATION;
+    state.counters["particles"] = double(grid.sorted().size());
+    state.counters["ns/particle"] =
+        benchmark::Counter(double(grid.sorted().size()) * double(state.iterations()),
+                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_GridBuild)->Arg(0)->Arg(1)->ArgName("boundary")->Unit(benchmark::kMicrosecond);
+
 /// One rate evaluation's phases alone, on the moving flow of the dam break at dx = range(0) um and
 /// t = 0.3 s, on range(1) threads: the same particles evaluated again and again (the neighbour
 /// list stays valid, so "neighbours" is its validity check alone; BM_NeighbourBuild is the
