@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <limits>
 #include <omp.h>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 
 namespace {
@@ -358,6 +360,160 @@ TEST(NeighbourGrid, TheOrderIsTheSameOnEveryTeamSize) {
                 }
             }
     omp_set_num_threads(threads);
+}
+
+/// The grid by its definition: each particle's cell floor((p - origin) / cell), computed as
+/// the grid does as (p - origin) * (1 / cell), clamped into [0, cells - 1] (NaN and -inf in the
+/// first cell, +inf in the last), the particles in the grid sorted by cell, then by key (or
+/// index), and each cell's offset.
+struct ReferenceGrid {
+    std::vector<std::uint32_t> sorted, start, cell; // cell: by particle
+    int nx = 1, ny = 1;
+};
+ReferenceGrid referenceGrid(const std::vector<double>& x, const std::vector<double>& y,
+                            const std::uint8_t* skip, double cell, const sph::Bounds& box,
+                            const std::uint32_t* key) {
+    ReferenceGrid g;
+    const double inv = 1.0 / cell;
+    g.nx = static_cast<int>(std::max(1.0, std::ceil(box.width() * inv)));
+    g.ny = static_cast<int>(std::max(1.0, std::ceil(box.height() * inv)));
+    const auto of = [inv](double p, double origin, int cells) {
+        const double f = std::floor((p - origin) * inv);
+        if (!(f >= 0))
+            return 0u;
+        return f >= cells - 1 ? static_cast<std::uint32_t>(cells - 1)
+                              : static_cast<std::uint32_t>(f);
+    };
+    const std::size_t n = x.size();
+    g.cell.resize(n);
+    g.start.assign(std::size_t(g.nx) * std::size_t(g.ny) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        g.cell[i] = of(y[i], box.ymin, g.ny) * std::uint32_t(g.nx) + of(x[i], box.xmin, g.nx);
+        if (!(skip && skip[i])) {
+            g.sorted.push_back(static_cast<std::uint32_t>(i));
+            ++g.start[g.cell[i] + 1];
+        }
+    }
+    for (std::size_t c = 1; c < g.start.size(); ++c)
+        g.start[c] += g.start[c - 1];
+    std::sort(g.sorted.begin(), g.sorted.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return std::pair(g.cell[a], key ? key[a] : a) < std::pair(g.cell[b], key ? key[b] : b);
+    });
+    return g;
+}
+
+TEST(NeighbourGrid, VectorAndPortablePassesGiveTheGridOfTheDefinition) {
+    // Reference: referenceGrid. Both forms of the build (the AVX-512 passes where the CPU has
+    // them, and the portable ones) must give its order, its row and cell offsets (the runs of
+    // every grid particle's 3x3 block) and cells (sameCells at the same positions), on clouds of
+    // sizes around and between the vector widths (8 cells, 16 runs at a time), with and without
+    // keys, skip flags (none, all zero, some, most, all; any nonzero value skips), in random
+    // order and in the order of an earlier grid moved a little (runs of one cell), and with
+    // positions at NaN, +-inf, +-1e300, a denormal, on cell edges, just below them, outside the
+    // box on every side and at its far edges; also one-cell, one-row and one-column grids, and
+    // one grid object built again and again (larger, then smaller).
+    if (!sph::NeighbourGrid::hasVectorPasses())
+        std::printf("this CPU has no AVX-512: the portable passes only\n");
+    std::mt19937 rng(11);
+    const double inf = std::numeric_limits<double>::infinity();
+    const double specials[] = {std::numeric_limits<double>::quiet_NaN(),
+                               inf,
+                               -inf,
+                               1e300,
+                               -1e300,
+                               4.9e-324,
+                               0.0,
+                               0.03,
+                               0.03 * (1 - 1e-16),
+                               0.06,
+                               1.0,
+                               0.6,
+                               0.97,
+                               -0.001,
+                               1.001};
+    struct Geometry {
+        double cell;
+        sph::Bounds box, spread;
+    };
+    const Geometry geometries[] = {{0.03, {0, 0, 1, 0.6}, {-0.1, -0.1, 1.1, 0.7}},
+                                   {0.05, {0, 0, 0.04, 0.03}, {-0.02, -0.02, 0.06, 0.05}},
+                                   {0.05, {0, 0, 1, 0.04}, {-0.1, -0.02, 1.1, 0.06}},
+                                   {0.05, {0, 0, 0.04, 1}, {-0.02, -0.1, 0.06, 1.1}}};
+    sph::NeighbourGrid reused[2];
+    int checked = 0;
+    for (const Geometry& geo : geometries)
+        for (const std::size_t n :
+             {std::size_t(6000), std::size_t(1003), std::size_t(100), std::size_t(31),
+              std::size_t(17), std::size_t(16), std::size_t(9), std::size_t(8), std::size_t(5),
+              std::size_t(1), std::size_t(0)})
+            for (const double p_skip : {-1.0, 0.0, 0.1, 0.97, 1.0}) // -1: no skip array
+                for (const bool ordered : {false, true}) {
+                    auto [x, y, key, skip] = randomCloud(rng, n, geo.spread, std::max(p_skip, 0.0));
+                    for (std::size_t i = 0; i < n; ++i) {
+                        if (skip[i])
+                            skip[i] = static_cast<std::uint8_t>(1 + rng() % 255);
+                        if (rng() % 7 == 0)
+                            (rng() % 2 ? x : y)[i] = specials[rng() % std::size(specials)];
+                    }
+                    if (ordered) { // renumbered into the grid's order, then moved a little
+                        const ReferenceGrid first =
+                            referenceGrid(x, y, nullptr, geo.cell, geo.box, key.data());
+                        auto [x0, y0, key0, skip0] = Cloud{x, y, key, skip};
+                        std::uniform_real_distribution<double> jitter(-0.1 * geo.cell,
+                                                                      0.1 * geo.cell);
+                        for (std::size_t k = 0; k < n; ++k) {
+                            x[k] = x0[first.sorted[k]] + jitter(rng);
+                            y[k] = y0[first.sorted[k]] + jitter(rng);
+                            key[k] = key0[first.sorted[k]];
+                            skip[k] = skip0[first.sorted[k]];
+                        }
+                    }
+                    const std::uint8_t* sk = p_skip < 0 ? nullptr : std::as_const(skip).data();
+                    for (const std::uint32_t* k :
+                         {static_cast<const std::uint32_t*>(nullptr), std::as_const(key).data()}) {
+                        const ReferenceGrid ref = referenceGrid(x, y, sk, geo.cell, geo.box, k);
+                        for (const auto passes : {sph::NeighbourGrid::Passes::Widest,
+                                                  sph::NeighbourGrid::Passes::Portable}) {
+                            sph::NeighbourGrid fresh;
+                            for (sph::NeighbourGrid* g :
+                                 {&fresh, &reused[passes == sph::NeighbourGrid::Passes::Widest]}) {
+                                g->build(x.data(), y.data(), n, sk, geo.cell, geo.box, k, passes);
+                                const std::string what =
+                                    "n " + std::to_string(n) + ", skip " + std::to_string(p_skip) +
+                                    ", ordered " + std::to_string(ordered) + ", key " +
+                                    std::to_string(k != nullptr) + ", cell " +
+                                    std::to_string(geo.cell) + ", portable " +
+                                    std::to_string(passes == sph::NeighbourGrid::Passes::Portable);
+                                ASSERT_EQ(g->sorted(), ref.sorted) << what;
+                                ASSERT_EQ(g->rows(), ref.ny) << what;
+                                for (int r = 0; r <= ref.ny; ++r)
+                                    ASSERT_EQ(g->rowBegin(r), ref.start[std::size_t(r) * ref.nx])
+                                        << what << ", row " << r;
+                                for (const std::uint32_t i : ref.sorted) {
+                                    const int cx = int(ref.cell[i] % std::uint32_t(ref.nx));
+                                    const int cy = int(ref.cell[i] / std::uint32_t(ref.nx));
+                                    std::vector<std::uint32_t> want, got;
+                                    for (int yy = std::max(cy - 1, 0);
+                                         yy <= std::min(cy + 1, ref.ny - 1); ++yy) {
+                                        const std::size_t row = std::size_t(yy) * ref.nx;
+                                        want.push_back(ref.start[row + std::max(cx - 1, 0)]);
+                                        want.push_back(
+                                            ref.start[row + std::min(cx + 1, ref.nx - 1) + 1]);
+                                    }
+                                    g->forEachCandidateRun(x[i], y[i],
+                                                           [&](std::uint32_t b, std::uint32_t e) {
+                                                               got.push_back(b);
+                                                               got.push_back(e);
+                                                           });
+                                    ASSERT_EQ(got, want) << what << ", particle " << i;
+                                }
+                                ASSERT_TRUE(g->sameCells(x.data(), y.data(), n, sk)) << what;
+                                ++checked;
+                            }
+                        }
+                    }
+                }
+    EXPECT_EQ(checked, 4 * 11 * 5 * 2 * 2 * 2 * 2);
 }
 
 TEST(NeighbourList, GridOrderIsTheSameOnEveryTeamSize) {

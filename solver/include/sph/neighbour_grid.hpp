@@ -14,6 +14,9 @@ namespace sph {
 
 class NeighbourGrid {
 public:
+    /// The passes build runs: the AVX-512 ones where the CPU has them (Widest), or the portable
+    /// ones everywhere; both give the same grid (a test compares them).
+    enum class Passes { Widest, Portable };
     /// Sorts the particles [0, n) into cells of side `cell` covering `box`. Particles outside the
     /// box are clamped into its edge cells, which keeps the search exact (clamping never moves two
     /// particles more than one cell apart if they were within one cell) but slower there.
@@ -21,7 +24,10 @@ public:
     /// are in index order, or in the order of key[i] when a key is given (distinct values, e.g.
     /// the particles' ids).
     void build(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
-               double cell, const Bounds& box, const std::uint32_t* key = nullptr);
+               double cell, const Bounds& box, const std::uint32_t* key = nullptr,
+               Passes passes = Passes::Widest);
+    /// Whether Passes::Widest runs the AVX-512 passes on this CPU and build.
+    static bool hasVectorPasses();
 
     /// Whether build(x, y, n, skip, ...) again, with this grid's cell and box, no key and the
     /// same skip flags as its last build (the caller's to ensure; a grid built without a key
@@ -165,7 +171,18 @@ private:
     /// The cells of the particles in the grid, in index order (build; markOccupied and
     /// sameCells read them).
     std::vector<std::uint32_t> cell_of_;
-    std::size_t n_built_ = 0;             ///< build's n
+    std::size_t n_built_ = 0; ///< build's n
+    /// build's scratch, kept for the next build: the first place in cell_of_ of each run of
+    /// particles in one cell (and, with a key, in ascending key order) and in_grid after them;
+    /// the cells whose particles the key may not leave in index order; the first place and
+    /// index of each stretch of particles in the grid between skipped ones.
+    std::vector<std::uint32_t> runs_, unsorted_;
+    struct Stretch {
+        std::uint32_t place, index;
+    };
+    std::vector<Stretch> stretches_;
+    struct Impl; // build's passes (neighbour_grid.cpp)
+    friend struct Impl;
     std::vector<std::uint64_t> occupied_; ///< see markOccupied, bit c % 64 of word c / 64
     /// The compact offsets (markOccupied; empty: start_ holds them): block b's offsets are
     /// all block_base_[b] where block_dense_[b] = kConstantBlock, else dense_[block_dense_[b] *
