@@ -145,7 +145,7 @@ SPH_ISA_CLONES void fluidRow(std::uint32_t k_begin, std::uint32_t k_end,
     }
 }
 
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
 // The default terms (energy and XSPH off) in AVX2 intrinsics, four pairs to a vector. Every pair
 // term is fluidRow's on the same operands in the same order (products and sums as the pair terms
 // of physics.hpp write them, no FMA, std::max(x, 0.0) as max(0, x) and the selects as masks), so
@@ -557,7 +557,7 @@ const bool kHaveAvx512 = simd::cpuHasAvx512();
 
 /// Whether this build and CPU can run `loop`.
 bool canRun(PairLoop loop) {
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
     return loop == PairLoop::Portable || (loop == PairLoop::Avx2 && kHaveAvx2) ||
            (loop == PairLoop::Avx512 && kHaveAvx512);
 #else
@@ -658,7 +658,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
     });
 }
 
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
 /// Whether places [begin, end) of the grid's order hold the particles of the same indices
 /// (sorted[k] = k: the particles stored in the grid's order).
 __attribute__((target("avx2"))) bool storedInGridOrder(const std::uint32_t* sorted,
@@ -915,13 +915,13 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
     // diffusion sums, P/rho^2 and 1/rho (made only where that loop runs), and the AVX2 loops'
     // records (their sums live in a scratch of two rows of cells per thread).
     thread_local std::vector<double> diff, p_over_rho2, inv_rho;
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
     thread_local std::vector<PairRecord> rec;
 #endif
     // One instantiation per combination: each switched-off term is compiled out.
     withFlags(
         [&]<bool V, bool D, bool E, bool X>() {
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
             if constexpr (!E && !X) {
                 if (g_pair_loop == PairLoop::Avx512) {
                     fluidInteractionsRecords<Kernel, V, D, true>(s, cfg, k, nbrs, pressure, rec,

@@ -2,14 +2,11 @@
 
 #include "sph/error.hpp"
 
+#include "pair_simd.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(SPH_NO_ISA_CLONES)
-#define SPH_GRID_AVX512 "avx2,avx512f,avx512vl"
-#include <immintrin.h>
-#endif
 
 namespace sph {
 
@@ -106,17 +103,11 @@ struct NeighbourGrid::Impl {
         }
     }
 
-#ifdef SPH_GRID_AVX512
-// GCC 12's AVX-512 intrinsics start their results from a self-initialised "undefined" vector,
-// which -Wuninitialized takes for a use of an uninitialised value (GCC bug 105593).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#if !defined(__clang__) // clang has no such group, and its intrinsics do not warn
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+#ifdef SPH_X86_SIMD
+    SPH_AVX512_BEGIN
     /// The particles in the grid, skip[i] == 0 for i < n, 32 flags at a time.
-    __attribute__((target(SPH_GRID_AVX512))) static std::size_t keptAvx512(const std::uint8_t* skip,
-                                                                           std::size_t n) {
+    __attribute__((target(SPH_AVX512))) static std::size_t keptAvx512(const std::uint8_t* skip,
+                                                                      std::size_t n) {
         std::size_t kept = 0, i = 0;
         for (; i + 32 <= n; i += 32) {
             const __m256i flags = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(skip + i));
@@ -130,7 +121,7 @@ struct NeighbourGrid::Impl {
 
     /// cellOf of eight values: 0 where !(v >= 1) (NaN included), cells - 1 where v >= cells - 1
     /// (infinity included), else the truncation, converted only in those lanes.
-    __attribute__((target(SPH_GRID_AVX512), always_inline)) static inline __m256i
+    __attribute__((target(SPH_AVX512), always_inline)) static inline __m256i
     cellOf8(__m512d v, __m512d last, __m256i last_cell) {
         const __mmask8 from_one = _mm512_cmp_pd_mask(v, _mm512_set1_pd(1.0), _CMP_GE_OQ);
         const __mmask8 below_last = _mm512_cmp_pd_mask(v, last, _CMP_LT_OQ);
@@ -145,7 +136,7 @@ struct NeighbourGrid::Impl {
         __m512d x0, y0, inv_cell, x_last, y_last;
         __m256i nx_last, ny_last, nx;
     };
-    __attribute__((target(SPH_GRID_AVX512))) static Cells8 cells8(const Geometry& g) {
+    __attribute__((target(SPH_AVX512))) static Cells8 cells8(const Geometry& g) {
         return {_mm512_set1_pd(g.x0),
                 _mm512_set1_pd(g.y0),
                 _mm512_set1_pd(g.inv_cell),
@@ -155,7 +146,7 @@ struct NeighbourGrid::Impl {
                 _mm256_set1_epi32(g.ny - 1),
                 _mm256_set1_epi32(g.nx)};
     }
-    __attribute__((target(SPH_GRID_AVX512), always_inline)) static inline __m256i
+    __attribute__((target(SPH_AVX512), always_inline)) static inline __m256i
     cellsOf8(const Cells8& v, const double* x, const double* y) {
         const __m512d u = _mm512_mul_pd(_mm512_sub_pd(_mm512_loadu_pd(x), v.x0), v.inv_cell);
         const __m512d w = _mm512_mul_pd(_mm512_sub_pd(_mm512_loadu_pd(y), v.y0), v.inv_cell);
@@ -164,10 +155,9 @@ struct NeighbourGrid::Impl {
     }
 
     /// cells(), eight particles at a time.
-    __attribute__((target(SPH_GRID_AVX512))) static void cellsAvx512(const double* x,
-                                                                     const double* y, std::size_t n,
-                                                                     const Geometry& g,
-                                                                     std::uint32_t* cell_of) {
+    __attribute__((target(SPH_AVX512))) static void cellsAvx512(const double* x, const double* y,
+                                                                std::size_t n, const Geometry& g,
+                                                                std::uint32_t* cell_of) {
         const Cells8 v = cells8(g);
         std::size_t i = 0;
         for (; i + 8 <= n; i += 8)
@@ -179,7 +169,7 @@ struct NeighbourGrid::Impl {
     /// size in_grid) are left: the kept lanes moved to the front by a compress and stored as
     /// one vector, a stretch's start (a kept lane after a skipped one) noted one by one; the
     /// rest by cellsSkipping().
-    __attribute__((target(SPH_GRID_AVX512))) static void
+    __attribute__((target(SPH_AVX512))) static void
     cellsSkippingAvx512(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                         const Geometry& g, std::uint32_t* cell_of, std::size_t in_grid,
                         std::vector<Stretch>& stretches) {
@@ -212,7 +202,7 @@ struct NeighbourGrid::Impl {
 
     /// runs(), sixteen places at a time: the starts as a mask, their places moved to the front
     /// by a compress and stored as one vector (runs has room: r <= k).
-    __attribute__((target(SPH_GRID_AVX512))) static std::size_t
+    __attribute__((target(SPH_AVX512))) static std::size_t
     runsAvx512(const std::uint32_t* cell_of, const std::uint32_t* keys, std::size_t k,
                std::size_t m, std::uint32_t* runs_out, std::size_t r) {
         const __m512i lanes =
@@ -235,8 +225,8 @@ struct NeighbourGrid::Impl {
 
     /// ends(), sixteen cells at a time: the sum within the vector by four shifted adds, plus
     /// the vector before's last.
-    __attribute__((target(SPH_GRID_AVX512))) static void endsAvx512(std::uint32_t* counts,
-                                                                    std::size_t cells) {
+    __attribute__((target(SPH_AVX512))) static void endsAvx512(std::uint32_t* counts,
+                                                               std::size_t cells) {
         const __m512i zero = _mm512_setzero_si512(), last = _mm512_set1_epi32(15);
         __m512i carry = zero;
         std::size_t c = 0;
@@ -256,7 +246,7 @@ struct NeighbourGrid::Impl {
     }
 
     /// place(), each run's indices stored sixteen at a time by masked stores.
-    __attribute__((target(SPH_GRID_AVX512))) static void
+    __attribute__((target(SPH_AVX512))) static void
     placeAvx512(const std::uint32_t* runs_in, std::size_t r, const std::uint32_t* cell_of,
                 const std::vector<Stretch>& stretches, std::uint32_t* counts,
                 std::uint32_t* sorted) {
@@ -274,24 +264,16 @@ struct NeighbourGrid::Impl {
             }
         }
     }
-#pragma GCC diagnostic pop
+    SPH_AVX512_END
 #endif
 };
 
-namespace {
-#ifdef SPH_GRID_AVX512
-// __builtin_cpu_init first: this initialiser may run before the one that fills in the CPU's
-// features.
-const bool kHaveAvx512 =
-    (__builtin_cpu_init(), __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
-                               __builtin_cpu_supports("avx512vl"));
-#else
-const bool kHaveAvx512 = false;
-#endif
-} // namespace
-
 bool NeighbourGrid::hasVectorPasses() {
-    return kHaveAvx512;
+#ifdef SPH_X86_SIMD
+    return simd::cpuHasAvx512();
+#else
+    return false;
+#endif
 }
 
 double NeighbourGrid::cellCount(const Bounds& box, double cell) {
@@ -326,10 +308,10 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     // The cells of the particles in the grid, in index order: a grid of a few particles among
     // many (the boundary grids skip the fluid) keeps a few. The stretches of particles in the
     // grid between skipped ones: their first places and indices.
-    const bool vector = passes == Passes::Widest && kHaveAvx512;
+    const bool vector = passes == Passes::Widest && hasVectorPasses();
     std::size_t in_grid = n;
     if (skip) {
-#ifdef SPH_GRID_AVX512
+#ifdef SPH_X86_SIMD
         if (vector)
             in_grid = Impl::keptAvx512(skip, n);
         else
@@ -345,14 +327,14 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     if (in_grid == n) {
         if (n > 0)
             stretches_.push_back({0, 0});
-#ifdef SPH_GRID_AVX512
+#ifdef SPH_X86_SIMD
         if (vector)
             Impl::cellsAvx512(x, y, n, g, cell_of);
         else
 #endif
             Impl::cells(x, y, 0, n, g, cell_of, 0);
     } else {
-#ifdef SPH_GRID_AVX512
+#ifdef SPH_X86_SIMD
         if (vector)
             Impl::cellsSkippingAvx512(x, y, n, skip, g, cell_of, in_grid, stretches_);
         else
@@ -373,7 +355,7 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
         const std::uint32_t* const keys =
             key ? key + (stretches_[t].index - stretches_[t].place) : nullptr;
         runs[r++] = static_cast<std::uint32_t>(first);
-#ifdef SPH_GRID_AVX512
+#ifdef SPH_X86_SIMD
         if (vector)
             r = Impl::runsAvx512(cell_of, keys, first + 1, end, runs, r);
         else
@@ -399,7 +381,7 @@ void NeighbourGrid::build(const double* x, const double* y, std::size_t n, const
     // runs placed from the last one back, each cell's end moved down to its start.
     sorted_.resize(in_grid);
     std::uint32_t* const sorted = sorted_.data();
-#ifdef SPH_GRID_AVX512
+#ifdef SPH_X86_SIMD
     if (vector) {
         Impl::endsAvx512(counts, ncells);
         counts[ncells] = counts[ncells - 1];

@@ -1,12 +1,14 @@
 #pragma once
-// The pieces of the pair loops in vector intrinsics that more than one loop uses: the fluid
-// pairs (fluid_pairs.cpp) and the wall terms (wall_terms.cpp). Each reproduces the scalar pair
-// terms of physics.hpp lane by lane (the same operations on the same operands, no FMA), so that
-// a loop built from them gives the scalar loop's bits.
+// The pieces of the solver's loops in vector intrinsics that more than one file uses: where
+// they are built (SPH_X86_SIMD), the AVX-512 target, the CPU's features and GCC 12's warnings
+// (the fluid pairs, the wall loops and the neighbour grid); the pair terms' transpose and kernel
+// functions (fluid_pairs.cpp, wall_terms.cpp), each of which reproduces the scalar pair terms of
+// physics.hpp lane by lane (the same operations on the same operands, no FMA), so that a loop
+// built from them gives the scalar loop's bits.
 #include "sph/kernel.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(SPH_NO_ISA_CLONES)
-#define SPH_FLUID_AVX2 1
+#define SPH_X86_SIMD 1
 #include <immintrin.h>
 #endif
 
@@ -23,7 +25,7 @@ inline double gradientLead(const WendlandC2Kernel& k) {
     return -5.0 * k.sigma * k.inv_h * k.inv_h;
 }
 
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
 /// The instruction sets of the AVX-512 loops.
 #define SPH_AVX512 "avx2,avx512f,avx512dq,avx512vl"
 // GCC 12's AVX-512 intrinsics start their results from a self-initialised "undefined" vector,

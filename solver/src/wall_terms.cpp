@@ -38,7 +38,7 @@ template <class F> void forChunks(std::size_t n, F&& f) {
 /// (pairLoop(), which tests and benchmarks may set), the two the same bits as the portable
 /// loops.
 bool wallTermsAvx512() {
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
     return pairLoop() == PairLoop::Avx512;
 #else
     return false;
@@ -196,7 +196,7 @@ SPH_ISA_CLONES void wallPressureRange(std::size_t begin, std::size_t end, const 
                                                     walls.mass.data(), walls.p_over_rho2.data());
 }
 
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
 SPH_AVX512_BEGIN
 /// wallPressureRange in AVX-512, eight of a wall particle's fluid pairs to a vector, the fluid
 /// particles' values from their records (walls.fluid_records, by WallPairs::near_of): each
@@ -276,7 +276,7 @@ void wallPressuresFor(const ParticleSet& s, const SolverConfig& cfg, const WallP
     const std::size_t nq = walls.x.size();
     for (auto* v : {&walls.rho, &walls.inv_rho, &walls.mass, &walls.p_over_rho2})
         v->resize(nq);
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
     if (wallTermsAvx512()) {
         walls.records.resize(nq);
         const std::vector<std::uint32_t>& near = pairs.near_fluid;
@@ -373,7 +373,7 @@ wallRange(std::size_t begin, std::size_t end, const ParticleSet& s, const Kernel
     }
 }
 
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
 SPH_AVX512_BEGIN
 /// wallRange in AVX-512, eight of a particle's wall pairs to a vector, the wall particles'
 /// values from their records (walls.records): each lane's terms are wallRange's, the same
@@ -489,7 +489,7 @@ double boundaryAndWallForcesFor(const ParticleSet& s, const SolverConfig& cfg,
             boundaryRange<kModel>(begin, end, s, cfg.physics, boundary_grid, which, out);
         if (!pairs)
             return dmin2;
-#ifdef SPH_FLUID_AVX2
+#ifdef SPH_X86_SIMD
         if (!walls.records.empty()) {
             wallRangeAvx512<Kernel, kMoving>(begin, end, s, k, support2, *pairs, pressure, walls,
                                              which, out);
