@@ -101,8 +101,7 @@ std::vector<std::pair<std::string, sph::SolverConfig>> variants(const sph::Solve
                     cfg.physics.alpha = cfg.physics.beta = 0.0;
                 if (!diffusion)
                     cfg.physics.delta = 0.0;
-                out.emplace_back(std::string(kernel == sph::KernelType::CubicSpline ? "cubic spline"
-                                                                                    : "Wendland") +
+                out.emplace_back(std::string(sph::kernelName(kernel)) +
                                      (viscosity ? ", viscosity" : "") +
                                      (diffusion ? ", diffusion" : ""),
                                  cfg);
@@ -336,7 +335,8 @@ TEST(PairLoops, WallTermsSameBitsInEveryLoop) {
 
 // The same on one evaluation of the dam break's state at 0.2 s (the surge at the obstacle: every
 // wall loaded) with both kernels, after particles near the walls and elsewhere have been lost
-// since the evaluator's last lists (every 53rd: the wall loops leave their pairs out).
+// since the evaluator's last lists (every 53rd: the evaluator makes its lists and wall pairs
+// again without them; pairs that still hold lost particles are the next test's).
 TEST(PairLoops, WallTermsSameBitsWithLostParticles) {
     if (!canRun(sph::PairLoop::Avx512))
         GTEST_SKIP() << "this CPU has no AVX-512: the portable wall loop alone runs";
@@ -359,8 +359,7 @@ TEST(PairLoops, WallTermsSameBitsWithLostParticles) {
             ev.evaluate(s, r);
             rates.push_back(r);
         }
-        const std::string what =
-            kernel == sph::KernelType::CubicSpline ? "cubic spline" : "Wendland";
+        const std::string what(sph::kernelName(kernel));
         expectSameBits(rates[1].ax, rates[0].ax, what + ", ax");
         expectSameBits(rates[1].ay, rates[0].ay, what + ", ay");
         expectSameBits(rates[1].drho, rates[0].drho, what + ", drho");
@@ -413,8 +412,7 @@ TEST(PairLoops, WallPressuresSameBitsWithParticlesLostAfterThePairs) {
             sph::wallPressures(s, cfg, pairs, pressure, w);
             got.push_back(w);
         }
-        const std::string what =
-            kernel == sph::KernelType::CubicSpline ? "cubic spline" : "Wendland";
+        const std::string what(sph::kernelName(kernel));
         expectSameBits(got[1].rho, got[0].rho, what + ", wall rho");
         expectSameBits(got[1].inv_rho, got[0].inv_rho, what + ", wall 1/rho");
         expectSameBits(got[1].mass, got[0].mass, what + ", wall mass");
