@@ -165,22 +165,270 @@ bool NeighbourList::stale(const double* x, const double* y, std::size_t n, const
                           std::size_t skipped, double radius, double skin) const {
     if (!(valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_))
         return true;
-    const double limit2 = 0.25 * skin * skin;
+    // Every particle within skin / 2: no pair's distance can have shrunk by the skin, the
+    // absolute rule holds and so does the relative one.
+    const double moved2 = maxMoved2(x, y, skip);
+    if (!(moved2 > 0.25 * skin * skin))
+        return false;
+    if (rule_ == Rule::Absolute)
+        return true;
+    // Two particles in cells three or more apart were more than two cells (2 radius + 2 skin)
+    // apart at the build: they need displacements differing by radius + 2 skin, which two of
+    // at most half of that each cannot.
+    const double far = 0.5 * (radius + 2.0 * skin);
+    return moved2 > far * far || staleRelative(x, y, skin);
+}
+
+namespace {
+/// The largest squared displacement over places [begin, end) of particles stored in the grid's
+/// order, from the bits of the non-negative doubles (as raiseMaximaBits takes the step's
+/// maxima: they order as integers, so the loop vectorises without a branch), a NaN and a
+/// skipped particle's as +0.
+SPH_ISA_CLONES double maxMoved2InOrder(std::size_t begin, std::size_t end,
+                                       const double* __restrict x, const double* __restrict y,
+                                       const double* __restrict xs, const double* __restrict ys,
+                                       const std::uint8_t* __restrict skip) {
+    std::int64_t best = 0; // the bits of +0.0
+    for (std::size_t k = begin; k < end; ++k) {
+        const double dx = x[k] - xs[k], dy = y[k] - ys[k];
+        const double d2 = dx * dx + dy * dy;
+        const std::uint64_t bits = d2 >= 0.0 ? std::bit_cast<std::uint64_t>(d2) : 0;
+        best = std::max(best, static_cast<std::int64_t>(bits & inFlowMask(skip[k])));
+    }
+    return std::bit_cast<double>(best);
+}
+} // namespace
+
+double NeighbourList::maxMoved2(const double* x, const double* y, const std::uint8_t* skip) const {
     const std::uint32_t* sorted = grid_.sorted().data();
     const double* xs = xs_.data();
     const double* ys = ys_.data();
-    const auto m = static_cast<std::ptrdiff_t>(xs_.size());
-    double moved2 = 0; // a maximum: the same whatever the threads' shares
-#pragma omp parallel for schedule(static) reduction(max : moved2) if (m >= kParallelMinParticles)
-    for (std::ptrdiff_t kk = 0; kk < m; ++kk) {
-        const auto k = static_cast<std::size_t>(kk);
-        const std::size_t i = sorted[k];
-        if (skip && skip[i])
-            continue;
-        const double dx = x[i] - xs[k], dy = y[i] - ys[k];
-        moved2 = std::max(moved2, dx * dx + dy * dy);
+    const std::size_t m = xs_.size();
+    const auto larger = [](double a, double b) { return std::max(a, b); };
+    // The particles in the grid's order (sorted()[k] = k, ranks() empty), or not.
+    if (rank_.empty() && skip)
+        return reduceOverRanges(
+            m, 0.0,
+            [&](std::size_t begin, std::size_t end) {
+                return maxMoved2InOrder(begin, end, x, y, xs, ys, skip);
+            },
+            larger);
+    return reduceOverRanges(
+        m, 0.0,
+        [&](std::size_t begin, std::size_t end) {
+            double moved2 = 0;
+            for (std::size_t k = begin; k < end; ++k) {
+                const std::size_t i = sorted[k];
+                if (skip && skip[i])
+                    continue;
+                const double dx = x[i] - xs[k], dy = y[i] - ys[k];
+                moved2 = std::max(moved2, dx * dx + dy * dy);
+            }
+            return moved2;
+        },
+        larger);
+}
+
+namespace {
+/// The bounding boxes of the displacements of one row of cells' particles, one entry a cell
+/// (xlo > xhi: no particle).
+struct BoxRow {
+    std::vector<double> xlo, xhi, ylo, yhi;
+    int first = 0, last = -1; ///< the first and last cells holding particles
+    void resize(std::size_t cols) {
+        for (auto* v : {&xlo, &xhi, &ylo, &yhi})
+            v->resize(cols);
     }
-    return moved2 > limit2;
+};
+
+/// How two cells' displacements may differ: cells next to each other (or one cell with itself)
+/// by the skin in all (the vector's length); cells two apart along an axis, whose particles were
+/// a cell (radius + skin) apart along it, by the skin along that axis; two apart along both, by
+/// the skin along either.
+enum class Apart { Next, TwoAlongX, TwoAlongY, TwoAlongBoth };
+
+/// Whether any cell c of row a in [lo, hi) and cell c + dc of row b, both holding particles,
+/// have displacements that differ by more than `kApart` allows (the bounding boxes' largest
+/// differences). One pass over the columns without a branch, which the compiler vectorises.
+template <Apart kApart>
+SPH_ISA_CLONES bool spreadBeyond(std::ptrdiff_t lo, std::ptrdiff_t hi, const double* __restrict axl,
+                                 const double* __restrict axh, const double* __restrict ayl,
+                                 const double* __restrict ayh, const double* __restrict bxl,
+                                 const double* __restrict bxh, const double* __restrict byl,
+                                 const double* __restrict byh, double skin) {
+    const double skin2 = skin * skin;
+    int beyond = 0;
+    for (std::ptrdiff_t c = lo; c < hi; ++c) {
+        const double sx = std::max(axh[c] - bxl[c], bxh[c] - axl[c]);
+        const double sy = std::max(ayh[c] - byl[c], byh[c] - ayl[c]);
+        int far;
+        if constexpr (kApart == Apart::Next)
+            far = sx * sx + sy * sy > skin2;
+        else if constexpr (kApart == Apart::TwoAlongX)
+            far = sx > skin;
+        else if constexpr (kApart == Apart::TwoAlongY)
+            far = sy > skin;
+        else // the particles need more than the skin along both axes
+            far = (sx > skin) & (sy > skin);
+        beyond |= (axl[c] <= axh[c]) & (bxl[c] <= bxh[c]) & far;
+    }
+    return beyond != 0;
+}
+
+bool spreadBeyond(Apart apart, std::ptrdiff_t lo, std::ptrdiff_t hi, const BoxRow& a,
+                  const BoxRow& b, std::ptrdiff_t dc, double skin) {
+    const auto run = [&](auto f) {
+        return f(lo, hi, a.xlo.data(), a.xhi.data(), a.ylo.data(), a.yhi.data(), b.xlo.data() + dc,
+                 b.xhi.data() + dc, b.ylo.data() + dc, b.yhi.data() + dc, skin);
+    };
+    switch (apart) {
+    case Apart::Next:
+        return run(spreadBeyond<Apart::Next>);
+    case Apart::TwoAlongX:
+        return run(spreadBeyond<Apart::TwoAlongX>);
+    case Apart::TwoAlongY:
+        return run(spreadBeyond<Apart::TwoAlongY>);
+    case Apart::TwoAlongBoth:
+        return run(spreadBeyond<Apart::TwoAlongBoth>);
+    }
+    return true;
+}
+} // namespace
+
+bool NeighbourList::staleRelative(const double* x, const double* y, double skin) const {
+    const NeighbourGrid& grid = grid_;
+    const std::uint32_t* sorted = grid.sorted().data();
+    const double* xs = xs_.data();
+    const double* ys = ys_.data();
+    const int rows = grid.rows(), cols = grid.columns();
+    const auto ucols = static_cast<std::size_t>(cols);
+    const double skin2 = skin * skin;
+    const bool in_order = rank_.empty(); // sorted[k] = k
+    const std::uint8_t* near_fixed = near_fixed_.empty() ? nullptr : near_fixed_.data();
+    bool stale = false; // an OR: the same whatever the threads' shares
+#pragma omp parallel reduction(|| : stale) if (xs_.size() >= kParallelMinParticles)
+    {
+        const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+        const int r_begin = static_cast<int>(static_cast<long long>(rows) * t / nt);
+        const int r_end = static_cast<int>(static_cast<long long>(rows) * (t + 1) / nt);
+        // The boxes of rows r - 2, r - 1 and r: row q in ring[q mod 3].
+        thread_local BoxRow ring[3];
+        for (BoxRow& b : ring)
+            b.resize(ucols);
+        const auto boxRow = [&](int r) {
+            BoxRow& out = ring[r % 3];
+            const std::size_t row = static_cast<std::size_t>(r) * ucols;
+            std::uint32_t k = grid.cellBegin(row);
+            out.first = cols;
+            out.last = -1;
+            if (k == grid.cellBegin(row + ucols))
+                return;
+            for (std::size_t c = 0; c < ucols; ++c) {
+                const std::uint32_t end = grid.cellBegin(row + c + 1);
+                double xlo = 1.0, xhi = 0.0, ylo = 1.0, yhi = 0.0;
+                if (k < end) {
+                    out.first = std::min(out.first, static_cast<int>(c));
+                    out.last = static_cast<int>(c);
+                    const std::size_t i = in_order ? k : sorted[k];
+                    xlo = xhi = x[i] - xs[k];
+                    ylo = yhi = y[i] - ys[k];
+                    for (++k; k < end; ++k) {
+                        const std::size_t j = in_order ? k : sorted[k];
+                        const double dx = x[j] - xs[k], dy = y[j] - ys[k];
+                        xlo = std::min(xlo, dx);
+                        xhi = std::max(xhi, dx);
+                        ylo = std::min(ylo, dy);
+                        yhi = std::max(yhi, dy);
+                    }
+                }
+                out.xlo[c] = xlo;
+                out.xhi[c] = xhi;
+                out.ylo[c] = ylo;
+                out.yhi[c] = yhi;
+            }
+        };
+        for (int r = std::max(r_begin - 2, 0); r < r_begin; ++r)
+            boxRow(r);
+        for (int r = r_begin; r < r_end && !stale; ++r) {
+            boxRow(r);
+            const BoxRow& a = ring[r % 3];
+            if (a.first > a.last)
+                continue; // no particle in the row (its boxes not written)
+            // Each fixed point's neighbourhood: the displacements, against a point that does not
+            // move, as Apart allows for the cells it is in.
+            if (near_fixed) {
+                const std::uint8_t* near = near_fixed + static_cast<std::size_t>(r) * ucols;
+                for (int c = a.first; c <= a.last && !stale; ++c) {
+                    if (near[c] == 0 || !(a.xlo[c] <= a.xhi[c]))
+                        continue;
+                    const double mx = std::max(-a.xlo[c], a.xhi[c]);
+                    const double my = std::max(-a.ylo[c], a.yhi[c]);
+                    stale = ((near[c] & kFixedNext) && mx * mx + my * my > skin2) ||
+                            ((near[c] & kFixedTwoX) && mx > skin) ||
+                            ((near[c] & kFixedTwoY) && my > skin) ||
+                            ((near[c] & kFixedTwoBoth) && mx > skin && my > skin);
+                }
+            }
+            // Each cell against itself, the two after it in its row and the five around its
+            // column in each of the two rows below: every two cells at most two apart, once.
+            for (int dr = 0; dr <= 2 && r - dr >= 0 && !stale; ++dr) {
+                const BoxRow& b = ring[(r - dr) % 3];
+                for (int dc = dr == 0 ? 0 : -2; dc <= 2 && !stale; ++dc) {
+                    const bool two_x = dc == -2 || dc == 2, two_y = dr == 2;
+                    const Apart apart = two_x && two_y ? Apart::TwoAlongBoth
+                                        : two_x        ? Apart::TwoAlongX
+                                        : two_y        ? Apart::TwoAlongY
+                                                       : Apart::Next;
+                    // Cell c of row r against cell c + dc of row r - dr, where both hold
+                    // particles.
+                    const std::ptrdiff_t lo = std::max({0, -dc, a.first, b.first - dc});
+                    const std::ptrdiff_t hi =
+                        std::min({cols, cols - dc, a.last + 1, b.last + 1 - dc});
+                    if (lo >= hi)
+                        continue;
+                    stale = spreadBeyond(apart, lo, hi, a, b, dc, skin);
+                }
+            }
+        }
+    }
+    return stale;
+}
+
+void NeighbourList::setFixedPoints(const std::vector<double>& x, const std::vector<double>& y) {
+    fixed_x_ = x;
+    fixed_y_ = y;
+    fixed_x_.resize(std::min(x.size(), y.size()));
+    fixed_y_.resize(fixed_x_.size());
+    fixed_changed_ = true;
+    if (valid_)
+        markFixed();
+}
+
+void NeighbourList::markFixed() {
+    if (fixed_x_.empty()) {
+        near_fixed_.clear();
+        return;
+    }
+    // The marks of the last build serve again for a grid of the same geometry.
+    if (!fixed_changed_ && !near_fixed_.empty() && grid_.geometry() == marked_for_)
+        return;
+    fixed_changed_ = false;
+    marked_for_ = grid_.geometry();
+    const int rows = grid_.rows(), cols = grid_.columns();
+    near_fixed_.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), 0);
+    for (std::size_t p = 0; p < fixed_x_.size(); ++p) {
+        const int cx = grid_.column(fixed_x_[p]), cy = grid_.row(fixed_y_[p]);
+        for (int r = std::max(cy - 2, 0); r <= std::min(cy + 2, rows - 1); ++r)
+            for (int c = std::max(cx - 2, 0); c <= std::min(cx + 2, cols - 1); ++c) {
+                const bool two_x = c == cx - 2 || c == cx + 2;
+                const bool two_y = r == cy - 2 || r == cy + 2;
+                near_fixed_[static_cast<std::size_t>(r) * cols + c] |= two_x && two_y
+                                                                           ? kFixedTwoBoth
+                                                                       : two_x ? kFixedTwoX
+                                                                       : two_y ? kFixedTwoY
+                                                                               : kFixedNext;
+            }
+    }
 }
 
 void NeighbourList::gridOrder(const double* x, const double* y, std::size_t n,
@@ -436,6 +684,7 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
     valid_ = true;
     full_valid_ = false;
     ++builds_;
+    markFixed();
 }
 
 const NeighbourList::Full& NeighbourList::full() const {

@@ -19,6 +19,9 @@ namespace sph {
 RateEvaluator::RateEvaluator(const SolverConfig& cfg, const ParticleSet& initial, const Bounds& box)
     : cfg_(cfg), terms_(activeTerms(cfg.physics)), box_(box), ids_(initial.n_fluid) {
     std::iota(ids_.begin(), ids_.end(), 0u);
+    // Still walls: the list lives while the flow's particles move alike (setMovingBoundary
+    // goes back to the absolute rule, which also holds for walls that move on their own).
+    fluid_list_.setRule(NeighbourList::Rule::Relative);
     rebuildBoundaryGrid(initial);
 }
 
@@ -111,10 +114,17 @@ void RateEvaluator::rebuildBoundaryGrid(const ParticleSet& s) {
     wall_pairs_stale_ = true;
     if (terms_.wall_pressure)
         wallVolumes(s, cfg_, wall_grid_, walls_);
+    // The wall pairs of still walls are searched at the list's builds: the fluid near the wall
+    // particles may move the skin from there, no more.
+    if (terms_.wall_pressure && !moving_)
+        fluid_list_.setFixedPoints(walls_.x, walls_.y);
+    else
+        fluid_list_.setFixedPoints({}, {});
 }
 
 void RateEvaluator::setMovingBoundary(const ParticleSet& s) {
     moving_ = true;
+    fluid_list_.setRule(NeighbourList::Rule::Absolute);
     n_fluid_ = s.n_fluid;
     const std::size_t nb = s.nBoundary();
     boundary_ax_.resize(nb, 0.0);

@@ -123,13 +123,6 @@ void Simulation::moveBodies(double t) {
 
 namespace {
 
-/// All ones for a particle in the flow (`lost` 0), zero for a lost one: a mask as wide as the
-/// doubles it selects, so that a loop over doubles that tests the lost flags this way vectorises
-/// without packing and unpacking the comparisons' masks.
-inline std::uint64_t inFlowMask(std::uint8_t lost) {
-    return 0 - static_cast<std::uint64_t>(lost == 0);
-}
-
 /// Raises the running maxima `ub` and `ab` of |u|^2 and |a|^2 (as bits) by a particle's values,
 /// a NaN and a lost particle's (`in_flow` inFlowMask) as 0. The values are >= 0 and not NaN (nor
 /// -0.0, as sums of squares), whose order is that of their bits as integers: the maxima are

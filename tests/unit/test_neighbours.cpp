@@ -780,6 +780,217 @@ TEST(NeighbourList, HoldsItsEntriesWithLittleSlack) {
     EXPECT_LE(list.heldEntries(), squeezed + squeezed / 4 + 8 * per_buffer);
 }
 
+// The relative rule (reference: the O(N^2) definition at the current positions and at the
+// build's): whenever stale() says the list still holds, every pair of particles within the
+// radius now is in it, and every fixed point within the radius of a particle now was within
+// radius + skin of it at the build (the wall pairs a caller searched then hold it). Two kinds of
+// trial, each scaled so that many keep the list and many do not: random affine flows (a
+// translation of up to five skins, stretching and shear, noise on every particle) of a list
+// without fixed points, and flows that move all alike by up to one and a half skins (plus a
+// little noise) beside a floor and a wall of fixed points. The trials that keep a list the
+// absolute rule would rebuild must be many in both, so that the rule's tests are exercised. Both
+// forms of the test (particles in the build's grid order, and not) must agree trial by trial.
+TEST(NeighbourList, TheRelativeRuleCoversEveryPairWhileItHolds) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> ux(0.02, 0.98), uy(0.02, 0.48), unit(-1.0, 1.0),
+        u01(0.0, 1.0);
+    const std::size_t n = 700;
+    std::vector<double> x0(n), y0(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x0[i] = ux(rng);
+        y0[i] = uy(rng);
+    }
+    // A floor and a left wall of fixed points.
+    std::vector<double> fx, fy;
+    for (double w = 0.0; w <= 1.0; w += 0.004) {
+        fx.push_back(w);
+        fy.push_back(0.0);
+    }
+    for (double w = 0.004; w <= 0.5; w += 0.004) {
+        fx.push_back(0.0);
+        fy.push_back(w);
+    }
+    const double radius = 0.05, skin = 0.01, reach = radius + skin;
+    const sph::Bounds box{0, 0, 1, 0.5};
+    // The list built from x0, y0 as they are and from them renumbered into the grid's order,
+    // with the fixed points or without.
+    struct Lists {
+        sph::NeighbourList plain, ordered;
+        std::vector<std::uint32_t> order;
+    };
+    const double* px0 = x0.data();
+    const double* py0 = y0.data();
+    const auto make = [&](Lists& l, bool fixed) {
+        for (sph::NeighbourList* list : {&l.plain, &l.ordered}) {
+            list->setRule(sph::NeighbourList::Rule::Relative);
+            if (fixed)
+                list->setFixedPoints(fx, fy);
+        }
+        l.plain.build(px0, py0, n, nullptr, 0, radius, skin, box);
+        l.ordered.gridOrder(px0, py0, n, nullptr, radius, skin, box, nullptr, l.order);
+        std::vector<double> xo(n), yo(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            xo[k] = x0[l.order[k]];
+            yo[k] = y0[l.order[k]];
+        }
+        l.ordered.build(xo.data(), yo.data(), n, nullptr, 0, radius, skin, box);
+        ASSERT_TRUE(l.ordered.ranks().empty());
+    };
+    Lists fluid, walls;
+    make(fluid, false);
+    make(walls, true);
+
+    std::vector<double> x(n), y(n), xo(n), yo(n);
+    for (const bool with_walls : {false, true}) {
+        Lists& l = with_walls ? walls : fluid;
+        int kept = 0, kept_beyond_absolute = 0, rebuilt = 0;
+        for (int trial = 0; trial < 300; ++trial) {
+            double moved = 0;
+            if (with_walls) {
+                const double angle = 3.14159265358979 * unit(rng);
+                const double t = 1.5 * skin * u01(rng), noise = 0.05 * skin * u01(rng);
+                for (std::size_t i = 0; i < n; ++i) {
+                    x[i] = x0[i] + t * std::cos(angle) + noise * unit(rng);
+                    y[i] = y0[i] + t * std::sin(angle) + noise * unit(rng);
+                }
+            } else {
+                const double scale = skin * (0.1 + 0.6 * u01(rng));
+                const double tx = 5.0 * skin * unit(rng), ty = 5.0 * skin * unit(rng);
+                // The gradient: up to `scale` over 0.1 m (about two cells); the noise up to a
+                // quarter of it.
+                const double g = scale / 0.3;
+                const double axx = g * unit(rng), axy = g * unit(rng), ayx = g * unit(rng),
+                             ayy = g * unit(rng), noise = 0.1 * scale * u01(rng);
+                for (std::size_t i = 0; i < n; ++i) {
+                    x[i] =
+                        x0[i] + tx + axx * (x0[i] - 0.5) + axy * (y0[i] - 0.25) + noise * unit(rng);
+                    y[i] =
+                        y0[i] + ty + ayx * (x0[i] - 0.5) + ayy * (y0[i] - 0.25) + noise * unit(rng);
+                }
+            }
+            for (std::size_t i = 0; i < n; ++i)
+                moved = std::max(moved, std::hypot(x[i] - x0[i], y[i] - y0[i]));
+            const bool stale = l.plain.stale(x.data(), y.data(), n, nullptr, 0, radius, skin);
+            for (std::size_t k = 0; k < n; ++k) {
+                xo[k] = x[l.order[k]];
+                yo[k] = y[l.order[k]];
+            }
+            ASSERT_EQ(l.ordered.stale(xo.data(), yo.data(), n, nullptr, 0, radius, skin), stale)
+                << "trial " << trial << (with_walls ? " with walls" : "");
+            if (stale) {
+                ++rebuilt;
+                continue;
+            }
+            ++kept;
+            kept_beyond_absolute += moved > 0.5 * skin;
+            for (std::size_t i = 0; i < n; ++i) {
+                std::set<std::size_t> in_list;
+                l.plain.full().forEach(i, [&](std::size_t j) {
+                    if (std::hypot(x[i] - x[j], y[i] - y[j]) < radius)
+                        in_list.insert(j);
+                });
+                ASSERT_EQ(in_list, brute(x, y, i, radius))
+                    << "particle " << i << ", trial " << trial << (with_walls ? " with walls" : "");
+                if (with_walls)
+                    for (std::size_t p = 0; p < fx.size(); ++p)
+                        if (std::hypot(x[i] - fx[p], y[i] - fy[p]) < radius)
+                            ASSERT_LT(std::hypot(x0[i] - fx[p], y0[i] - fy[p]), reach)
+                                << "particle " << i << " and fixed point " << p << ", trial "
+                                << trial;
+            }
+        }
+        const std::string counts = std::to_string(kept) + " kept, " + std::to_string(rebuilt) +
+                                   " rebuilt" + (with_walls ? " with walls" : "");
+        EXPECT_GE(kept, 60) << counts;
+        EXPECT_GE(rebuilt, 60) << counts;
+        EXPECT_GE(kept_beyond_absolute, 40) << counts;
+    }
+    // A translation of the whole flow by three skins keeps the list without fixed points; with
+    // them, or under the absolute rule, it is stale.
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = x0[i] + 3.0 * skin;
+        y[i] = y0[i] + 0.3 * skin;
+    }
+    EXPECT_FALSE(fluid.plain.stale(x.data(), y.data(), n, nullptr, 0, radius, skin));
+    EXPECT_TRUE(walls.plain.stale(x.data(), y.data(), n, nullptr, 0, radius, skin));
+    fluid.plain.setRule(sph::NeighbourList::Rule::Absolute);
+    EXPECT_TRUE(fluid.plain.stale(x.data(), y.data(), n, nullptr, 0, radius, skin));
+}
+
+// Each of the relative rule's tests on a pair it alone catches (reference: the pair's distance
+// now, against the radius, and the list's entries): two particles, more than radius + skin apart
+// at the build, whose displacements bring them within the radius; the other particles of the
+// cloud, far away, do not move. The list must be stale: kept, it would miss the pair. The cases:
+// cells next to each other (the displacements' difference a vector of 1.5 skins); cells two
+// apart along x, with the cell between empty (1.5 skins along x); cells two apart along both
+// axes (2.8 skins along each); a particle next to a fixed point (1.5 skins). 0.3 of each case's
+// displacements keeps the list. Each of six deliberate errors in the rule (the cells two apart
+// not compared; two apart along x, or along both, never stale; the skin doubled for cells next
+// to each other, or for a fixed point's; the fixed points left out) makes this test fail.
+TEST(NeighbourList, TheRelativeRuleCatchesEachWayAPairCloses) {
+    const double radius = 0.05, skin = 0.01, c = radius + skin; // c: the grid's cell
+    const sph::Bounds box{0, 0, 1, 0.5};
+    struct Case {
+        const char* name;
+        double ax, ay, bx, by;     // the two particles at the build
+        double dax, day, dbx, dby; // their displacements
+        bool fixed;                // b is a fixed point (it does not move)
+    };
+    const Case cases[] = {
+        {"cells next to each other", 2.5 * c, 2.5 * c, 3.5 * c + 0.3 * skin, 2.5 * c, 0.75 * skin,
+         0.0, -0.75 * skin, 0.0, false},
+        {"cells two apart along x", 3 * c - 0.1 * skin, 2.5 * c, 4 * c + 0.2 * skin, 2.5 * c,
+         0.75 * skin, 0.1 * skin, -0.75 * skin, 0.0, false},
+        {"cells two apart along both", 3 * c - 0.1 * skin, 3 * c - 0.1 * skin, 4 * c + 0.1 * skin,
+         4 * c + 0.1 * skin, 1.4 * skin, 1.4 * skin, -1.4 * skin, -1.4 * skin, false},
+        {"a fixed point", 2.5 * c, 2.5 * c, 3.5 * c + 0.3 * skin, 2.5 * c, 1.5 * skin, 0.0, 0.0,
+         0.0, true},
+    };
+    for (const Case& k : cases) {
+        // A still cloud far from the pair, so that the grid has other particles.
+        std::vector<double> x{k.ax}, y{k.ay}, fx, fy;
+        if (k.fixed) {
+            fx.push_back(k.bx);
+            fy.push_back(k.by);
+        } else {
+            x.push_back(k.bx);
+            y.push_back(k.by);
+        }
+        for (int i = 0; i < 10; ++i) {
+            x.push_back(0.8 + 0.01 * i);
+            y.push_back(0.1 + 0.013 * i);
+        }
+        const std::size_t n = x.size();
+        ASSERT_GT(std::hypot(k.ax - k.bx, k.ay - k.by), c) << k.name;
+        sph::NeighbourList list;
+        list.setRule(sph::NeighbourList::Rule::Relative);
+        list.setFixedPoints(fx, fy);
+        list.build(x.data(), y.data(), n, nullptr, 0, radius, skin, box);
+        std::vector<double> xn = x, yn = y;
+        xn[0] += k.dax;
+        yn[0] += k.day;
+        const double bx = k.bx + k.dbx, by = k.by + k.dby;
+        if (!k.fixed) {
+            xn[1] = bx;
+            yn[1] = by;
+        }
+        ASSERT_LT(std::hypot(xn[0] - bx, yn[0] - by), radius) << k.name;
+        ASSERT_LT(std::hypot(k.dax, k.day), 0.5 * (radius + 2 * skin)) << k.name;
+        if (!k.fixed) {
+            bool in_list = false;
+            list.full().forEach(0, [&](std::size_t j) { in_list = in_list || j == 1; });
+            ASSERT_FALSE(in_list) << k.name;
+        }
+        EXPECT_TRUE(list.stale(xn.data(), yn.data(), n, nullptr, 0, radius, skin)) << k.name;
+        // 0.3 of the displacements keeps the list.
+        for (std::size_t i = 0; i < 2; ++i) {
+            xn[i] = x[i] + 0.3 * (xn[i] - x[i]);
+            yn[i] = y[i] + 0.3 * (yn[i] - y[i]);
+        }
+        EXPECT_FALSE(list.stale(xn.data(), yn.data(), n, nullptr, 0, radius, skin)) << k.name;
+    }
+}
+
 TEST(NeighbourList, DroppingAParticleRebuilds) {
     std::vector<double> x{0.1, 0.11, 0.12}, y{0.1, 0.1, 0.1};
     std::vector<std::uint8_t> skip{0, 0, 0};

@@ -132,6 +132,21 @@ public:
     /// Rows of cells (along y); row r's particles are sorted()[rowBegin(r) .. rowBegin(r + 1)).
     int rows() const { return ny_; }
     std::uint32_t rowBegin(int row) const { return start(static_cast<std::size_t>(row) * nx_); }
+    /// Cells in a row (along x); the cell in column cx of row cy is cy * columns() + cx, and its
+    /// particles are sorted()[cellBegin(cell) .. cellBegin(cell + 1)).
+    int columns() const { return nx_; }
+    std::uint32_t cellBegin(std::size_t cell) const { return start(cell); }
+    /// The column and row of the cell build puts a particle at (px, py) in (clamped into the
+    /// grid as build clamps).
+    int column(double px) const { return cellX(px); }
+    int row(double py) const { return cellY(py); }
+    /// Where the cells are: two grids of the same geometry put every point in the same cell.
+    struct Geometry {
+        double x0, y0, inv_cell;
+        int nx, ny;
+        bool operator==(const Geometry&) const = default;
+    };
+    Geometry geometry() const { return {x0_, y0_, inv_cell_, nx_, ny_}; }
 
 private:
     // The cell floor((p - origin) / cell) clamped to [0, cells - 1], without the floor: below

@@ -1,10 +1,10 @@
 #pragma once
 // Verlet neighbour list over a cell grid: for each particle, the others within radius + skin at
 // the time of the last build that come after it in grid order (each pair once; full() has both
-// ways). It stays valid until some particle has moved more
-// than skin / 2 (then no pair can have come within `radius` unseen) or a particle has been
-// dropped; update() rebuilds only then. The pair loops then walk a short list that is mostly
-// within range instead of nine cells that mostly are not.
+// ways). It stays valid while no two particles can have come within `radius` unseen, that is
+// while no pair's distance can have shrunk by the skin since the build (Rule), and no particle
+// has been dropped; update() rebuilds only then. The pair loops then walk a short list that is
+// mostly within range instead of nine cells that mostly are not.
 #include "sph/neighbour_grid.hpp"
 
 #include <cstdint>
@@ -44,10 +44,34 @@ public:
     /// many are, so a change of it forces a rebuild.
     bool update(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                 std::size_t skipped, double radius, double skin, const Bounds& box);
-    /// Whether update() would rebuild: no valid list, other settings or skipped count, or a
-    /// particle that has moved more than skin / 2 since the last build.
+    /// Whether update() would rebuild: no valid list, other settings or skipped count, or
+    /// motion since the last build that the rule does not allow.
     bool stale(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                std::size_t skipped, double radius, double skin) const;
+
+    /// The motion a list allows before it is stale. A pair that is not in the list was more
+    /// than radius + skin apart at the build, so it can be within radius now only if the two
+    /// particles' displacements since differ by more than the skin.
+    enum class Rule {
+        /// Every particle within skin / 2 of where the build found it (the default). Holds
+        /// also for pairs with points that move on their own by up to skin / 2 (moving walls).
+        Absolute,
+        /// Displacements that differ by at most the skin wherever a pair could close up, taken
+        /// cell by cell of the build's grid (cells radius + skin wide): the bounding boxes of
+        /// the displacements in two cells at most two cells apart (two particles in cells three
+        /// or more apart were two cells apart, and need more than radius + 2 skin); each fixed
+        /// point's (setFixedPoints) neighbourhood of two cells, every displacement in it within
+        /// the skin. In a flow that moves as a whole more than it deforms (a surge, a sloshing
+        /// tank), the list lives several times as long as under Absolute.
+        Relative,
+    };
+    void setRule(Rule rule) { rule_ = rule; }
+    Rule rule() const { return rule_; }
+    /// Points that never move and that a caller pairs with the particles within radius + skin
+    /// at each build (static wall particles): under Rule::Relative the particles near them must
+    /// each stay within the skin of where the build found them. Kept for every later build;
+    /// empty (the default): none.
+    void setFixedPoints(const std::vector<double>& x, const std::vector<double>& y);
     /// The order a build at these positions would visit the particles in, with the particles of
     /// a cell ordered by key[i] (distinct values, e.g. ids), then the skipped ones by key:
     /// order[k] is the particle that comes k-th. A caller that renumbers its particles so (new
@@ -103,8 +127,8 @@ public:
     /// called from threads running at once.
     const Full& full() const;
 
-    /// The grid of the last build (cells radius + skin wide). Valid for candidate searches of
-    /// radius up to radius + skin / 2 around current positions while the list is valid.
+    /// The grid of the last build (cells radius + skin wide), its particles at the build's
+    /// positions (gridX(), gridY()).
     const NeighbourGrid& grid() const { return grid_; }
     /// radius + skin of the last build: the distance its lists hold every pair within.
     double reach() const { return radius_ + skin_; }
@@ -187,6 +211,23 @@ private:
                          const Bounds& box) const;
     double radius_ = 0, skin_ = 0;
     bool valid_ = false;
+    Rule rule_ = Rule::Absolute;
+    /// The fixed points; the cells of the grid they are in; for each cell of the grid, how far
+    /// from those cells it is (kFixed* bits: next to one or in one, two apart along x, along y
+    /// or along both; 0: farther). Made at the builds; empty: no fixed points.
+    std::vector<double> fixed_x_, fixed_y_;
+    std::vector<std::uint8_t> near_fixed_;
+    /// The grid near_fixed_ was made for (a run's grids all have one geometry), and whether the
+    /// fixed points have changed since.
+    NeighbourGrid::Geometry marked_for_{};
+    bool fixed_changed_ = true;
+    static constexpr std::uint8_t kFixedNext = 1, kFixedTwoX = 2, kFixedTwoY = 4, kFixedTwoBoth = 8;
+    void markFixed();
+    /// The largest squared displacement since the build of a particle in the grid and not
+    /// skipped now (NaN displacements left out: the guards report them).
+    double maxMoved2(const double* x, const double* y, const std::uint8_t* skip) const;
+    /// Rule::Relative's cell by cell test (stale() makes the others).
+    bool staleRelative(const double* x, const double* y, double skin) const;
     mutable Full full_;
     mutable bool full_valid_ = false;
 };

@@ -144,6 +144,13 @@ T reduceOverRanges(std::size_t n, T identity, F&& f, C&& combine,
         std::forward<C>(combine));
 }
 
+/// All ones for a particle in the flow (`lost` 0), zero for a lost one: a mask as wide as the
+/// doubles it selects, so that a loop over doubles that tests the lost flags this way vectorises
+/// without packing and unpacking the comparisons' masks.
+inline std::uint64_t inFlowMask(std::uint8_t lost) {
+    return 0 - static_cast<std::uint64_t>(lost == 0);
+}
+
 /// forRanges for an f that returns a double: the smallest value any thread's range returned
 /// (infinity for none), a minimum, so the same whatever the threads' shares.
 template <class F>
