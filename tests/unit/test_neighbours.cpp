@@ -789,7 +789,8 @@ TEST(NeighbourList, HoldsItsEntriesWithLittleSlack) {
 // without fixed points, and flows that move all alike by up to one and a half skins (plus a
 // little noise) beside a floor and a wall of fixed points. The trials that keep a list the
 // absolute rule would rebuild must be many in both, so that the rule's tests are exercised. Both
-// forms of the test (particles in the build's grid order, and not) must agree trial by trial.
+// forms of the test (particles in the build's grid order, and not) and every team size must
+// agree trial by trial.
 TEST(NeighbourList, TheRelativeRuleCoversEveryPairWhileItHolds) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> ux(0.02, 0.98), uy(0.02, 0.48), unit(-1.0, 1.0),
@@ -877,6 +878,14 @@ TEST(NeighbourList, TheRelativeRuleCoversEveryPairWhileItHolds) {
             }
             ASSERT_EQ(l.ordered.stale(xo.data(), yo.data(), n, nullptr, 0, radius, skin), stale)
                 << "trial " << trial << (with_walls ? " with walls" : "");
+            // The same answer on every team size (the rows shared among the threads).
+            const int threads_before = omp_get_max_threads();
+            for (const int team : {1, 3}) {
+                omp_set_num_threads(team);
+                EXPECT_EQ(l.plain.stale(x.data(), y.data(), n, nullptr, 0, radius, skin), stale)
+                    << "trial " << trial << ", " << team << " threads";
+            }
+            omp_set_num_threads(threads_before);
             if (stale) {
                 ++rebuilt;
                 continue;
