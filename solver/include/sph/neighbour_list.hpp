@@ -58,11 +58,12 @@ public:
         Absolute,
         /// Displacements that differ by at most the skin wherever a pair could close up, taken
         /// cell by cell of the build's grid (cells radius + skin wide): the bounding boxes of
-        /// the displacements in two cells at most two cells apart (two particles in cells three
-        /// or more apart were two cells apart, and need more than radius + 2 skin); each fixed
-        /// point's (setFixedPoints) neighbourhood of two cells, every displacement in it within
-        /// the skin. In a flow that moves as a whole more than it deforms (a surge, a sloshing
-        /// tank), the list lives several times as long as under Absolute.
+        /// the displacements in two cells at most two cells apart, along one axis for cells two
+        /// apart along it (two particles in cells three or more apart were two cells apart, and
+        /// need more than radius + 2 skin); each fixed point's (setFixedPoints) neighbourhood of
+        /// two cells, every displacement in it within the skin (along one axis as before). The
+        /// same answer on any team. In a flow that moves as a whole more than it deforms (a surge,
+        /// a sloshing tank), the list lives several times as long as under Absolute.
         Relative,
     };
     void setRule(Rule rule) { rule_ = rule; }
@@ -212,9 +213,9 @@ private:
     double radius_ = 0, skin_ = 0;
     bool valid_ = false;
     Rule rule_ = Rule::Absolute;
-    /// The fixed points; the cells of the grid they are in; for each cell of the grid, how far
-    /// from those cells it is (kFixed* bits: next to one or in one, two apart along x, along y
-    /// or along both; 0: farther). Made at the builds; empty: no fixed points.
+    /// The fixed points; for each cell of the grid, how far from the cells holding them it is
+    /// (kFixed* bits: next to one or in one, two apart along x, along y or along both; 0: farther).
+    /// Made at the builds; empty: no fixed points.
     std::vector<double> fixed_x_, fixed_y_;
     std::vector<std::uint8_t> near_fixed_;
     /// The grid near_fixed_ was made for (a run's grids all have one geometry), and whether the
