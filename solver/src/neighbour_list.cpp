@@ -181,20 +181,15 @@ bool NeighbourList::stale(const double* x, const double* y, std::size_t n, const
 
 namespace {
 /// The largest squared displacement over places [begin, end) of particles stored in the grid's
-/// order, from the bits of the non-negative doubles (as raiseMaximaBits takes the step's
-/// maxima: they order as integers, so the loop vectorises without a branch), a NaN and a
-/// skipped particle's as +0.
+/// order, from the bits of the non-negative doubles (raiseSquaredLengthBits, as the step's
+/// maxima: the loop vectorises without a branch), a NaN and a skipped particle's as +0.
 SPH_ISA_CLONES double maxMoved2InOrder(std::size_t begin, std::size_t end,
                                        const double* __restrict x, const double* __restrict y,
                                        const double* __restrict xs, const double* __restrict ys,
                                        const std::uint8_t* __restrict skip) {
     std::int64_t best = 0; // the bits of +0.0
-    for (std::size_t k = begin; k < end; ++k) {
-        const double dx = x[k] - xs[k], dy = y[k] - ys[k];
-        const double d2 = dx * dx + dy * dy;
-        const std::uint64_t bits = d2 >= 0.0 ? std::bit_cast<std::uint64_t>(d2) : 0;
-        best = std::max(best, static_cast<std::int64_t>(bits & inFlowMask(skip[k])));
-    }
+    for (std::size_t k = begin; k < end; ++k)
+        raiseSquaredLengthBits(x[k] - xs[k], y[k] - ys[k], inFlowMask(skip[k]), best);
     return std::bit_cast<double>(best);
 }
 } // namespace
@@ -246,6 +241,47 @@ struct BoxRow {
 /// a cell (radius + skin) apart along it, by the skin along that axis; two apart along both, by
 /// the skin along either.
 enum class Apart { Next, TwoAlongX, TwoAlongY, TwoAlongBoth };
+constexpr Apart kAparts[] = {Apart::Next, Apart::TwoAlongX, Apart::TwoAlongY, Apart::TwoAlongBoth};
+
+/// How far apart two cells are, from whether they are two apart along x and along y (otherwise
+/// next to each other, or the same cell).
+constexpr Apart apartOf(bool two_x, bool two_y) {
+    return two_x && two_y ? Apart::TwoAlongBoth
+           : two_x        ? Apart::TwoAlongX
+           : two_y        ? Apart::TwoAlongY
+                          : Apart::Next;
+}
+
+/// The bit of NeighbourList::near_fixed_ that marks a cell `apart` from one holding a fixed point.
+constexpr std::uint8_t bitOf(Apart apart) {
+    return static_cast<std::uint8_t>(1u << static_cast<unsigned>(apart));
+}
+
+/// Whether displacements that differ by up to sx along x and sy along y may have closed a pair
+/// of particles in cells `kApart` apart: 1 or 0, without a branch.
+template <Apart kApart> inline int closes(double sx, double sy, double skin) {
+    if constexpr (kApart == Apart::Next)
+        return sx * sx + sy * sy > skin * skin;
+    else if constexpr (kApart == Apart::TwoAlongX)
+        return sx > skin;
+    else if constexpr (kApart == Apart::TwoAlongY)
+        return sy > skin;
+    else // the particles need more than the skin along both axes
+        return (sx > skin) & (sy > skin);
+}
+inline int closes(Apart apart, double sx, double sy, double skin) {
+    switch (apart) {
+    case Apart::Next:
+        return closes<Apart::Next>(sx, sy, skin);
+    case Apart::TwoAlongX:
+        return closes<Apart::TwoAlongX>(sx, sy, skin);
+    case Apart::TwoAlongY:
+        return closes<Apart::TwoAlongY>(sx, sy, skin);
+    case Apart::TwoAlongBoth:
+        return closes<Apart::TwoAlongBoth>(sx, sy, skin);
+    }
+    return 1;
+}
 
 /// Whether any cell c of row a in [lo, hi) and cell c + dc of row b, both holding particles,
 /// have displacements that differ by more than `kApart` allows (the bounding boxes' largest
@@ -256,21 +292,11 @@ SPH_ISA_CLONES bool spreadBeyond(std::ptrdiff_t lo, std::ptrdiff_t hi, const dou
                                  const double* __restrict ayh, const double* __restrict bxl,
                                  const double* __restrict bxh, const double* __restrict byl,
                                  const double* __restrict byh, double skin) {
-    const double skin2 = skin * skin;
     int beyond = 0;
     for (std::ptrdiff_t c = lo; c < hi; ++c) {
         const double sx = std::max(axh[c] - bxl[c], bxh[c] - axl[c]);
         const double sy = std::max(ayh[c] - byl[c], byh[c] - ayl[c]);
-        int far;
-        if constexpr (kApart == Apart::Next)
-            far = sx * sx + sy * sy > skin2;
-        else if constexpr (kApart == Apart::TwoAlongX)
-            far = sx > skin;
-        else if constexpr (kApart == Apart::TwoAlongY)
-            far = sy > skin;
-        else // the particles need more than the skin along both axes
-            far = (sx > skin) & (sy > skin);
-        beyond |= (axl[c] <= axh[c]) & (bxl[c] <= bxh[c]) & far;
+        beyond |= (axl[c] <= axh[c]) & (bxl[c] <= bxh[c]) & closes<kApart>(sx, sy, skin);
     }
     return beyond != 0;
 }
@@ -302,7 +328,6 @@ bool NeighbourList::staleRelative(const double* x, const double* y, double skin)
     const double* ys = ys_.data();
     const int rows = grid.rows(), cols = grid.columns();
     const auto ucols = static_cast<std::size_t>(cols);
-    const double skin2 = skin * skin;
     const bool in_order = rank_.empty(); // sorted[k] = k
     const std::uint8_t* near_fixed = near_fixed_.empty() ? nullptr : near_fixed_.data();
     bool stale = false; // an OR: the same whatever the threads' shares
@@ -374,12 +399,11 @@ bool NeighbourList::staleRelative(const double* x, const double* y, double skin)
                 for (int c = a.first; c <= a.last && !stale; ++c) {
                     if (near[c] == 0 || !(a.xlo[c] <= a.xhi[c]))
                         continue;
+                    // The differences from a displacement of zero.
                     const double mx = std::max(-a.xlo[c], a.xhi[c]);
                     const double my = std::max(-a.ylo[c], a.yhi[c]);
-                    stale = ((near[c] & kFixedNext) && mx * mx + my * my > skin2) ||
-                            ((near[c] & kFixedTwoX) && mx > skin) ||
-                            ((near[c] & kFixedTwoY) && my > skin) ||
-                            ((near[c] & kFixedTwoBoth) && mx > skin && my > skin);
+                    for (const Apart apart : kAparts)
+                        stale = stale || ((near[c] & bitOf(apart)) && closes(apart, mx, my, skin));
                 }
             }
             // Each cell against itself, the two after it in its row and the five around its
@@ -387,11 +411,7 @@ bool NeighbourList::staleRelative(const double* x, const double* y, double skin)
             for (int dr = 0; dr <= 2 && r - dr >= 0 && !stale; ++dr) {
                 const BoxRow& b = ring[(r - dr) % 3];
                 for (int dc = dr == 0 ? 0 : -2; dc <= 2 && !stale; ++dc) {
-                    const bool two_x = dc == -2 || dc == 2, two_y = dr == 2;
-                    const Apart apart = two_x && two_y ? Apart::TwoAlongBoth
-                                        : two_x        ? Apart::TwoAlongX
-                                        : two_y        ? Apart::TwoAlongY
-                                                       : Apart::Next;
+                    const Apart apart = apartOf(dc == -2 || dc == 2, dr == 2);
                     // Cell c of row r against cell c + dc of row r - dr, where both hold
                     // particles.
                     const std::ptrdiff_t lo = std::max({0, -dc, a.first, b.first - dc});
@@ -412,7 +432,7 @@ void NeighbourList::setFixedPoints(const std::vector<double>& x, const std::vect
     fixed_y_ = y;
     fixed_x_.resize(std::min(x.size(), y.size()));
     fixed_y_.resize(fixed_x_.size());
-    fixed_changed_ = true;
+    near_fixed_.clear(); // made again for the new points
     if (valid_)
         markFixed();
 }
@@ -423,24 +443,17 @@ void NeighbourList::markFixed() {
         return;
     }
     // The marks of the last build serve again for a grid of the same geometry.
-    if (!fixed_changed_ && !near_fixed_.empty() && grid_.geometry() == marked_for_)
+    if (!near_fixed_.empty() && grid_.geometry() == marked_for_)
         return;
-    fixed_changed_ = false;
     marked_for_ = grid_.geometry();
     const int rows = grid_.rows(), cols = grid_.columns();
     near_fixed_.assign(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), 0);
     for (std::size_t p = 0; p < fixed_x_.size(); ++p) {
         const int cx = grid_.column(fixed_x_[p]), cy = grid_.row(fixed_y_[p]);
         for (int r = std::max(cy - 2, 0); r <= std::min(cy + 2, rows - 1); ++r)
-            for (int c = std::max(cx - 2, 0); c <= std::min(cx + 2, cols - 1); ++c) {
-                const bool two_x = c == cx - 2 || c == cx + 2;
-                const bool two_y = r == cy - 2 || r == cy + 2;
-                near_fixed_[static_cast<std::size_t>(r) * cols + c] |= two_x && two_y
-                                                                           ? kFixedTwoBoth
-                                                                       : two_x ? kFixedTwoX
-                                                                       : two_y ? kFixedTwoY
-                                                                               : kFixedNext;
-            }
+            for (int c = std::max(cx - 2, 0); c <= std::min(cx + 2, cols - 1); ++c)
+                near_fixed_[static_cast<std::size_t>(r) * cols + c] |=
+                    bitOf(apartOf(c == cx - 2 || c == cx + 2, r == cy - 2 || r == cy + 2));
     }
 }
 

@@ -123,18 +123,12 @@ void Simulation::moveBodies(double t) {
 
 namespace {
 
-/// Raises the running maxima `ub` and `ab` of |u|^2 and |a|^2 (as bits) by a particle's values,
-/// a NaN and a lost particle's (`in_flow` inFlowMask) as 0. The values are >= 0 and not NaN (nor
-/// -0.0, as sums of squares), whose order is that of their bits as integers: the maxima are
-/// taken of those, an integer maximum, which the compiler vectorises (a maximum of doubles it
-/// keeps in order), without a branch. The result is the same whatever the grouping.
+/// Raises the running maxima `ub` and `ab` of |u|^2 and |a|^2 (as bits, raiseSquaredLengthBits)
+/// by a particle's values, a NaN and a lost particle's (`in_flow` inFlowMask) as 0.
 inline void raiseMaximaBits(double u, double v, double ax, double ay, std::uint64_t in_flow,
                             std::int64_t& ub, std::int64_t& ab) {
-    const double uu = u * u + v * v, aa = ax * ax + ay * ay;
-    const std::uint64_t uc = uu >= 0.0 ? std::bit_cast<std::uint64_t>(uu) : 0; // NaN: 0
-    const std::uint64_t ac = aa >= 0.0 ? std::bit_cast<std::uint64_t>(aa) : 0;
-    ub = std::max(ub, static_cast<std::int64_t>(uc & in_flow));
-    ab = std::max(ab, static_cast<std::int64_t>(ac & in_flow));
+    raiseSquaredLengthBits(u, v, in_flow, ub);
+    raiseSquaredLengthBits(ax, ay, in_flow, ab);
 }
 
 /// The largest of |u|^2 and of |a|^2 over [begin, end) (raiseMaximaBits) into `um` and `am`

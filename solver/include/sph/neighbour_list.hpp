@@ -214,15 +214,12 @@ private:
     bool valid_ = false;
     Rule rule_ = Rule::Absolute;
     /// The fixed points; for each cell of the grid, how far from the cells holding them it is
-    /// (kFixed* bits: next to one or in one, two apart along x, along y or along both; 0: farther).
-    /// Made at the builds; empty: no fixed points.
+    /// (a bit for each way it can be: next to one or in one, two apart along x, along y or along
+    /// both; 0: farther), made at the builds, and the grid they were made for (a run's grids all
+    /// have one geometry; cleared when the points change). Empty: no fixed points.
     std::vector<double> fixed_x_, fixed_y_;
     std::vector<std::uint8_t> near_fixed_;
-    /// The grid near_fixed_ was made for (a run's grids all have one geometry), and whether the
-    /// fixed points have changed since.
     NeighbourGrid::Geometry marked_for_{};
-    bool fixed_changed_ = true;
-    static constexpr std::uint8_t kFixedNext = 1, kFixedTwoX = 2, kFixedTwoY = 4, kFixedTwoBoth = 8;
     void markFixed();
     /// The largest squared displacement since the build of a particle in the grid and not
     /// skipped now (NaN displacements left out: the guards report them).

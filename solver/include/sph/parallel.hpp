@@ -3,6 +3,7 @@
 // body may be compiled for.
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -149,6 +150,18 @@ T reduceOverRanges(std::size_t n, T identity, F&& f, C&& combine,
 /// without packing and unpacking the comparisons' masks.
 inline std::uint64_t inFlowMask(std::uint8_t lost) {
     return 0 - static_cast<std::uint64_t>(lost == 0);
+}
+
+/// Raises `best`, a running maximum of squared lengths held as bits, by a a + b b: a NaN and a
+/// lost particle's (`in_flow` inFlowMask) as 0. The values are >= 0 and not NaN (nor -0.0, as
+/// sums of squares), whose order is that of their bits as integers: the maximum is taken of
+/// those, an integer maximum, which the compiler vectorises (a maximum of doubles it keeps in
+/// order), without a branch. The result is the same whatever the grouping; `best` starts at 0
+/// (the bits of +0.0) and std::bit_cast<double>(best) is the maximum.
+inline void raiseSquaredLengthBits(double a, double b, std::uint64_t in_flow, std::int64_t& best) {
+    const double sq = a * a + b * b;
+    const std::uint64_t bits = sq >= 0.0 ? std::bit_cast<std::uint64_t>(sq) : 0; // NaN: 0
+    best = std::max(best, static_cast<std::int64_t>(bits & in_flow));
 }
 
 /// forRanges for an f that returns a double: the smallest value any thread's range returned
