@@ -12,6 +12,24 @@
 namespace sph {
 namespace {
 
+/// The rows of the fluid pair loops' two phases, even rows and then odd ones (a row's pairs add
+/// to its own sums and the next row's, so no two rows of a phase touch the same sums), as
+/// f(phase, r), thread t of nt taking its own contiguous share of the rows by their particles
+/// (NeighbourGrid::rowShareStart): about the particles forRanges gives it in the integrator's
+/// stages, so that each thread finds the positions it moved in its own core's cache and leaves
+/// the rates there for the next stage. Rows handed to the next free thread balance the work
+/// more finely but put each row's particles on either core, and a cache line taken from the
+/// other core costs far more than one from the own core's cache (docs/PERFORMANCE.md, "Work
+/// sharing"). A barrier after each phase. Which thread takes a row changes no result.
+template <class F> void ownRows(const NeighbourGrid& grid, std::size_t t, std::size_t nt, F&& f) {
+    const int begin = grid.rowShareStart(t, nt), end = grid.rowShareStart(t + 1, nt);
+    for (int phase = 0; phase < 2; ++phase) {
+        for (int r = begin + ((begin ^ phase) & 1); r < end; r += 2)
+            f(phase, r);
+#pragma omp barrier
+    }
+}
+
 /// Particle i's rates from its sums (`ax`, `ay`, `div`, `diff`: PairSums'), with the factors
 /// every pair shares (m, rho_i, the diffusion's coefficient) and gravity. + 0.0: the boundary
 /// passes add at least +0.0 to every particle in the flow (which turns a -0 into +0); those
@@ -604,15 +622,15 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
                         kXsph ? out.xv.data() : nullptr};
     const NeighbourGrid& grid = nbrs.grid();
     const std::uint32_t* sorted = grid.sorted().data();
-    const int rows = grid.rows();
     const double* por2 = p_over_rho2.data();
     const double* irho = inv_rho.data();
     const auto row = [&](int r) {
         fluidRow<Kernel, kViscosity, kDiffusion, kEnergy, kXsph>(
             grid.rowBegin(r), grid.rowBegin(r + 1), sorted, s, cfg, kernel, nbrs, por2, irho, sums);
     };
-    // One team (its threads' waits counted by detail::team), the loops shared by `omp for`.
-    detail::team(true, [&](std::size_t, std::size_t) {
+    // One team (its threads' waits counted by detail::team), the element-wise loops shared by
+    // `omp for` and the rows by ownRows.
+    detail::team(true, [&](std::size_t t, std::size_t nt) {
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -624,13 +642,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             if constexpr (kXsph)
                 sums.xu[i] = sums.xv[i] = 0.0;
         }
-        // Rows are handed out one at a time: their work varies with the flow (empty rows
-        // above the water); which thread takes a row changes no result.
-        for (int phase = 0; phase < 2; ++phase) {
-#pragma omp for schedule(dynamic, 1)
-            for (int r = phase; r < rows; r += 2)
-                row(r);
-        }
+        ownRows(grid, t, nt, [&](int, int r) { row(r); });
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -869,21 +881,17 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
         kept.keep(sums + (final_end - begin), out.ax.data(), out.ay.data(), out.drho.data(),
                   records);
     };
-    // One team (its threads' waits counted by detail::team), the loops shared by `omp for`.
-    detail::team(true, [&](std::size_t, std::size_t) {
-        for (int phase = 0; phase < 2; ++phase) {
-            // Rows are handed out one at a time: their work varies with the flow (empty rows
-            // above the water); which thread takes a row changes no result.
-#pragma omp for schedule(dynamic, 1)
-            for (int r = phase; r < rows; r += 2) {
-                const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
-                const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
-                if (storedInGridOrder(sorted, begin, end))
-                    task.template operator()<true>(phase, r, begin, mid, end);
-                else
-                    task.template operator()<false>(phase, r, begin, mid, end);
-            }
-        }
+    // One team (its threads' waits counted by detail::team), the rows shared by ownRows and
+    // the lost particles' loop by `omp for`.
+    detail::team(true, [&](std::size_t t, std::size_t nt) {
+        ownRows(grid, t, nt, [&](int phase, int r) {
+            const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
+            const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
+            if (storedInGridOrder(sorted, begin, end))
+                task.template operator()<true>(phase, r, begin, mid, end);
+            else
+                task.template operator()<false>(phase, r, begin, mid, end);
+        });
         if (m_grid < n) {
 #pragma omp for schedule(static)
             for (std::ptrdiff_t ii = 0; ii < n; ++ii) {

@@ -326,7 +326,7 @@ bool NeighbourList::staleRelative(const double* x, const double* y, double skin)
     const std::uint32_t* sorted = grid.sorted().data();
     const double* xs = xs_.data();
     const double* ys = ys_.data();
-    const int rows = grid.rows(), cols = grid.columns();
+    const int cols = grid.columns();
     const auto ucols = static_cast<std::size_t>(cols);
     const bool in_order = rank_.empty(); // sorted[k] = k
     const std::uint8_t* near_fixed = near_fixed_.empty() ? nullptr : near_fixed_.data();
@@ -334,21 +334,11 @@ bool NeighbourList::staleRelative(const double* x, const double* y, double skin)
 #pragma omp parallel reduction(|| : stale) if (xs_.size() >= kParallelMinParticles)
     {
         const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-        // Rows shared by their particles (the flow fills some rows and leaves others empty):
-        // thread t's from the first whose particles start at or after its share's.
-        const auto row_at = [&](int share) {
-            const auto first = static_cast<std::uint32_t>(xs_.size() * share / nt);
-            int lo = 0, hi = rows;
-            while (lo < hi) {
-                const int mid = lo + (hi - lo) / 2;
-                if (grid.rowBegin(mid) < first)
-                    lo = mid + 1;
-                else
-                    hi = mid;
-            }
-            return share == nt ? rows : lo;
-        };
-        const int r_begin = t == 0 ? 0 : row_at(t), r_end = row_at(t + 1);
+        // Rows shared by their particles (the flow fills some rows and leaves others empty).
+        const int r_begin =
+            grid.rowShareStart(static_cast<std::size_t>(t), static_cast<std::size_t>(nt));
+        const int r_end =
+            grid.rowShareStart(static_cast<std::size_t>(t) + 1, static_cast<std::size_t>(nt));
         // The boxes of rows r - 2, r - 1 and r: row q in ring[q mod 3].
         thread_local BoxRow ring[3];
         for (BoxRow& b : ring)

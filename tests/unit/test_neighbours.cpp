@@ -900,12 +900,15 @@ TEST(NeighbourList, TheRelativeRuleCoversEveryPairWhileItHolds) {
                 });
                 ASSERT_EQ(in_list, brute(x, y, i, radius))
                     << "particle " << i << ", trial " << trial << (with_walls ? " with walls" : "");
-                if (with_walls)
-                    for (std::size_t p = 0; p < fx.size(); ++p)
-                        if (std::hypot(x[i] - fx[p], y[i] - fy[p]) < radius)
+                if (with_walls) {
+                    for (std::size_t p = 0; p < fx.size(); ++p) {
+                        if (std::hypot(x[i] - fx[p], y[i] - fy[p]) < radius) {
                             ASSERT_LT(std::hypot(x0[i] - fx[p], y0[i] - fy[p]), reach)
                                 << "particle " << i << " and fixed point " << p << ", trial "
                                 << trial;
+                        }
+                    }
+                }
             }
         }
         const std::string counts = std::to_string(kept) + " kept, " + std::to_string(rebuilt) +

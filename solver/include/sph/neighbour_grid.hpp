@@ -132,6 +132,26 @@ public:
     /// Rows of cells (along y); row r's particles are sorted()[rowBegin(r) .. rowBegin(r + 1)).
     int rows() const { return ny_; }
     std::uint32_t rowBegin(int row) const { return start(static_cast<std::size_t>(row) * nx_); }
+    /// Where share `share` of `shares` of the rows starts when the rows are shared by their
+    /// particles (the flow fills some rows and leaves others empty): the first row whose
+    /// particles start at or after share / shares of the grid's, rows() for share == shares.
+    /// Successive shares hold successive particles, so a thread that takes rows
+    /// [rowShareStart(t, nt), rowShareStart(t + 1, nt)) takes about the particles forRanges
+    /// gives it.
+    int rowShareStart(std::size_t share, std::size_t shares) const {
+        if (share >= shares)
+            return ny_;
+        const auto first = static_cast<std::uint32_t>(sorted_.size() * share / shares);
+        int lo = 0, hi = ny_;
+        while (lo < hi) {
+            const int mid = lo + (hi - lo) / 2;
+            if (rowBegin(mid) < first)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        return lo;
+    }
     /// Cells in a row (along x); the cell in column cx of row cy is cy * columns() + cx, and its
     /// particles are sorted()[cellBegin(cell) .. cellBegin(cell + 1)).
     int columns() const { return nx_; }
