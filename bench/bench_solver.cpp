@@ -227,6 +227,12 @@ void realSteps(benchmark::State& state, sph::Simulation& sim) {
     stepAndCount(state, sim);
     state.counters["builds/step"] =
         double(sim.neighbourBuilds() - builds_before) / double(state.iterations());
+    // Per fluid particle, what the pair loop's cost goes with: the boundary particles, which
+    // particle_steps/s counts, are 14 % of the particles at dx = 0.005 and 3 % at 1 M.
+    const double n_fluid = double(sim.storedParticles().n_fluid);
+    state.counters["fluid_steps/s"] =
+        benchmark::Counter(n_fluid * double(state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["entries/fluid"] = double(sim.neighbourEntries()) / n_fluid;
     state.counters["t_start_s"] = t0;
     state.counters["t_end_s"] = sim.time();
 }
