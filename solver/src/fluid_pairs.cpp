@@ -5,6 +5,7 @@
 #include "sph/physics.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -14,18 +15,25 @@ namespace {
 
 /// The rows of the fluid pair loops' two phases, even rows and then odd ones (a row's pairs add
 /// to its own sums and the next row's, so no two rows of a phase touch the same sums), as
-/// f(phase, r), thread t of nt taking its own contiguous share of the rows by their particles
-/// (NeighbourGrid::rowShareStart): about the particles forRanges gives it in the integrator's
-/// stages, so that each thread finds the positions it moved in its own core's cache and leaves
-/// the rates there for the next stage. Rows handed to the next free thread balance the work
-/// more finely but put each row's particles on either core, and a cache line taken from the
-/// other core costs far more than one from the own core's cache (docs/PERFORMANCE.md, "Work
-/// sharing"). A barrier after each phase. Which thread takes a row changes no result.
-template <class F> void ownRows(const NeighbourGrid& grid, std::size_t t, std::size_t nt, F&& f) {
-    const int begin = grid.rowShareStart(t, nt), end = grid.rowShareStart(t + 1, nt);
+/// f(phase, r), thread t of nt taking its own contiguous share of each phase's rows, about
+/// equal in their cost (PairRowShares, prepared before the team; each row's time goes back to
+/// it). Contiguous shares keep a thread on about the particles forRanges gives it in the
+/// integrator's stages, so that it finds the positions it moved in its own core's cache and
+/// leaves the rates there for the next stage: rows handed to the next free thread put each row's
+/// particles on either core, and a cache line taken from the other core costs far more than one
+/// from the own core's cache (docs/PERFORMANCE.md, "Work sharing"). A barrier after each phase.
+/// Which thread takes a row changes no result.
+template <class F> void ownRows(PairRowShares& shares, std::size_t t, std::size_t nt, F&& f) {
+    using Clock = std::chrono::steady_clock;
     for (int phase = 0; phase < 2; ++phase) {
-        for (int r = begin + ((begin ^ phase) & 1); r < end; r += 2)
+        const int begin = shares.start(phase, t, nt), end = shares.start(phase, t + 1, nt);
+        Clock::time_point at = Clock::now();
+        for (int r = begin; r < end; r += 2) {
             f(phase, r);
+            const Clock::time_point done = Clock::now();
+            shares.timed(r, std::chrono::duration<double>(done - at).count());
+            at = done;
+        }
 #pragma omp barrier
     }
 }
@@ -606,7 +614,8 @@ PairLoop g_pair_loop = widestPairLoop();
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kEnergy, bool kXsph>
 void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
                        const NeighbourList& nbrs, const std::vector<double>& p_over_rho2,
-                       const std::vector<double>& inv_rho, std::vector<double>& diff, Rates& out) {
+                       const std::vector<double>& inv_rho, std::vector<double>& diff,
+                       PairRowShares& shares, Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double diffusion_coef = ph.delta * cfg.h() * ph.c0;
@@ -642,7 +651,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             if constexpr (kXsph)
                 sums.xu[i] = sums.xv[i] = 0.0;
         }
-        ownRows(grid, t, nt, [&](int, int r) { row(r); });
+        ownRows(shares, t, nt, [&](int, int r) { row(r); });
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -837,7 +846,7 @@ template <bool kIdentity> struct RowPasses {
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kAvx512>
 void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
                               const NeighbourList& nbrs, const std::vector<double>& pressure,
-                              std::vector<PairRecord>& rec, Rates& out) {
+                              std::vector<PairRecord>& rec, PairRowShares& shares, Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double diffusion_coef = ph.delta * cfg.h() * ph.c0;
@@ -884,7 +893,7 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     // One team (its threads' waits counted by detail::team), the rows shared by ownRows and
     // the lost particles' loop by `omp for`.
     detail::team(true, [&](std::size_t t, std::size_t nt) {
-        ownRows(grid, t, nt, [&](int phase, int r) {
+        ownRows(shares, t, nt, [&](int phase, int r) {
             const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
             const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
             if (storedInGridOrder(sorted, begin, end))
@@ -917,7 +926,9 @@ template <bool... Fixed, class F, class... Rest> void withFlags(F&& f, bool firs
 
 template <class Kernel>
 void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
-                   const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out) {
+                   const NeighbourList& nbrs, const std::vector<double>& pressure,
+                   PairRowShares& shares, Rates& out) {
+    shares.prepare(nbrs);
     const Kernel k(cfg.h());
     // Scratch of the calling thread, kept from one call to the next: the portable loop's
     // diffusion sums, P/rho^2 and 1/rho (made only where that loop runs), and the AVX2 loops'
@@ -933,12 +944,12 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
             if constexpr (!E && !X) {
                 if (g_pair_loop == PairLoop::Avx512) {
                     fluidInteractionsRecords<Kernel, V, D, true>(s, cfg, k, nbrs, pressure, rec,
-                                                                 out);
+                                                                 shares, out);
                     return;
                 }
                 if (g_pair_loop == PairLoop::Avx2) {
                     fluidInteractionsRecords<Kernel, V, D, false>(s, cfg, k, nbrs, pressure, rec,
-                                                                  out);
+                                                                  shares, out);
                     return;
                 }
             }
@@ -951,7 +962,8 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
                 p_over_rho2[i] = pressureOverDensity2(pressure[i], s.rho[i]);
                 inv_rho[i] = 1.0 / s.rho[i];
             }
-            fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, nbrs, p_over_rho2, inv_rho, diff, out);
+            fluidInteractions<Kernel, V, D, E, X>(s, cfg, k, nbrs, p_over_rho2, inv_rho, diff,
+                                                  shares, out);
         },
         terms.viscosity, terms.diffusion, terms.energy, terms.xsph);
 }
@@ -970,11 +982,14 @@ bool choosePairLoop(std::optional<PairLoop> loop) {
 }
 
 void fluidPairRates(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
-                    const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out) {
+                    const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out,
+                    PairRowShares* shares) {
+    PairRowShares fresh; // the list's counts alone
+    PairRowShares& use = shares ? *shares : fresh;
     if (cfg.physics.kernel == KernelType::CubicSpline)
-        dispatchFluid<CubicSplineKernel>(s, cfg, terms, nbrs, pressure, out);
+        dispatchFluid<CubicSplineKernel>(s, cfg, terms, nbrs, pressure, use, out);
     else
-        dispatchFluid<WendlandC2Kernel>(s, cfg, terms, nbrs, pressure, out);
+        dispatchFluid<WendlandC2Kernel>(s, cfg, terms, nbrs, pressure, use, out);
 }
 
 } // namespace sph

@@ -24,9 +24,11 @@ static_assert(kPairBlock % kPairVector == 0 && kPairVector <= NeighbourList::kLi
 /// particle's pressure (P/rho^2 and 1/rho are made from it and rho where the loop reads them, as
 /// pressureOverDensity2 and 1 / rho). With the default terms (energy and XSPH off) on a CPU
 /// with AVX2 a loop written in intrinsics runs (pairLoop()): the same pair terms summed in the
-/// same order as the portable loop's, the same bits.
+/// same order as the portable loop's, the same bits. `shares`: how the team shares the rows,
+/// carried from one evaluation to the next (PairRowShares); none: shares by the list's counts.
 void fluidPairRates(const ParticleSet& s, const SolverConfig& cfg, const ActiveTerms& terms,
-                    const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out);
+                    const NeighbourList& nbrs, const std::vector<double>& pressure, Rates& out,
+                    PairRowShares* shares = nullptr);
 
 /// The loops that can run the default terms (energy and XSPH off): the portable one, the one in
 /// AVX2 intrinsics (four pairs to a vector) and the one in AVX-512 (eight), all three the same

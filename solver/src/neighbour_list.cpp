@@ -703,6 +703,57 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
     markFixed();
 }
 
+void PairRowShares::prepare(const NeighbourList& list) {
+    const NeighbourGrid& grid = list.grid();
+    const int rows = grid.rows();
+    const auto urows = static_cast<std::size_t>(rows);
+    if (!costed_ || !(grid.geometry() == geometry_) || cost_.size() != urows) {
+        // A new grid: each row's entries and particles (a particle's record, sums and rates
+        // taken as four entries), at about a nanosecond an entry, so that the first times
+        // measured on this grid blend with them.
+        constexpr double kSecondsPerEntry = 1e-9, kEntriesPerParticle = 4;
+        const std::uint32_t* sorted = grid.sorted().data();
+        const bool in_order = list.ranks().empty();
+        cost_.assign(urows, 0.0);
+        for (int r = 0; r < rows; ++r) {
+            double entries = 0;
+            for (std::uint32_t k = grid.rowBegin(r), e = grid.rowBegin(r + 1); k < e; ++k)
+                entries += kEntriesPerParticle + double(list.count(in_order ? k : sorted[k]));
+            cost_[static_cast<std::size_t>(r)] = kSecondsPerEntry * entries;
+        }
+        geometry_ = grid.geometry();
+        costed_ = true;
+    }
+    for (auto& w : prefix_)
+        w.assign(urows + 1, 0.0);
+    double sum[2] = {0, 0};
+    for (std::size_t r = 0; r < urows; ++r) {
+        sum[r & 1] += cost_[r];
+        prefix_[0][r + 1] = sum[0];
+        prefix_[1][r + 1] = sum[1];
+    }
+}
+
+int PairRowShares::start(int phase, std::size_t t, std::size_t nt) const {
+    const std::vector<double>& w = prefix_[phase];
+    const int rows = static_cast<int>(w.size()) - 1;
+    if (rows <= 0)
+        return 0;
+    if (t == 0)
+        return phase < rows ? phase : rows;
+    if (t >= nt)
+        return rows;
+    const double target = w.back() * double(t) / double(nt);
+    // The phase's rows are those of its parity, and w[r] the cost of those before r: the
+    // boundary is the row of that parity whose cost before it is nearest the target.
+    int r = static_cast<int>(std::lower_bound(w.begin(), w.end(), target) - w.begin());
+    r += (r ^ phase) & 1; // the first row of the parity with w[r] >= target
+    if (r >= 2 && (r > rows || target - w[static_cast<std::size_t>(r - 2)] <
+                                   w[static_cast<std::size_t>(std::min(r, rows))] - target))
+        r -= 2;
+    return std::min(r, rows);
+}
+
 const NeighbourList::Full& NeighbourList::full() const {
     if (full_valid_)
         return full_;

@@ -324,7 +324,7 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         if (out.ax.size() != nf || out.de.size() != (terms_.energy ? nf : 0) ||
             out.xu.size() != (terms_.xsph ? nf : 0))
             out.resize(nf, terms_.xsph, terms_.energy);
-        fluidPairRates(s, cfg_, terms_, fluid_list_, pressure_, out);
+        fluidPairRates(s, cfg_, terms_, fluid_list_, pressure_, out, &row_shares_);
     }
     {
         PhaseTimer t(times, PhaseTimes::BoundaryForce);

@@ -1182,3 +1182,79 @@ TEST(NeighbourList, BuildAfterGridOrderRefusesParticlesNotRenumbered) {
         EXPECT_GT(entries, n) << "the lists are not empty";
     }
 }
+
+// The pair loop's shares of the rows (PairRowShares): whatever the rows' costs, each phase's
+// rows of its parity are shared out once each, in contiguous shares in team order, and each
+// boundary is the row of the parity whose cost before it is nearest the even part (the
+// definition: the boundary one row of the parity earlier or later is never nearer). The costs
+// are the list's counts first (a nanosecond an entry, four a particle), then each row's cost
+// halved towards the time given to timed(): the test keeps its own copy of them.
+TEST(PairRowShares, SharesEachPhasesRowsOnceAtTheNearestBoundaries) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> ux(0.0, 1.0), uy(0.0, 0.5), cost(0.0, 1e-5);
+    const std::size_t n = 3000;
+    std::vector<double> x(n), y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] = ux(rng);
+        y[i] = uy(rng) * uy(rng) * 2; // denser rows below
+    }
+    sph::NeighbourList list;
+    ASSERT_TRUE(list.update(x.data(), y.data(), n, nullptr, 0, 0.026, 0.005, {0, 0, 1, 0.5}));
+    const sph::NeighbourGrid& grid = list.grid();
+    const int rows = grid.rows();
+    ASSERT_GT(rows, 8);
+    std::vector<double> costs(static_cast<std::size_t>(rows), 0.0);
+    for (int r = 0; r < rows; ++r)
+        for (std::uint32_t k = grid.rowBegin(r); k < grid.rowBegin(r + 1); ++k)
+            costs[static_cast<std::size_t>(r)] +=
+                1e-9 * (4.0 + double(list.count(grid.sorted()[k])));
+    sph::PairRowShares shares;
+    for (int round = 0; round < 4; ++round) {
+        shares.prepare(list);
+        for (std::size_t nt : {1, 2, 3, 5}) {
+            for (int phase = 0; phase < 2; ++phase) {
+                // The cost of the rows of the phase's parity before row b.
+                const auto before = [&](int b) {
+                    double c = 0;
+                    for (int r = phase; r < std::min(b, rows); r += 2)
+                        c += costs[static_cast<std::size_t>(r)];
+                    return c;
+                };
+                std::vector<int> taken(static_cast<std::size_t>(rows), 0);
+                int last = 0;
+                for (std::size_t t = 0; t < nt; ++t) {
+                    const int begin = shares.start(phase, t, nt);
+                    const int end = shares.start(phase, t + 1, nt);
+                    ASSERT_GE(begin, last) << "phase " << phase << ", thread " << t << " of " << nt;
+                    ASSERT_LE(end, rows);
+                    ASSERT_TRUE(begin == rows || (begin & 1) == phase);
+                    for (int r = begin; r < end; r += 2)
+                        ++taken[static_cast<std::size_t>(r)];
+                    last = begin;
+                    if (t == 0)
+                        continue;
+                    const double target = before(rows) * double(t) / double(nt);
+                    const double off = std::abs(before(begin) - target);
+                    const double tol = 1e-12 * before(rows); // the sums' rounding
+                    if (begin >= 2) {
+                        EXPECT_LE(off, std::abs(before(begin - 2) - target) + tol)
+                            << "round " << round << ", phase " << phase << ", thread " << t;
+                    }
+                    EXPECT_LE(off, std::abs(before(begin + 2) - target) + tol)
+                        << "round " << round << ", phase " << phase << ", thread " << t;
+                }
+                EXPECT_EQ(shares.start(phase, 0, nt), std::min(phase, rows));
+                EXPECT_EQ(shares.start(phase, nt, nt), rows);
+                for (int r = 0; r < rows; ++r)
+                    EXPECT_EQ(taken[static_cast<std::size_t>(r)], (r & 1) == phase ? 1 : 0)
+                        << "row " << r << ", phase " << phase << ", " << nt << " threads";
+            }
+        }
+        // This round's times: the last round all of it in the three lowest rows.
+        for (int r = 0; r < rows; ++r) {
+            const double t = round == 2 && r > 2 ? 0.0 : cost(rng);
+            shares.timed(r, t);
+            costs[static_cast<std::size_t>(r)] = 0.5 * (costs[static_cast<std::size_t>(r)] + t);
+        }
+    }
+}

@@ -230,4 +230,33 @@ private:
     mutable bool full_valid_ = false;
 };
 
+/// How the fluid pair loop's team shares each phase's rows of a list's grid (even rows, then odd
+/// ones): thread t of nt takes the rows of parity p in [start(p, t, nt), start(p, t + 1, nt)),
+/// contiguous shares about equal in the rows' cost, each boundary at the row that brings the
+/// shares' cost nearest to its even part. A row's cost is the time its task took, halved towards
+/// each new time (a row's work moves with the flow); on a new grid, its list entries and
+/// particles. The times are needed because a particle does not cost the same everywhere: the
+/// dense rows below have more pairs a particle than those near the surface. Carried by the rate
+/// evaluator from one evaluation to the next. Which thread takes a row changes no result: the
+/// costs move the shares, never the sums.
+class PairRowShares {
+public:
+    /// Before a team: the shares of `list`'s rows from their costs.
+    void prepare(const NeighbourList& list);
+    int start(int phase, std::size_t t, std::size_t nt) const;
+    /// Row r's task took `seconds`; each row is timed by the one thread that ran it, after
+    /// prepare().
+    void timed(int r, double seconds) {
+        double& c = cost_[static_cast<std::size_t>(r)];
+        c = 0.5 * (c + seconds);
+    }
+
+private:
+    NeighbourGrid::Geometry geometry_{};
+    bool costed_ = false;
+    std::vector<double> cost_;
+    /// prefix_[p][r]: the cost of the rows q < r of parity p.
+    std::vector<double> prefix_[2];
+};
+
 } // namespace sph

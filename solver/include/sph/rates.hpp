@@ -142,6 +142,7 @@ private:
     ActiveTerms terms_;
     Bounds box_;
     NeighbourList fluid_list_;
+    PairRowShares row_shares_; ///< the pair loop's shares of the rows, from their times
     NeighbourGrid boundary_grid_;
     std::vector<double> pressure_;
     std::vector<double> scratch_; ///< shepard()'s densities before they replace rho
