@@ -602,13 +602,14 @@ void BM_PairLoop(benchmark::State& state) {
     sph::Rates rates;
     rates.resize(s.n_fluid, false, false);
     const sph::ActiveTerms terms = sph::activeTerms(cfg.physics);
+    // The rows' shares carried from one evaluation to the next, as the rate evaluator carries
+    // them (without, each call would count the list's entries again to share the rows).
+    sph::PairRowShares shares;
     for (auto _ : state) {
-        sph::fluidPairRates(s, cfg, terms, list, pressure, rates);
+        sph::fluidPairRates(s, cfg, terms, list, pressure, rates, &shares);
         benchmark::ClobberMemory();
     }
-    std::size_t pairs = 0;
-    for (std::size_t i = 0; i < s.n_fluid; ++i)
-        pairs += list.count(i);
+    const std::size_t pairs = list.entries();
     state.counters["particles"] = double(s.n_fluid);
     state.counters["ns/pair"] =
         benchmark::Counter(double(pairs) * double(state.iterations()),

@@ -707,7 +707,7 @@ void PairRowShares::prepare(const NeighbourList& list) {
     const NeighbourGrid& grid = list.grid();
     const int rows = grid.rows();
     const auto urows = static_cast<std::size_t>(rows);
-    if (!costed_ || !(grid.geometry() == geometry_) || cost_.size() != urows) {
+    if (!(grid.geometry() == geometry_) || cost_.size() != urows) {
         // A new grid: each row's entries and particles (a particle's record, sums and rates
         // taken as four entries), at about a nanosecond an entry, so that the first times
         // measured on this grid blend with them.
@@ -722,7 +722,6 @@ void PairRowShares::prepare(const NeighbourList& list) {
             cost_[static_cast<std::size_t>(r)] = kSecondsPerEntry * entries;
         }
         geometry_ = grid.geometry();
-        costed_ = true;
     }
     for (auto& w : prefix_)
         w.assign(urows + 1, 0.0);

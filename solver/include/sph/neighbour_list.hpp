@@ -103,6 +103,13 @@ public:
     /// forward neighbour lies in i's row of cells or the next (grid().rowBegin).
     const std::uint32_t* list(std::size_t i) const { return first_[i]; }
     std::size_t count(std::size_t i) const { return count_[i]; }
+    /// The entries of all forward lists at the last build: each pair within reach once.
+    std::size_t entries() const {
+        std::size_t sum = 0;
+        for (std::size_t i = 0; i < (valid_ ? n_ : 0); ++i)
+            sum += count_[i];
+        return sum;
+    }
     /// Each particle's place in the grid's order at the last build: grid().sorted()[ranks()[i]]
     /// = i for a particle in the grid, 0 for a skipped one. Empty after a build of particles
     /// renumbered into gridOrder's order, where a particle's place is its index.
@@ -252,8 +259,7 @@ public:
     }
 
 private:
-    NeighbourGrid::Geometry geometry_{};
-    bool costed_ = false;
+    NeighbourGrid::Geometry geometry_{}; ///< the grid cost_ is for (none at first)
     std::vector<double> cost_;
     /// prefix_[p][r]: the cost of the rows q < r of parity p.
     std::vector<double> prefix_[2];

@@ -49,15 +49,8 @@ public:
     /// Verlet-list builds of the fluid neighbours in this process (the rest of the rate
     /// evaluations reuse the list).
     std::size_t neighbourBuilds() const { return evaluator_.fluidNeighbours().builds(); }
-    /// The fluid list's entries at its last build: each pair within 2h + skin once (its forward
-    /// lists' counts summed).
-    std::size_t neighbourEntries() const {
-        const NeighbourList& l = evaluator_.fluidNeighbours();
-        std::size_t entries = 0;
-        for (std::size_t i = 0; i < state_.n_fluid; ++i)
-            entries += l.count(i);
-        return entries;
-    }
+    /// The fluid list's entries at its last build: each pair within 2h + skin once.
+    std::size_t neighbourEntries() const { return evaluator_.fluidNeighbours().entries(); }
     double lastDt() const { return last_dt_; }
     StepLimit lastLimit() const { return last_limit_; }
     /// Steps limited by each criterion so far (indexed by StepLimit).
