@@ -5,8 +5,16 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
+#include <cstring>
 #include <fmt/format.h>
+#include <new>
 #include <omp.h>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(SPH_NO_ISA_CLONES)
 #define SPH_SEARCH_AVX2 1
@@ -14,6 +22,89 @@
 #endif
 
 namespace sph {
+
+#if defined(__linux__)
+namespace {
+/// Buffers from this size on are mappings of their own, which mremap grows and shrinks in place
+/// or moves without a copy (what malloc does for large chunks too; a buffer freed by malloc can
+/// raise its threshold so that a later one of the same size is a heap chunk, which realloc
+/// copies and so holds twice). Below it, malloc's.
+constexpr std::size_t kMappedBytes = std::size_t(1) << 16;
+
+std::size_t pageBytes(std::size_t bytes) {
+    static const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+    return (bytes + page - 1) / page * page;
+}
+} // namespace
+
+EntryBuffer::~EntryBuffer() {
+    const std::size_t bytes = capacity_ * sizeof(std::uint32_t);
+    if (bytes >= kMappedBytes)
+        munmap(data_, pageBytes(bytes));
+    else
+        std::free(data_);
+}
+
+void EntryBuffer::reallocate(std::size_t n) {
+    const std::size_t old_bytes = capacity_ * sizeof(std::uint32_t);
+    if (n > SIZE_MAX / sizeof(std::uint32_t) / 2)
+        throw std::bad_alloc();
+    const std::size_t bytes = n * sizeof(std::uint32_t);
+    const std::size_t keep = std::min(size_, n) * sizeof(std::uint32_t);
+    const bool was_mapped = old_bytes >= kMappedBytes, mapped = bytes >= kMappedBytes;
+    void* p = nullptr;
+    if (was_mapped && mapped) {
+        p = pageBytes(bytes) == pageBytes(old_bytes)
+                ? data_
+                : mremap(data_, pageBytes(old_bytes), pageBytes(bytes), MREMAP_MAYMOVE);
+        if (p == MAP_FAILED)
+            throw std::bad_alloc();
+    } else if (mapped) { // from malloc's (or none) to a mapping: the small buffer copied
+        p = mmap(nullptr, pageBytes(bytes), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1,
+                 0);
+        if (p == MAP_FAILED)
+            throw std::bad_alloc();
+        if (keep > 0)
+            std::memcpy(p, data_, keep);
+        std::free(data_);
+    } else { // to malloc's (or none), from either
+        if (bytes > 0) {
+            p = std::malloc(bytes);
+            if (!p)
+                throw std::bad_alloc();
+            if (keep > 0)
+                std::memcpy(p, data_, keep);
+        }
+        if (was_mapped)
+            munmap(data_, pageBytes(old_bytes));
+        else
+            std::free(data_);
+    }
+    data_ = static_cast<std::uint32_t*>(p);
+    capacity_ = n;
+    size_ = std::min(size_, n);
+}
+#else
+EntryBuffer::~EntryBuffer() {
+    std::free(data_);
+}
+
+void EntryBuffer::reallocate(std::size_t n) {
+    if (n > SIZE_MAX / sizeof(std::uint32_t) / 2)
+        throw std::bad_alloc();
+    void* p = nullptr;
+    if (n > 0) {
+        p = std::realloc(data_, n * sizeof(std::uint32_t));
+        if (!p)
+            throw std::bad_alloc();
+    } else
+        std::free(data_);
+    data_ = static_cast<std::uint32_t*>(p);
+    capacity_ = n;
+    size_ = std::min(size_, n);
+}
+#endif
+
 namespace {
 
 /// One candidate at a time, branch-free: every candidate is written, and the next one
@@ -593,13 +684,13 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
         const auto place = [&](std::size_t i) {
             return in_order ? static_cast<std::uint32_t>(i) : rank[i];
         };
-        std::vector<std::uint32_t>& part = parts_[t];
+        EntryBuffer& part = parts_[t];
         // The buffer is written through a pointer, with room made for a particle's candidates
         // before its search. From the second build on it starts at the last list plus 10 %
         // (lists change little between builds); the first build counts its entries first. A
-        // buffer that is too small, or more than 1.25 times that, is given back before a new
-        // one is taken: the buffer is never copied nor held twice (at a million particles the
-        // list is 100 MB).
+        // buffer that is too small, or more than 1.25 times that, is made that size by
+        // EntryBuffer::reallocate: a large one is never copied nor held twice (at a million
+        // particles the list is 100 MB), and keeps the pages it has.
         const std::size_t last = part.size();
         std::size_t want = last + last / 10;
         if (last == 0) {
@@ -621,7 +712,7 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             want += kSearchOverwrite + kListPadding;
         }
         if (part.capacity() < want || part.capacity() > want + want / 4)
-            std::vector<std::uint32_t>().swap(part);
+            part.reallocate(want);
         part.resize(want);
         std::size_t used = 0;
         std::uint32_t* out = part.data();
@@ -679,8 +770,8 @@ void NeighbourList::build(const double* x, const double* y, std::size_t n, const
             }
         }
         part.resize(used);
-        part.insert(part.end(), kListPadding, pad_); // see list(); within the capacity
-        const std::uint32_t* list = part.data();     // the buffer no longer moves
+        part.append(kListPadding, pad_);         // see list(); within the capacity
+        const std::uint32_t* list = part.data(); // the buffer no longer moves
         for (std::size_t i = begin; i < end; ++i) {
             first_[i] = list;
             list += count_[i];

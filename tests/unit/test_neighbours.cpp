@@ -1258,3 +1258,48 @@ TEST(PairRowShares, SharesEachPhasesRowsOnceAtTheNearestBoundaries) {
         }
     }
 }
+
+// The list's buffer keeps its first entries through every kind of reallocation: within the
+// small buffers, from a small one to one mapped on its own (64 KB and up) and back, and between
+// mapped ones that grow and shrink by pages (reference: the values written, one per entry).
+TEST(EntryBuffer, KeepsItsEntriesThroughEveryReallocation) {
+    sph::EntryBuffer b;
+    EXPECT_EQ(b.size(), 0u);
+    std::size_t written = 0;
+    const auto fillTo = [&](std::size_t n) {
+        b.resize(n);
+        for (; written < n; ++written)
+            b.data()[written] = static_cast<std::uint32_t>(written * 2654435761u);
+    };
+    const auto expectKept = [&](std::size_t n) {
+        for (std::size_t k = 0; k < n; ++k)
+            ASSERT_EQ(b.data()[k], static_cast<std::uint32_t>(k * 2654435761u)) << "entry " << k;
+    };
+    // Sizes in entries of 4 bytes: 1 000 (malloc's), 100 000 (mapped), 1 000 000 (a mapping
+    // grown), 30 000 (shrunk by pages), 20 000 (back to malloc's), 0.
+    fillTo(1000);
+    b.reallocate(100000);
+    EXPECT_EQ(b.capacity(), 100000u);
+    EXPECT_EQ(b.size(), 1000u);
+    expectKept(1000);
+    fillTo(100000);
+    b.resize(1000000); // beyond the capacity: room made
+    EXPECT_GE(b.capacity(), 1000000u);
+    expectKept(100000);
+    written = 100000;
+    fillTo(1000000);
+    b.reallocate(30000);
+    EXPECT_EQ(b.size(), 30000u);
+    expectKept(30000);
+    b.reallocate(20000);
+    expectKept(20000);
+    b.append(3, 7u);
+    EXPECT_EQ(b.size(), 20003u);
+    EXPECT_EQ(b.data()[20002], 7u);
+    expectKept(20000);
+    sph::EntryBuffer moved(std::move(b));
+    EXPECT_EQ(moved.size(), 20003u);
+    EXPECT_EQ(b.size(), 0u); // NOLINT(bugprone-use-after-move): a moved-from buffer is empty
+    moved.reallocate(0);
+    EXPECT_EQ(moved.capacity(), 0u);
+}

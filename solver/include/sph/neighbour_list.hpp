@@ -7,11 +7,63 @@
 // mostly within range instead of nine cells that mostly are not.
 #include "sph/neighbour_grid.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <vector>
 
 namespace sph {
+
+/// A growable array of list entries that grows and shrinks by realloc and leaves new room
+/// unwritten. A large buffer (a chunk malloc maps on its own) then keeps its pages when it
+/// moves (the kernel remaps them, no copy) and only the room a search writes is touched. A
+/// std::vector given back and taken anew, as the list's buffers were, started each grown buffer
+/// on fresh pages and wrote all of them as zeros: at 23 k particles on two threads about 0.5 ms
+/// of page faults each time a buffer grew, in one build of six.
+class EntryBuffer {
+public:
+    EntryBuffer() = default;
+    EntryBuffer(EntryBuffer&& o) noexcept { swap(o); }
+    EntryBuffer& operator=(EntryBuffer&& o) noexcept {
+        EntryBuffer(std::move(o)).swap(*this);
+        return *this;
+    }
+    EntryBuffer(const EntryBuffer&) = delete;
+    EntryBuffer& operator=(const EntryBuffer&) = delete;
+    ~EntryBuffer();
+
+    std::uint32_t* data() { return data_; }
+    const std::uint32_t* data() const { return data_; }
+    std::size_t size() const { return size_; }
+    std::size_t capacity() const { return capacity_; }
+    /// Room for exactly `n` entries, the first min(size(), n) kept (size() at most n). Throws
+    /// std::bad_alloc when there is no memory for it; the buffer is then as it was.
+    void reallocate(std::size_t n);
+    /// size() n: entries beyond the old size are not written; room is made (reallocate) when n
+    /// is beyond capacity().
+    void resize(std::size_t n) {
+        if (n > capacity_)
+            reallocate(n);
+        size_ = n;
+    }
+    /// `count` entries of value v after the last (room made as resize()).
+    void append(std::size_t count, std::uint32_t v) {
+        const std::size_t at = size_;
+        resize(size_ + count);
+        for (std::size_t k = at; k < size_; ++k)
+            data_[k] = v;
+    }
+    void swap(EntryBuffer& o) noexcept {
+        std::swap(data_, o.data_);
+        std::swap(size_, o.size_);
+        std::swap(capacity_, o.capacity_);
+    }
+
+private:
+    std::uint32_t* data_ = nullptr;
+    std::size_t size_ = 0, capacity_ = 0;
+};
 
 /// One run of a grid search (candidates [begin, end) of the grid's order, at positions xs, ys):
 /// writes from out[c] on, in order, the particles sorted[k] within reach (squared distance below
@@ -188,7 +240,7 @@ private:
     /// The lists live in one buffer per building thread (each holds a contiguous range of
     /// particles); particle i's are first_[i][0 .. count_[i]). No copy into one array: the
     /// buffers are the list, so it costs its entries once (4 bytes each) plus 16 per particle.
-    std::vector<std::vector<std::uint32_t>> parts_;
+    std::vector<EntryBuffer> parts_;
     std::vector<const std::uint32_t*> first_;
     std::vector<std::uint32_t> count_;
     /// The particles' places in the grid's order at the last build (rank_[sorted()[k]] = k);
