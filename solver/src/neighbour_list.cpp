@@ -256,9 +256,16 @@ bool NeighbourList::stale(const double* x, const double* y, std::size_t n, const
                           std::size_t skipped, double radius, double skin) const {
     if (!(valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_))
         return true;
+    return stale(x, y, n, skip, skipped, radius, skin, maxMoved2(x, y, skip));
+}
+
+bool NeighbourList::stale(const double* x, const double* y, std::size_t n,
+                          const std::uint8_t* /*skip: moved2 left the skipped out*/,
+                          std::size_t skipped, double radius, double skin, double moved2) const {
+    if (!(valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_))
+        return true;
     // Every particle within skin / 2: no pair's distance can have shrunk by the skin, the
     // absolute rule holds and so does the relative one.
-    const double moved2 = maxMoved2(x, y, skip);
     if (!(moved2 > 0.25 * skin * skin))
         return false;
     if (rule_ == Rule::Absolute)
@@ -284,6 +291,20 @@ SPH_ISA_CLONES double maxMoved2InOrder(std::size_t begin, std::size_t end,
     return std::bit_cast<double>(best);
 }
 } // namespace
+
+double NeighbourList::movedSquared(std::size_t begin, std::size_t end, const double* x,
+                                   const double* y, const std::uint8_t* skip) const {
+    // The particles after the grid's are skipped ones (stored last).
+    end = std::min(end, xs_.size());
+    if (begin >= end)
+        return 0.0;
+    if (skip)
+        return maxMoved2InOrder(begin, end, x, y, xs_.data(), ys_.data(), skip);
+    std::int64_t best = 0;
+    for (std::size_t k = begin; k < end; ++k)
+        raiseSquaredLengthBits(x[k] - xs_[k], y[k] - ys_[k], inFlowMask(0), best);
+    return std::bit_cast<double>(best);
+}
 
 double NeighbourList::maxMoved2(const double* x, const double* y, const std::uint8_t* skip) const {
     const std::uint32_t* sorted = grid_.sorted().data();

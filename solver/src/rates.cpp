@@ -74,7 +74,7 @@ void RateEvaluator::rebuildFluidList(const ParticleSet& s, std::size_t lost,
         // index is the place of its old one.
         fluid_list_.setPadding(static_cast<std::uint32_t>(
             std::find(from.begin(), from.end(), fluid_list_.padding()) - from.begin()));
-        // The pressures the stage before this evaluation may have computed (pressures_done):
+        // The pressures the stage before this evaluation may have computed (stage_pass_done):
         // made again from the renumbered densities (the same values, element by element, and no
         // array to renumber them through); from made the new ids.
         if (pressure_.size() == nf)
@@ -311,15 +311,36 @@ std::function<void(std::size_t, std::size_t)> RateEvaluator::pressurePass(const 
     };
 }
 
+std::function<void(std::size_t, std::size_t)> RateEvaluator::stagePass(const ParticleSet& s) {
+    stage_moved_ = fluid_list_.movedInPlace();
+    stage_moved2_ = 0.0;
+    if (!stage_moved_)
+        return pressurePass(s);
+    return [this, &s, pressures = pressurePass(s)](std::size_t begin, std::size_t end) {
+        pressures(begin, end);
+        const double moved2 =
+            fluid_list_.movedSquared(begin, end, s.x.data(), s.y.data(), s.lost.data());
+        std::atomic_ref<double> to(stage_moved2_);
+        double seen = to.load(std::memory_order_relaxed);
+        while (moved2 > seen && !to.compare_exchange_weak(seen, moved2, std::memory_order_relaxed))
+            ;
+    };
+}
+
 void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times,
-                             bool pressures_done, const FluidReorder& reorder) {
+                             bool stage_pass_done, const FluidReorder& reorder) {
     const std::size_t nf = s.n_fluid;
     {
         PhaseTimer t(times, PhaseTimes::Neighbours);
         const std::size_t lost = countNonZero(s.lost.data(), nf);
         const double radius = 2.0 * cfg_.h(), skin = kNeighbourSkin * cfg_.h();
         bool rebuilt = false;
-        if (fluid_list_.stale(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius, skin)) {
+        const bool moved_taken = stage_pass_done && stage_moved_;
+        stage_moved_ = false; // taken once
+        if (moved_taken ? fluid_list_.stale(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius,
+                                            skin, stage_moved2_)
+                        : fluid_list_.stale(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius,
+                                            skin)) {
             rebuildFluidList(s, lost, reorder, !moving_ && terms_.wall_pressure);
             rebuilt = true;
         }
@@ -332,7 +353,7 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
     }
     {
         PhaseTimer t(times, PhaseTimes::Pressure);
-        if (!pressures_done)
+        if (!stage_pass_done)
             forRanges(nf, pressurePass(s));
         if (terms_.wall_pressure)
             wallPressures(s, cfg_, wall_pairs_, pressure_, walls_, moving_);

@@ -277,10 +277,11 @@ void Simulation::step(double t_limit) {
     for (int stage = 0; stage < kIntegratorStages; ++stage) {
         {
             PhaseTimer t(&times_, PhaseTimes::Integrate);
-            // The stage before an evaluation runs the evaluation's pressure pass in its own loop.
+            // The stage before an evaluation runs the evaluation's first pass (the pressures, the
+            // list check's displacement) in its own loop.
             RangeFunction then;
             if (ratesAfterStage(scheme, stage))
-                then = evaluator_.pressurePass(state_);
+                then = evaluator_.stagePass(state_);
             if (scan_in_stage && stage == kIntegratorStages - 1)
                 then = then ? RangeFunction([&, pressures = then](std::size_t b, std::size_t e) {
                     pressures(b, e);

@@ -878,6 +878,19 @@ TEST(NeighbourList, TheRelativeRuleCoversEveryPairWhileItHolds) {
             }
             ASSERT_EQ(l.ordered.stale(xo.data(), yo.data(), n, nullptr, 0, radius, skin), stale)
                 << "trial " << trial << (with_walls ? " with walls" : "");
+            // The displacement a caller's own sweep takes over its ranges (the integrator's
+            // tiles; here three uneven ones, the middle one with skip flags of none skipped)
+            // gives the same answer.
+            ASSERT_TRUE(l.ordered.movedInPlace());
+            EXPECT_FALSE(l.plain.movedInPlace());
+            const std::vector<std::uint8_t> none(n, 0);
+            const double moved2 = std::max(
+                {l.ordered.movedSquared(0, n / 3, xo.data(), yo.data(), nullptr),
+                 l.ordered.movedSquared(n / 3, n / 3 + 7, xo.data(), yo.data(), none.data()),
+                 l.ordered.movedSquared(n / 3 + 7, n, xo.data(), yo.data(), nullptr)});
+            ASSERT_EQ(l.ordered.stale(xo.data(), yo.data(), n, nullptr, 0, radius, skin, moved2),
+                      stale)
+                << "trial " << trial << (with_walls ? " with walls" : "");
             // The same answer on every team size (the rows shared among the threads).
             const int threads_before = omp_get_max_threads();
             for (const int team : {1, 3}) {

@@ -100,6 +100,19 @@ public:
     /// motion since the last build that the rule does not allow.
     bool stale(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                std::size_t skipped, double radius, double skin) const;
+    /// stale() given `moved2`, the largest of movedSquared() over ranges that cover every
+    /// particle at these positions (a maximum: the same whatever the ranges), which stale()
+    /// would otherwise sweep the particles for.
+    bool stale(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
+               std::size_t skipped, double radius, double skin, double moved2) const;
+    /// Whether movedSquared() can be taken: a valid list of particles renumbered into its
+    /// grid's order (ranks() empty), so that a particle's place is its index.
+    bool movedInPlace() const { return valid_ && rank_.empty(); }
+    /// The largest squared displacement since the build of the particles [begin, end) in the
+    /// grid and not skipped now (a NaN displacement's as 0; the guards report it), for a caller
+    /// that sweeps the particles anyway (the integrator's stage): movedInPlace() lists only.
+    double movedSquared(std::size_t begin, std::size_t end, const double* x, const double* y,
+                        const std::uint8_t* skip) const;
 
     /// The motion a list allows before it is stale. A pair that is not in the list was more
     /// than radius + skin apart at the build, so it can be within radius now only if the two

@@ -54,8 +54,8 @@ public:
     std::vector<double>& boundaryAccelerationY() { return boundary_ay_; }
 
     /// Fills `out` for the fluid particles of `s`. Lost particles get zero rates.
-    /// `pressures_done`: pressurePass(s) has been run over every fluid particle of `s` as it is
-    /// now, so the evaluation starts from the wall pressures.
+    /// `stage_pass_done`: stagePass(s) has been run over every fluid particle of `s` as it is
+    /// now, so the evaluation takes its pressures and the list check's displacement from it.
     /// `reorder` (empty: none): at each build of the fluid list the evaluator first renumbers
     /// the fluid particles into the build's grid order, with the particles of a cell by id and
     /// the lost ones last by id (NeighbourList::gridOrder), through reorder, which must renumber
@@ -63,7 +63,7 @@ public:
     /// read consecutive particles. The order of every sum over a particle's neighbours is the
     /// grid's, which the ids fix: the rates are the same bits, renumbered.
     void evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times = nullptr,
-                  bool pressures_done = false, const FluidReorder& reorder = {});
+                  bool stage_pass_done = false, const FluidReorder& reorder = {});
     /// The id of each fluid particle as stored: ids()[i] is the index that particle i had in
     /// the ParticleSet the evaluator was made with (the identity until a reorder).
     const std::vector<std::uint32_t>& ids() const { return ids_; }
@@ -73,6 +73,13 @@ public:
     /// the fluid particles of `s`, for the integrator stage before an evaluation to run in its
     /// own loop (integratorStage's `then`): the same values in one parallel region fewer.
     std::function<void(std::size_t, std::size_t)> pressurePass(const ParticleSet& s);
+    /// The pass the stage before an evaluation runs (integratorStage's `then`, each range once
+    /// its positions and densities are final): pressurePass's, and for a list of particles in
+    /// its grid's order (NeighbourList::movedInPlace) the list check's largest displacement
+    /// since the build (NeighbourList::movedSquared), so that the evaluation's check neither
+    /// sweeps the particles again nor starts a team to. evaluate() with `stage_pass_done` takes
+    /// both; the same values as evaluate() makes without it.
+    std::function<void(std::size_t, std::size_t)> stagePass(const ParticleSet& s);
 
     /// Shepard re-initialisation of the fluid density from the current positions:
     /// rho_i = sum_j m W_ij / sum_j (m / rho_j) W_ij over fluid neighbours, self included.
@@ -145,6 +152,10 @@ private:
     PairRowShares row_shares_; ///< the pair loop's shares of the rows, from their times
     NeighbourGrid boundary_grid_;
     std::vector<double> pressure_;
+    /// stagePass's largest displacement so far (a maximum over its ranges, taken atomically),
+    /// and whether the last stagePass() takes it.
+    double stage_moved2_ = 0;
+    bool stage_moved_ = false;
     std::vector<double> scratch_; ///< shepard()'s densities before they replace rho
     /// Active boundary particles, cell = kernel support (adami or shifting; empty otherwise).
     NeighbourGrid wall_grid_;
