@@ -890,13 +890,16 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
         kept.keep(sums + (final_end - begin), out.ax.data(), out.ay.data(), out.drho.data(),
                   records);
     };
+    // Particles renumbered into the list's grid order (sorted()[k] = k throughout): every row
+    // is, with no need to look.
+    const bool all_in_order = nbrs.ranks().empty();
     // One team (its threads' waits counted by detail::team), the rows shared by ownRows and
     // the lost particles' loop by `omp for`.
     detail::team(true, [&](std::size_t t, std::size_t nt) {
         ownRows(shares, t, nt, [&](int phase, int r) {
             const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
             const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
-            if (storedInGridOrder(sorted, begin, end))
+            if (all_in_order || storedInGridOrder(sorted, begin, end))
                 task.template operator()<true>(phase, r, begin, mid, end);
             else
                 task.template operator()<false>(phase, r, begin, mid, end);
