@@ -5,13 +5,45 @@
 #include "sph/physics.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <thread>
 #include <type_traits>
+#include <vector>
+
+#include <omp.h>
 
 namespace sph {
 namespace {
+
+/// Each thread's word that it has run its rows of the pair loop's first phase (ownRows), one
+/// cache line each, made before the team.
+class FirstPhaseDone {
+public:
+    FirstPhaseDone() : flags_(static_cast<std::size_t>(std::max(omp_get_max_threads(), 1))) {}
+    void mark(std::size_t t) { flags_[t].done.store(true, std::memory_order_release); }
+    /// Spins, then yields its core (a team larger than the cores, or a core another process
+    /// holds: the thread waited for may need this one's).
+    void waitFor(std::size_t t) const {
+        for (int spins = 0; !flags_[t].done.load(std::memory_order_acquire); ++spins) {
+            if (spins >= kSpins)
+                std::this_thread::yield();
+#if defined(__x86_64__) || defined(__i386__)
+            else
+                __builtin_ia32_pause();
+#endif
+        }
+    }
+
+private:
+    static constexpr int kSpins = 1 << 14;
+    struct alignas(64) Flag {
+        std::atomic<bool> done{false};
+    };
+    std::vector<Flag> flags_;
+};
 
 /// The rows of the fluid pair loops' two phases, even rows and then odd ones (a row's pairs add
 /// to its own sums and the next row's, so no two rows of a phase touch the same sums), as
@@ -21,21 +53,47 @@ namespace {
 /// integrator's stages, so that it finds the positions it moved in its own core's cache and
 /// leaves the rates there for the next stage: rows handed to the next free thread put each row's
 /// particles on either core, and a cache line taken from the other core costs far more than one
-/// from the own core's cache (docs/PERFORMANCE.md, "Work sharing"). A barrier after each phase.
+/// from the own core's cache (docs/PERFORMANCE.md, "Work sharing"). An odd row's task needs the
+/// tasks of the even rows on either side done (they made its rows' records and began their
+/// sums) and no other: a thread runs its odd rows between two even rows of its own first, then
+/// each of the others once the threads that own its even rows have marked their first phase
+/// done (`first`), so that it waits for those threads alone and only for the rows at the edges
+/// of its share, not for the whole team between the phases. Each sum still takes its terms in
+/// the same order (an odd row's after its even neighbours'). A barrier after the second phase.
 /// Which thread takes a row changes no result.
-template <class F> void ownRows(PairRowShares& shares, std::size_t t, std::size_t nt, F&& f) {
+template <class F>
+void ownRows(PairRowShares& shares, FirstPhaseDone& first, std::size_t t, std::size_t nt, F&& f) {
     using Clock = std::chrono::steady_clock;
-    for (int phase = 0; phase < 2; ++phase) {
-        const int begin = shares.start(phase, t, nt), end = shares.start(phase, t + 1, nt);
-        Clock::time_point at = Clock::now();
-        for (int r = begin; r < end; r += 2) {
-            f(phase, r);
-            const Clock::time_point done = Clock::now();
-            shares.timed(r, std::chrono::duration<double>(done - at).count());
-            at = done;
-        }
-#pragma omp barrier
+    Clock::time_point at = Clock::now();
+    const auto run = [&](int phase, int r) {
+        f(phase, r);
+        const Clock::time_point done = Clock::now();
+        shares.timed(r, std::chrono::duration<double>(done - at).count());
+        at = done;
+    };
+    const int b0 = shares.start(0, t, nt), e0 = shares.start(0, t + 1, nt);
+    for (int r = b0; r < e0; r += 2)
+        run(0, r);
+    first.mark(t);
+    // Even row e is this thread's, or no row at all.
+    const int rows = shares.rows();
+    const auto own = [&](int e) { return e >= rows || (e >= b0 && e < e0); };
+    const int b1 = shares.start(1, t, nt), e1 = shares.start(1, t + 1, nt);
+    for (int r = b1; r < e1; r += 2)
+        if (own(r - 1) && own(r + 1))
+            run(1, r);
+    for (int r = b1; r < e1; r += 2) {
+        if (own(r - 1) && own(r + 1))
+            continue;
+        for (const int e : {r - 1, r + 1})
+            if (!own(e))
+                for (std::size_t u = 0; u < nt; ++u)
+                    if (e >= shares.start(0, u, nt) && e < shares.start(0, u + 1, nt))
+                        first.waitFor(u);
+        at = Clock::now(); // the row's time, not the wait's
+        run(1, r);
     }
+#pragma omp barrier
 }
 
 /// Particle i's rates from its sums (`ax`, `ay`, `div`, `diff`: PairSums'), with the factors
@@ -639,6 +697,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
     };
     // One team (its threads' waits counted by detail::team), the element-wise loops shared by
     // `omp for` and the rows by ownRows.
+    FirstPhaseDone first;
     detail::team(true, [&](std::size_t t, std::size_t nt) {
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -651,7 +710,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             if constexpr (kXsph)
                 sums.xu[i] = sums.xv[i] = 0.0;
         }
-        ownRows(shares, t, nt, [&](int, int r) { row(r); });
+        ownRows(shares, first, t, nt, [&](int, int r) { row(r); });
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -895,8 +954,9 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     const bool all_in_order = nbrs.ranks().empty();
     // One team (its threads' waits counted by detail::team), the rows shared by ownRows and
     // the lost particles' loop by `omp for`.
+    FirstPhaseDone first;
     detail::team(true, [&](std::size_t t, std::size_t nt) {
-        ownRows(shares, t, nt, [&](int phase, int r) {
+        ownRows(shares, first, t, nt, [&](int phase, int r) {
             const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
             const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
             if (all_in_order || storedInGridOrder(sorted, begin, end))

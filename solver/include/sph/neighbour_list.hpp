@@ -316,6 +316,8 @@ public:
     /// Before a team: the shares of `list`'s rows from their costs.
     void prepare(const NeighbourList& list);
     int start(int phase, std::size_t t, std::size_t nt) const;
+    /// The rows of the grid prepare() was given.
+    int rows() const { return static_cast<int>(prefix_[0].size()) - 1; }
     /// Row r's task took `seconds`; each row is timed by the one thread that ran it, after
     /// prepare().
     void timed(int r, double seconds) {
