@@ -845,16 +845,9 @@ void PairRowShares::prepare(const NeighbourList& list) {
     }
 }
 
-int PairRowShares::start(int phase, std::size_t t, std::size_t nt) const {
+int PairRowShares::nearest(int phase, double target) const {
     const std::vector<double>& w = prefix_[phase];
     const int rows = static_cast<int>(w.size()) - 1;
-    if (rows <= 0)
-        return 0;
-    if (t == 0)
-        return phase < rows ? phase : rows;
-    if (t >= nt)
-        return rows;
-    const double target = w.back() * double(t) / double(nt);
     // The phase's rows are those of its parity, and w[r] the cost of those before r: the
     // boundary is the row of that parity whose cost before it is nearest the target.
     int r = static_cast<int>(std::lower_bound(w.begin(), w.end(), target) - w.begin());
@@ -863,6 +856,30 @@ int PairRowShares::start(int phase, std::size_t t, std::size_t nt) const {
                                    w[static_cast<std::size_t>(std::min(r, rows))] - target))
         r -= 2;
     return std::min(r, rows);
+}
+
+int PairRowShares::start(int phase, std::size_t t, std::size_t nt) const {
+    const int rows = this->rows();
+    if (rows <= 0)
+        return 0;
+    if (t == 0)
+        return phase < rows ? phase : rows;
+    if (t >= nt)
+        return rows;
+    if (phase == 0)
+        return nearest(0, prefix_[0].back() * double(t) / double(nt));
+    // No barrier between the phases (ownRows): the second phase's boundaries make each
+    // thread's cost over both phases nearest its part of the whole, each at or after the one
+    // before.
+    const double all = prefix_[0].back() + prefix_[1].back();
+    int r = start(1, 0, nt);
+    for (std::size_t u = 1; u <= t; ++u) {
+        const double before = prefix_[0][static_cast<std::size_t>(start(0, u, nt))];
+        const double target =
+            std::clamp(all * double(u) / double(nt) - before, 0.0, prefix_[1].back());
+        r = std::max(r, nearest(1, target));
+    }
+    return r;
 }
 
 const NeighbourList::Full& NeighbourList::full() const {

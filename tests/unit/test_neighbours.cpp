@@ -1198,10 +1198,13 @@ TEST(NeighbourList, BuildAfterGridOrderRefusesParticlesNotRenumbered) {
 
 // The pair loop's shares of the rows (PairRowShares): whatever the rows' costs, each phase's
 // rows of its parity are shared out once each, in contiguous shares in team order, and each
-// boundary is the row of the parity whose cost before it is nearest the even part (the
-// definition: the boundary one row of the parity earlier or later is never nearer). The costs
-// are the list's counts first (a nanosecond an entry, four a particle), then each row's cost
-// halved towards the time given to timed(): the test keeps its own copy of them.
+// boundary is the row of the parity whose cost before it is nearest its target (the
+// definition: the boundary one row of the parity earlier or later is never nearer). The first
+// phase's target is the even part of its cost; the second phase's, with no barrier between the
+// phases, what makes the threads before the boundary take the even part of both phases' cost
+// (a boundary that would come before the one before stays at it). The costs are the list's
+// counts first (a nanosecond an entry, four a particle), then each row's cost halved towards
+// the time given to timed(): the test keeps its own copy of them.
 TEST(PairRowShares, SharesEachPhasesRowsOnceAtTheNearestBoundaries) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> ux(0.0, 1.0), uy(0.0, 0.5), cost(0.0, 1e-5);
@@ -1225,14 +1228,15 @@ TEST(PairRowShares, SharesEachPhasesRowsOnceAtTheNearestBoundaries) {
     for (int round = 0; round < 4; ++round) {
         shares.prepare(list);
         for (std::size_t nt : {1, 2, 3, 5}) {
+            // The cost of the rows of parity p before row b.
+            const auto cost_before = [&](int p, int b) {
+                double c = 0;
+                for (int r = p; r < std::min(b, rows); r += 2)
+                    c += costs[static_cast<std::size_t>(r)];
+                return c;
+            };
             for (int phase = 0; phase < 2; ++phase) {
-                // The cost of the rows of the phase's parity before row b.
-                const auto before = [&](int b) {
-                    double c = 0;
-                    for (int r = phase; r < std::min(b, rows); r += 2)
-                        c += costs[static_cast<std::size_t>(r)];
-                    return c;
-                };
+                const auto before = [&](int b) { return cost_before(phase, b); };
                 std::vector<int> taken(static_cast<std::size_t>(rows), 0);
                 int last = 0;
                 for (std::size_t t = 0; t < nt; ++t) {
@@ -1243,12 +1247,20 @@ TEST(PairRowShares, SharesEachPhasesRowsOnceAtTheNearestBoundaries) {
                     ASSERT_TRUE(begin == rows || (begin & 1) == phase);
                     for (int r = begin; r < end; r += 2)
                         ++taken[static_cast<std::size_t>(r)];
+                    const int previous = last;
                     last = begin;
                     if (t == 0)
                         continue;
-                    const double target = before(rows) * double(t) / double(nt);
+                    const double all = cost_before(0, rows) + cost_before(1, rows);
+                    const double target =
+                        phase == 0 ? before(rows) * double(t) / double(nt)
+                                   : std::clamp(all * double(t) / double(nt) -
+                                                    cost_before(0, shares.start(0, t, nt)),
+                                                0.0, before(rows));
                     const double off = std::abs(before(begin) - target);
-                    const double tol = 1e-12 * before(rows); // the sums' rounding
+                    const double tol = 1e-12 * all; // the sums' rounding
+                    if (phase == 1 && t > 1 && begin == previous && before(begin) >= target - tol)
+                        continue; // held at the boundary before
                     if (begin >= 2) {
                         EXPECT_LE(off, std::abs(before(begin - 2) - target) + tol)
                             << "round " << round << ", phase " << phase << ", thread " << t;

@@ -330,6 +330,8 @@ private:
     std::vector<double> cost_;
     /// prefix_[p][r]: the cost of the rows q < r of parity p.
     std::vector<double> prefix_[2];
+    /// The row of `phase`'s parity whose cost before it in that phase is nearest `target`.
+    int nearest(int phase, double target) const;
 };
 
 } // namespace sph
