@@ -26,9 +26,10 @@ namespace sph {
 #if defined(__linux__)
 namespace {
 /// Buffers from this size on are mappings of their own, which mremap grows and shrinks in place
-/// or moves without a copy (what malloc does for large chunks too; a buffer freed by malloc can
-/// raise its threshold so that a later one of the same size is a heap chunk, which realloc
-/// copies and so holds twice). Below it, malloc's.
+/// or moves without a copy. glibc's realloc does the same for the chunks it maps, but which
+/// those are depends on its threshold, which it raises to the size of each mapped chunk freed
+/// (Simulation fixes it; a library caller may not): a buffer below it is a heap chunk, which
+/// realloc may copy and so hold twice. Below this size, malloc's.
 constexpr std::size_t kMappedBytes = std::size_t(1) << 16;
 
 std::size_t pageBytes(std::size_t bytes) {
