@@ -257,84 +257,151 @@ bool NeighbourList::stale(const double* x, const double* y, std::size_t n, const
                           std::size_t skipped, double radius, double skin) const {
     if (!(valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_))
         return true;
-    return stale(x, y, n, skip, skipped, radius, skin, maxMoved2(x, y, skip));
+    return stale(x, y, n, skip, skipped, radius, skin, displacements(x, y, skip));
 }
 
 bool NeighbourList::stale(const double* x, const double* y, std::size_t n,
-                          const std::uint8_t* /*skip: moved2 left the skipped out*/,
-                          std::size_t skipped, double radius, double skin, double moved2) const {
+                          const std::uint8_t* /*skip: `moved` left the skipped out*/,
+                          std::size_t skipped, double radius, double skin,
+                          const Displacements& moved) const {
     if (!(valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_))
         return true;
-    // Every particle within skin / 2: no pair's distance can have shrunk by the skin, the
-    // absolute rule holds and so does the relative one.
+    const double moved2 = moved.moved2;
     if (!(moved2 > 0.25 * skin * skin))
         return false;
     if (rule_ == Rule::Absolute)
         return true;
-    // Two particles in cells three or more apart were more than two cells (2 radius + 2 skin)
-    // apart at the build: they need displacements differing by radius + 2 skin, which two of
-    // at most half of that each cannot.
     const double far = 0.5 * (radius + 2.0 * skin);
-    return moved2 > far * far || staleRelative(x, y, skin);
+    if (moved2 > far * far)
+        return true;
+    // The whole flow's box: every two cells' boxes lie within it, and every displacement within
+    // (mx, my) of zero (staleRelative's tests, each passed when these are).
+    const double sx = moved.xhi - moved.xlo, sy = moved.yhi - moved.ylo;
+    const double mx = std::max(-moved.xlo, moved.xhi), my = std::max(-moved.ylo, moved.yhi);
+    if (sx * sx + sy * sy <= skin * skin &&
+        (near_fixed_.empty() || mx * mx + my * my <= skin * skin))
+        return false;
+    return staleRelative(x, y, skin);
+}
+
+void NeighbourList::Displacements::add(const Displacements& o) {
+    moved2 = std::max(moved2, o.moved2);
+    xlo = std::min(xlo, o.xlo);
+    xhi = std::max(xhi, o.xhi);
+    ylo = std::min(ylo, o.ylo);
+    yhi = std::max(yhi, o.yhi);
 }
 
 namespace {
-/// The largest squared displacement over places [begin, end) of particles stored in the grid's
-/// order, from the bits of the non-negative doubles (raiseSquaredLengthBits, as the step's
-/// maxima: the loop vectorises without a branch), a NaN and a skipped particle's as +0.
-SPH_ISA_CLONES double maxMoved2InOrder(std::size_t begin, std::size_t end,
-                                       const double* __restrict x, const double* __restrict y,
-                                       const double* __restrict xs, const double* __restrict ys,
-                                       const std::uint8_t* __restrict skip) {
+/// A double's bits as an integer in the doubles' order (-0 just below +0): the sign bit kept,
+/// the other bits flipped for a negative value. Its own inverse.
+inline std::int64_t orderedBits(std::int64_t bits) {
+    return bits ^ ((bits >> 63) & INT64_MAX);
+}
+
+/// Displacements over places [begin, end) of particles stored in the grid's order (skip null:
+/// none skipped): the largest squared length from the bits of the non-negative doubles
+/// (raiseSquaredLengthBits, as the step's maxima), a NaN and a skipped particle's as +0, and the
+/// box as integer minima and maxima of orderedBits, a NaN and a skipped particle's as the
+/// integers' ends. The loop vectorises without a branch.
+template <bool kSkip>
+SPH_ISA_CLONES void displacementsInOrder(std::size_t begin, std::size_t end,
+                                         const double* __restrict x, const double* __restrict y,
+                                         const double* __restrict xs, const double* __restrict ys,
+                                         const std::uint8_t* __restrict skip,
+                                         NeighbourList::Displacements& out) {
     std::int64_t best = 0; // the bits of +0.0
-    for (std::size_t k = begin; k < end; ++k)
-        raiseSquaredLengthBits(x[k] - xs[k], y[k] - ys[k], inFlowMask(skip[k]), best);
-    return std::bit_cast<double>(best);
+    std::int64_t xlo = INT64_MAX, xhi = INT64_MIN, ylo = INT64_MAX, yhi = INT64_MIN;
+    for (std::size_t k = begin; k < end; ++k) {
+        const double dx = x[k] - xs[k], dy = y[k] - ys[k];
+        const std::uint64_t in = kSkip ? inFlowMask(skip[k]) : ~std::uint64_t(0);
+        raiseSquaredLengthBits(dx, dy, in, best);
+        const auto ok_x =
+            static_cast<std::int64_t>(in & (0 - static_cast<std::uint64_t>(dx == dx)));
+        const auto ok_y =
+            static_cast<std::int64_t>(in & (0 - static_cast<std::uint64_t>(dy == dy)));
+        const std::int64_t ox = orderedBits(std::bit_cast<std::int64_t>(dx));
+        const std::int64_t oy = orderedBits(std::bit_cast<std::int64_t>(dy));
+        xlo = std::min(xlo, (ox & ok_x) | (INT64_MAX & ~ok_x));
+        xhi = std::max(xhi, (ox & ok_x) | (INT64_MIN & ~ok_x));
+        ylo = std::min(ylo, (oy & ok_y) | (INT64_MAX & ~ok_y));
+        yhi = std::max(yhi, (oy & ok_y) | (INT64_MIN & ~ok_y));
+    }
+    out.moved2 = std::max(out.moved2, std::bit_cast<double>(best));
+    const auto value = [](std::int64_t o) { return std::bit_cast<double>(orderedBits(o)); };
+    if (xlo <= xhi) {
+        out.xlo = std::min(out.xlo, value(xlo));
+        out.xhi = std::max(out.xhi, value(xhi));
+    }
+    if (ylo <= yhi) {
+        out.ylo = std::min(out.ylo, value(ylo));
+        out.yhi = std::max(out.yhi, value(yhi));
+    }
+}
+
+void displacementsInOrder(std::size_t begin, std::size_t end, const double* x, const double* y,
+                          const double* xs, const double* ys, const std::uint8_t* skip,
+                          NeighbourList::Displacements& out) {
+    if (skip)
+        displacementsInOrder<true>(begin, end, x, y, xs, ys, skip, out);
+    else
+        displacementsInOrder<false>(begin, end, x, y, xs, ys, skip, out);
 }
 } // namespace
 
-double NeighbourList::movedSquared(std::size_t begin, std::size_t end, const double* x,
-                                   const double* y, const std::uint8_t* skip) const {
+NeighbourList::Displacements NeighbourList::moved(std::size_t begin, std::size_t end,
+                                                  const double* x, const double* y,
+                                                  const std::uint8_t* skip) const {
+    Displacements d;
     // The particles after the grid's are skipped ones (stored last).
     end = std::min(end, xs_.size());
-    if (begin >= end)
-        return 0.0;
-    if (skip)
-        return maxMoved2InOrder(begin, end, x, y, xs_.data(), ys_.data(), skip);
-    std::int64_t best = 0;
-    for (std::size_t k = begin; k < end; ++k)
-        raiseSquaredLengthBits(x[k] - xs_[k], y[k] - ys_[k], inFlowMask(0), best);
-    return std::bit_cast<double>(best);
+    if (begin < end)
+        displacementsInOrder(begin, end, x, y, xs_.data(), ys_.data(), skip, d);
+    return d;
 }
 
-double NeighbourList::maxMoved2(const double* x, const double* y, const std::uint8_t* skip) const {
+NeighbourList::Displacements NeighbourList::displacements(const double* x, const double* y,
+                                                          const std::uint8_t* skip) const {
     const std::uint32_t* sorted = grid_.sorted().data();
     const double* xs = xs_.data();
     const double* ys = ys_.data();
     const std::size_t m = xs_.size();
-    const auto larger = [](double a, double b) { return std::max(a, b); };
+    const auto combined = [](Displacements a, const Displacements& b) {
+        a.add(b);
+        return a;
+    };
     // The particles in the grid's order (sorted()[k] = k, ranks() empty), or not.
-    if (rank_.empty() && skip)
+    if (rank_.empty())
         return reduceOverRanges(
-            m, 0.0,
+            m, Displacements{},
             [&](std::size_t begin, std::size_t end) {
-                return maxMoved2InOrder(begin, end, x, y, xs, ys, skip);
+                Displacements d;
+                displacementsInOrder(begin, end, x, y, xs, ys, skip, d);
+                return d;
             },
-            larger);
+            combined);
     return reduceOverRanges(
-        m, 0.0,
+        m, Displacements{},
         [&](std::size_t begin, std::size_t end) {
-            double moved2 = 0;
+            Displacements d;
             for (std::size_t k = begin; k < end; ++k) {
                 const std::size_t i = sorted[k];
                 if (skip && skip[i])
                     continue;
                 const double dx = x[i] - xs[k], dy = y[i] - ys[k];
-                moved2 = std::max(moved2, dx * dx + dy * dy);
+                d.moved2 = std::max(d.moved2, dx * dx + dy * dy); // a NaN left out
+                if (dx == dx) {
+                    d.xlo = std::min(d.xlo, dx);
+                    d.xhi = std::max(d.xhi, dx);
+                }
+                if (dy == dy) {
+                    d.ylo = std::min(d.ylo, dy);
+                    d.yhi = std::max(d.yhi, dy);
+                }
             }
-            return moved2;
+            return d;
         },
-        larger);
+        combined);
 }
 
 namespace {

@@ -313,17 +313,15 @@ std::function<void(std::size_t, std::size_t)> RateEvaluator::pressurePass(const 
 
 std::function<void(std::size_t, std::size_t)> RateEvaluator::stagePass(const ParticleSet& s) {
     stage_moved_ = fluid_list_.movedInPlace();
-    stage_moved2_ = 0.0;
+    stage_moved2_ = {};
     if (!stage_moved_)
         return pressurePass(s);
     return [this, &s, pressures = pressurePass(s)](std::size_t begin, std::size_t end) {
         pressures(begin, end);
-        const double moved2 =
-            fluid_list_.movedSquared(begin, end, s.x.data(), s.y.data(), s.lost.data());
-        std::atomic_ref<double> to(stage_moved2_);
-        double seen = to.load(std::memory_order_relaxed);
-        while (moved2 > seen && !to.compare_exchange_weak(seen, moved2, std::memory_order_relaxed))
-            ;
+        const NeighbourList::Displacements d =
+            fluid_list_.moved(begin, end, s.x.data(), s.y.data(), s.lost.data());
+#pragma omp critical(sph_stage_moved)
+        stage_moved2_.add(d);
     };
 }
 

@@ -878,18 +878,19 @@ TEST(NeighbourList, TheRelativeRuleCoversEveryPairWhileItHolds) {
             }
             ASSERT_EQ(l.ordered.stale(xo.data(), yo.data(), n, nullptr, 0, radius, skin), stale)
                 << "trial " << trial << (with_walls ? " with walls" : "");
-            // The displacement a caller's own sweep takes over its ranges (the integrator's
+            // The displacements a caller's own sweep takes over its ranges (the integrator's
             // tiles; here three uneven ones, the middle one with skip flags of none skipped)
-            // gives the same answer.
+            // give the same answer, and the same largest displacement as the whole sweep.
             ASSERT_TRUE(l.ordered.movedInPlace());
             EXPECT_FALSE(l.plain.movedInPlace());
             const std::vector<std::uint8_t> none(n, 0);
-            const double moved2 = std::max(
-                {l.ordered.movedSquared(0, n / 3, xo.data(), yo.data(), nullptr),
-                 l.ordered.movedSquared(n / 3, n / 3 + 7, xo.data(), yo.data(), none.data()),
-                 l.ordered.movedSquared(n / 3 + 7, n, xo.data(), yo.data(), nullptr)});
-            ASSERT_EQ(l.ordered.stale(xo.data(), yo.data(), n, nullptr, 0, radius, skin, moved2),
-                      stale)
+            sph::NeighbourList::Displacements d =
+                l.ordered.moved(0, n / 3, xo.data(), yo.data(), nullptr);
+            d.add(l.ordered.moved(n / 3, n / 3 + 7, xo.data(), yo.data(), none.data()));
+            d.add(l.ordered.moved(n / 3 + 7, n, xo.data(), yo.data(), nullptr));
+            // (to rounding: the reference takes hypot, the sweep the sum of squares)
+            EXPECT_NEAR(d.moved2, moved * moved, 1e-12 * moved * moved) << "trial " << trial;
+            ASSERT_EQ(l.ordered.stale(xo.data(), yo.data(), n, nullptr, 0, radius, skin, d), stale)
                 << "trial " << trial << (with_walls ? " with walls" : "");
             // The same answer on every team size (the rows shared among the threads).
             const int threads_before = omp_get_max_threads();

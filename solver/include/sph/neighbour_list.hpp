@@ -100,18 +100,29 @@ public:
     /// motion since the last build that the rule does not allow.
     bool stale(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
                std::size_t skipped, double radius, double skin) const;
-    /// stale() given `moved2`, the largest of movedSquared() over ranges that cover every
-    /// particle at these positions (a maximum: the same whatever the ranges), which stale()
-    /// would otherwise sweep the particles for.
+    /// What particles have moved since the build: the largest squared displacement (a NaN's
+    /// as 0) and the bounding box of the displacements (NaNs left out; xlo > xhi: none), of
+    /// the particles in the grid and not skipped now. Ranges' values combine by add(): maxima
+    /// and minima, the same whatever the ranges.
+    struct Displacements {
+        double moved2 = 0;
+        double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
+        void add(const Displacements& o);
+    };
+    /// stale() given `moved`, the Displacements of every particle at these positions (add() of
+    /// moved() over ranges that cover them), which stale() would otherwise sweep the particles
+    /// for. Under Rule::Relative it also decides from the bounding box alone where that settles
+    /// it: two displacements differ by at most the box's diagonal, and each is within its
+    /// corners' reach of zero, so when both are within the skin no pair nor fixed point can have
+    /// closed by it (the cell by cell test would say the same, at the price of a sweep).
     bool stale(const double* x, const double* y, std::size_t n, const std::uint8_t* skip,
-               std::size_t skipped, double radius, double skin, double moved2) const;
-    /// Whether movedSquared() can be taken: a valid list of particles renumbered into its
-    /// grid's order (ranks() empty), so that a particle's place is its index.
+               std::size_t skipped, double radius, double skin, const Displacements& moved) const;
+    /// Whether moved() can be taken: a valid list of particles renumbered into its grid's
+    /// order (ranks() empty), so that a particle's place is its index.
     bool movedInPlace() const { return valid_ && rank_.empty(); }
-    /// The largest squared displacement since the build of the particles [begin, end) in the
-    /// grid and not skipped now (a NaN displacement's as 0; the guards report it), for a caller
-    /// that sweeps the particles anyway (the integrator's stage): movedInPlace() lists only.
-    double movedSquared(std::size_t begin, std::size_t end, const double* x, const double* y,
+    /// The Displacements since the build of the particles [begin, end), for a caller that
+    /// sweeps the particles anyway (the integrator's stage): movedInPlace() lists only.
+    Displacements moved(std::size_t begin, std::size_t end, const double* x, const double* y,
                         const std::uint8_t* skip) const;
 
     /// The motion a list allows before it is stale. A pair that is not in the list was more
@@ -293,9 +304,9 @@ private:
     std::vector<std::uint8_t> near_fixed_;
     NeighbourGrid::Geometry marked_for_{};
     void markFixed();
-    /// The largest squared displacement since the build of a particle in the grid and not
-    /// skipped now (NaN displacements left out: the guards report them).
-    double maxMoved2(const double* x, const double* y, const std::uint8_t* skip) const;
+    /// The Displacements since the build of the particles in the grid and not skipped now (NaN
+    /// displacements left out: the guards report them), on a team.
+    Displacements displacements(const double* x, const double* y, const std::uint8_t* skip) const;
     /// Rule::Relative's cell by cell test (stale() makes the others).
     bool staleRelative(const double* x, const double* y, double skin) const;
     mutable Full full_;

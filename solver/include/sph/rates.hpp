@@ -75,8 +75,8 @@ public:
     std::function<void(std::size_t, std::size_t)> pressurePass(const ParticleSet& s);
     /// The pass the stage before an evaluation runs (integratorStage's `then`, each range once
     /// its positions and densities are final): pressurePass's, and for a list of particles in
-    /// its grid's order (NeighbourList::movedInPlace) the list check's largest displacement
-    /// since the build (NeighbourList::movedSquared), so that the evaluation's check neither
+    /// its grid's order (NeighbourList::movedInPlace) the list check's displacements since
+    /// the build (NeighbourList::moved), so that the evaluation's check neither
     /// sweeps the particles again nor starts a team to. evaluate() with `stage_pass_done` takes
     /// both; the same values as evaluate() makes without it.
     std::function<void(std::size_t, std::size_t)> stagePass(const ParticleSet& s);
@@ -152,9 +152,9 @@ private:
     PairRowShares row_shares_; ///< the pair loop's shares of the rows, from their times
     NeighbourGrid boundary_grid_;
     std::vector<double> pressure_;
-    /// stagePass's largest displacement so far (a maximum over its ranges, taken atomically),
-    /// and whether the last stagePass() takes it.
-    double stage_moved2_ = 0;
+    /// stagePass's displacements so far (combined over its ranges), and whether the last
+    /// stagePass() takes them.
+    NeighbourList::Displacements stage_moved2_;
     bool stage_moved_ = false;
     std::vector<double> scratch_; ///< shepard()'s densities before they replace rho
     /// Active boundary particles, cell = kernel support (adami or shifting; empty otherwise).
