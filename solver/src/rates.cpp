@@ -18,9 +18,9 @@ namespace sph {
 namespace {
 
 /// How many of v[0 .. n) are not zero, one byte a particle summed by vector instructions in
-/// byte-wide counts (255 vectors at most, then added up): about 0.2 us at 23 k particles, where
-/// std::count_if's 64-bit count took 3 us, and cheaper than a parallel loop's start and join
-/// even at a million particles.
+/// byte-wide counts (255 vectors at most, then added up): about 0.2 us for the 10 k fluid particles
+/// of the dam break at dx = 0.005, where std::count_if's 64-bit count took 3 us, and cheaper than a
+/// parallel loop's start and join even at a million particles.
 SPH_ISA_CLONES std::size_t countNonZero(const std::uint8_t* __restrict v, std::size_t n) {
     constexpr std::size_t kLanes = 64, kChunk = 255 * kLanes;
     std::size_t total = 0;
@@ -313,7 +313,7 @@ std::function<void(std::size_t, std::size_t)> RateEvaluator::pressurePass(const 
 
 std::function<void(std::size_t, std::size_t)> RateEvaluator::stagePass(const ParticleSet& s) {
     stage_moved_ = fluid_list_.movedInPlace();
-    stage_moved2_ = {};
+    stage_displacements_ = {};
     if (!stage_moved_)
         return pressurePass(s);
     return [this, &s, pressures = pressurePass(s)](std::size_t begin, std::size_t end) {
@@ -321,7 +321,7 @@ std::function<void(std::size_t, std::size_t)> RateEvaluator::stagePass(const Par
         const NeighbourList::Displacements d =
             fluid_list_.moved(begin, end, s.x.data(), s.y.data(), s.lost.data());
 #pragma omp critical(sph_stage_moved)
-        stage_moved2_.add(d);
+        stage_displacements_.add(d);
     };
 }
 
@@ -336,7 +336,7 @@ void RateEvaluator::evaluate(const ParticleSet& s, Rates& out, PhaseTimes* times
         const bool moved_taken = stage_pass_done && stage_moved_;
         stage_moved_ = false; // taken once
         if (moved_taken ? fluid_list_.stale(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius,
-                                            skin, stage_moved2_)
+                                            skin, stage_displacements_)
                         : fluid_list_.stale(s.x.data(), s.y.data(), nf, s.lost.data(), lost, radius,
                                             skin)) {
             rebuildFluidList(s, lost, reorder, !moving_ && terms_.wall_pressure);

@@ -19,8 +19,8 @@ namespace sph {
 /// unwritten. A large buffer (a chunk malloc maps on its own) then keeps its pages when it
 /// moves (the kernel remaps them, no copy) and only the room a search writes is touched. A
 /// std::vector given back and taken anew, as the list's buffers were, started each grown buffer
-/// on fresh pages and wrote all of them as zeros: at 23 k particles on two threads about 0.5 ms
-/// of page faults each time a buffer grew, in one build of six.
+/// on fresh pages and wrote all of them as zeros: at 10 k fluid particles on two threads about 0.5
+/// ms of page faults each time a buffer grew, in one build of six.
 class EntryBuffer {
 public:
     EntryBuffer() = default;

@@ -154,7 +154,7 @@ private:
     std::vector<double> pressure_;
     /// stagePass's displacements so far (combined over its ranges), and whether the last
     /// stagePass() takes them.
-    NeighbourList::Displacements stage_moved2_;
+    NeighbourList::Displacements stage_displacements_;
     bool stage_moved_ = false;
     std::vector<double> scratch_; ///< shepard()'s densities before they replace rho
     /// Active boundary particles, cell = kernel support (adami or shifting; empty otherwise).
