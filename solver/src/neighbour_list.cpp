@@ -266,11 +266,16 @@ bool NeighbourList::stale(const double* x, const double* y, std::size_t n,
                           const Displacements& moved) const {
     if (!(valid_ && n == n_ && skipped == skipped_ && radius == radius_ && skin == skin_))
         return true;
+    // Every particle within skin / 2: no pair's distance can have shrunk by the skin, the
+    // absolute rule holds and so does the relative one.
     const double moved2 = moved.moved2;
     if (!(moved2 > 0.25 * skin * skin))
         return false;
     if (rule_ == Rule::Absolute)
         return true;
+    // Two particles in cells three or more apart were more than two cells (2 radius + 2 skin)
+    // apart at the build: they need displacements differing by radius + 2 skin, which two of
+    // at most half of that each cannot.
     const double far = 0.5 * (radius + 2.0 * skin);
     if (moved2 > far * far)
         return true;
@@ -374,11 +379,7 @@ NeighbourList::Displacements NeighbourList::displacements(const double* x, const
     if (rank_.empty())
         return reduceOverRanges(
             m, Displacements{},
-            [&](std::size_t begin, std::size_t end) {
-                Displacements d;
-                displacementsInOrder(begin, end, x, y, xs, ys, skip, d);
-                return d;
-            },
+            [&](std::size_t begin, std::size_t end) { return moved(begin, end, x, y, skip); },
             combined);
     return reduceOverRanges(
         m, Displacements{},

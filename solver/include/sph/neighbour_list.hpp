@@ -15,9 +15,9 @@
 
 namespace sph {
 
-/// A growable array of list entries that grows and shrinks by realloc and leaves new room
-/// unwritten. A large buffer (a chunk malloc maps on its own) then keeps its pages when it
-/// moves (the kernel remaps them, no copy) and only the room a search writes is touched. A
+/// A growable array of list entries that grows and shrinks without writing its new room. A
+/// large buffer is a mapping of its own (on Linux; elsewhere realloc's), which keeps its pages
+/// when it grows or moves (mremap: no copy), so only the room a search writes is touched. A
 /// std::vector given back and taken anew, as the list's buffers were, started each grown buffer
 /// on fresh pages and wrote all of them as zeros: at 10 k fluid particles on two threads about 0.5
 /// ms of page faults each time a buffer grew, in one build of six.
