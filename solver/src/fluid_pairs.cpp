@@ -18,16 +18,17 @@
 namespace sph {
 namespace {
 
-/// Each thread's word that it has run its rows of the pair loop's first phase (ownRows), one
-/// cache line each, made before the team.
-class FirstPhaseDone {
+/// A word per row of the pair loop that the row's first-phase task (an even row's) is done
+/// (ownRows), made before the team.
+class EvenRowsDone {
 public:
-    FirstPhaseDone() : flags_(static_cast<std::size_t>(std::max(omp_get_max_threads(), 1))) {}
-    void mark(std::size_t t) { flags_[t].done.store(true, std::memory_order_release); }
+    explicit EvenRowsDone(int rows) : flags_(static_cast<std::size_t>(std::max(rows, 0))) {}
+    void mark(int r) { flags_[static_cast<std::size_t>(r)].store(1, std::memory_order_release); }
     /// Spins, then yields its core (a team larger than the cores, or a core another process
     /// holds: the thread waited for may need this one's).
-    void waitFor(std::size_t t) const {
-        for (int spins = 0; !flags_[t].done.load(std::memory_order_acquire); ++spins) {
+    void waitFor(int r) const {
+        const std::atomic<std::uint8_t>& f = flags_[static_cast<std::size_t>(r)];
+        for (int spins = 0; f.load(std::memory_order_acquire) == 0; ++spins) {
             if (spins >= kSpins)
                 std::this_thread::yield();
 #if defined(__x86_64__) || defined(__i386__)
@@ -39,14 +40,11 @@ public:
 
 private:
     static constexpr int kSpins = 1 << 14;
-    struct alignas(64) Flag {
-        std::atomic<bool> done{false};
-    };
-    std::vector<Flag> flags_;
+    std::vector<std::atomic<std::uint8_t>> flags_;
 };
 
-/// The rows of the fluid pair loops' two phases, even rows and then odd ones (a row's pairs add
-/// to its own sums and the next row's, so no two rows of a phase touch the same sums), as
+/// The rows of the fluid pair loops' two phases, even rows and odd ones (a row's pairs add to
+/// its own sums and the next row's, so no two rows of a phase touch the same sums), as
 /// f(phase, r), thread t of nt taking its own contiguous share of each phase's rows, about
 /// equal in their cost (PairRowShares, prepared before the team; each row's time goes back to
 /// it). Contiguous shares keep a thread on about the particles forRanges gives it in the
@@ -55,41 +53,61 @@ private:
 /// particles on either core, and a cache line taken from the other core costs far more than one
 /// from the own core's cache (docs/PERFORMANCE.md, "Work sharing"). An odd row's task needs the
 /// tasks of the even rows on either side done (they made its rows' records and began their
-/// sums) and no other: a thread runs its odd rows between two even rows of its own first, then
-/// each of the others once the threads that own its even rows have marked their first phase
-/// done (`first`), so that it waits for those threads alone and only for the rows at the edges
-/// of its share, not for the whole team between the phases. Each sum still takes its terms in
-/// the same order (an odd row's after its even neighbours'). A barrier after the second phase.
-/// Which thread takes a row changes no result.
+/// sums) and no other. A thread sweeps its share as a wave: each even row, then the odd row
+/// it completes (the one beyond it, whose other even row the sweep has just run), so that a
+/// row's records and sums are still in the caches when its second task reads them (run as
+/// two sweeps, all even rows and then all odd ones, a flow of a million particles read them
+/// back from memory). Even-numbered threads sweep down and odd-numbered ones up, so that two
+/// threads next to each other start at their common boundary. The odd rows that need another
+/// thread's even row come last, each once that row is marked done (`done`): a thread waits for
+/// rows at the edges of its share alone. Each sum still takes its terms in the same order (an
+/// odd row's after its even neighbours'). A barrier after the last row. Which thread takes a
+/// row, and in which order the tasks run, changes no result.
 template <class F>
-void ownRows(PairRowShares& shares, FirstPhaseDone& first, std::size_t t, std::size_t nt, F&& f) {
+void ownRows(PairRowShares& shares, EvenRowsDone& done, std::size_t t, std::size_t nt, F&& f) {
     using Clock = std::chrono::steady_clock;
     Clock::time_point at = Clock::now();
     const auto run = [&](int phase, int r) {
         f(phase, r);
-        const Clock::time_point done = Clock::now();
-        shares.timed(r, std::chrono::duration<double>(done - at).count());
-        at = done;
+        const Clock::time_point end = Clock::now();
+        shares.timed(r, std::chrono::duration<double>(end - at).count());
+        at = end;
     };
-    const int b0 = shares.start(0, t, nt), e0 = shares.start(0, t + 1, nt);
-    for (int r = b0; r < e0; r += 2)
-        run(0, r);
-    first.mark(t);
-    // Even row e is this thread's, or no row at all.
     const int rows = shares.rows();
-    const auto own = [&](int e) { return e >= rows || (e >= b0 && e < e0); };
+    const int b0 = shares.start(0, t, nt), e0 = shares.start(0, t + 1, nt);
     const int b1 = shares.start(1, t, nt), e1 = shares.start(1, t + 1, nt);
-    for (int r = b1; r < e1; r += 2)
-        if (own(r - 1) && own(r + 1))
-            run(1, r);
+    // Even row e is this thread's, or no row at all; odd row o is in this thread's share.
+    const auto own = [&](int e) { return e >= rows || (e >= b0 && e < e0); };
+    const auto mine = [&](int o) { return o >= b1 && o < e1; };
+    const auto even = [&](int e) {
+        run(0, e);
+        done.mark(e);
+    };
+    const int top = e0 - 2 + ((e0 - b0) & 1); // the share's last even row (b0 is even)
+    if (t % 2 == 0) {
+        // Down: odd row e + 1 once e and e + 2 are done.
+        for (int e = top; e >= b0; e -= 2) {
+            even(e);
+            if (mine(e + 1) && own(e + 2))
+                run(1, e + 1);
+        }
+    } else {
+        // Up: odd row e - 1 once e - 2 and e are done, and the last row once the even row
+        // below it is.
+        for (int e = b0; e <= top; e += 2) {
+            even(e);
+            if (e >= 1 && mine(e - 1) && own(e - 2))
+                run(1, e - 1);
+        }
+        if (top >= b0 && top + 2 >= rows && mine(top + 1))
+            run(1, top + 1);
+    }
     for (int r = b1; r < e1; r += 2) {
         if (own(r - 1) && own(r + 1))
             continue;
         for (const int e : {r - 1, r + 1})
             if (!own(e))
-                for (std::size_t u = 0; u < nt; ++u)
-                    if (e >= shares.start(0, u, nt) && e < shares.start(0, u + 1, nt))
-                        first.waitFor(u);
+                done.waitFor(e);
         at = Clock::now(); // the row's time, not the wait's
         run(1, r);
     }
@@ -697,7 +715,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
     };
     // One team (its threads' waits counted by detail::team), the element-wise loops shared by
     // `omp for` and the rows by ownRows.
-    FirstPhaseDone first;
+    EvenRowsDone done(shares.rows());
     detail::team(true, [&](std::size_t t, std::size_t nt) {
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -710,7 +728,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             if constexpr (kXsph)
                 sums.xu[i] = sums.xv[i] = 0.0;
         }
-        ownRows(shares, first, t, nt, [&](int, int r) { row(r); });
+        ownRows(shares, done, t, nt, [&](int, int r) { row(r); });
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -954,9 +972,9 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     const bool all_in_order = nbrs.ranks().empty();
     // One team (its threads' waits counted by detail::team), the rows shared by ownRows and
     // the lost particles' loop by `omp for`.
-    FirstPhaseDone first;
+    EvenRowsDone done(shares.rows());
     detail::team(true, [&](std::size_t t, std::size_t nt) {
-        ownRows(shares, first, t, nt, [&](int phase, int r) {
+        ownRows(shares, done, t, nt, [&](int phase, int r) {
             const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
             const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
             if (all_in_order || storedInGridOrder(sorted, begin, end))

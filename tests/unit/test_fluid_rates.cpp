@@ -223,56 +223,83 @@ template <class Kernel> void checkAgainstDirectSums(sph::KernelType kernel, bool
             s.v[q] = speed(rng);
             s.rho[q] = 1000.0 + rho(rng);
         }
-    sph::RateEvaluator ev(cfg, s, {-0.1, -0.1, 0.3, 0.3});
     const double h = cfg.h(), skin = sph::kNeighbourSkin * h;
-    std::uniform_real_distribution<double> move(-0.2 * skin, 0.2 * skin);
-    for (int pass = 0; pass < 2; ++pass) {
-        if (pass == 1) // at most 0.29 skin from the build's positions: the list stays valid
-            for (std::size_t i = 0; i < s.n_fluid; ++i) {
-                s.x[i] += move(rng);
-                s.y[i] += move(rng);
+    // Three domains: one with empty rows of cells above and below the fluid, and two whose top
+    // row of cells holds particles, one with an even and one with an odd count of rows (the
+    // pair loop's last row then of either phase).
+    const sph::Bounds roomy{-0.1, -0.1, 0.3, 0.3};
+    double cell = 0; // the list's cells, as its first build makes them
+    {
+        sph::RateEvaluator probe(cfg, s, roomy);
+        sph::Rates unused;
+        probe.evaluate(s, unused);
+        cell = 1.0 / probe.fluidNeighbours().grid().geometry().inv_cell;
+    }
+    const double top = *std::max_element(s.y.begin(), s.y.end()) + 0.25 * cell;
+    for (const int top_rows : {0, 6, 7}) {
+        const sph::Bounds box =
+            top_rows == 0 ? roomy
+                          : sph::Bounds{-0.1, top - (double(top_rows) - 0.5) * cell, 0.3, top};
+        sph::RateEvaluator ev(cfg, s, box);
+        const std::vector<double> x0 = s.x, y0 = s.y;
+        std::uniform_real_distribution<double> move(-0.2 * skin, 0.2 * skin);
+        for (int pass = 0; pass < 2; ++pass) {
+            if (pass == 1) // at most 0.29 skin from the build's positions: the list stays valid
+                for (std::size_t i = 0; i < s.n_fluid; ++i) {
+                    s.x[i] += move(rng);
+                    s.y[i] += move(rng);
+                }
+            sph::Rates r;
+            ev.evaluate(s, r);
+            ASSERT_EQ(ev.fluidNeighbours().builds(), 1u) << "the list was rebuilt on pass " << pass;
+            if (top_rows != 0) {
+                const sph::NeighbourGrid& grid = ev.fluidNeighbours().grid();
+                ASSERT_EQ(grid.rows(), top_rows);
+                ASSERT_GT(grid.rowBegin(top_rows), grid.rowBegin(top_rows - 1))
+                    << "the top row is empty";
             }
-        sph::Rates r;
-        ev.evaluate(s, r);
-        ASSERT_EQ(ev.fluidNeighbours().builds(), 1u) << "the list was rebuilt on pass " << pass;
-        // The lists hold pairs beyond the support, which the sums must leave out.
-        std::size_t beyond = 0;
-        for (std::size_t i = 0; i < s.n_fluid; ++i)
-            ev.fluidNeighbours().full().forEach(i, [&](std::size_t j) {
-                beyond += std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]) >= 2.0 * h;
-            });
-        ASSERT_GT(beyond, 100u);
-        const Direct d = directSums<Kernel>(s, cfg);
-        expectClose(r.ax, d.ax, "ax");
-        expectClose(r.ay, d.ay, "ay");
-        expectClose(r.drho, d.drho, "drho");
-        Direct bound(0);
-        const Direct l = listOrderSums<Kernel>(s, cfg, ev.fluidNeighbours(), bound);
-        expectWithinRounding(r.ax, l.ax, bound.ax, "ax");
-        expectWithinRounding(r.ay, l.ay, bound.ay, "ay");
-        expectWithinRounding(r.drho, l.drho, bound.drho, "drho");
-        if (all_terms) {
-            expectClose(r.de, d.de, "de");
-            expectClose(r.xu, d.xu, "xu");
-            expectClose(r.xv, d.xv, "xv");
-            expectWithinRounding(r.de, l.de, bound.de, "de");
-            expectWithinRounding(r.xu, l.xu, bound.xu, "xu");
-            expectWithinRounding(r.xv, l.xv, bound.xv, "xv");
+            // The lists hold pairs beyond the support, which the sums must leave out.
+            std::size_t beyond = 0;
+            for (std::size_t i = 0; i < s.n_fluid; ++i)
+                ev.fluidNeighbours().full().forEach(i, [&](std::size_t j) {
+                    beyond += std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]) >= 2.0 * h;
+                });
+            ASSERT_GT(beyond, 100u);
+            const Direct d = directSums<Kernel>(s, cfg);
+            expectClose(r.ax, d.ax, "ax");
+            expectClose(r.ay, d.ay, "ay");
+            expectClose(r.drho, d.drho, "drho");
+            Direct bound(0);
+            const Direct l = listOrderSums<Kernel>(s, cfg, ev.fluidNeighbours(), bound);
+            expectWithinRounding(r.ax, l.ax, bound.ax, "ax");
+            expectWithinRounding(r.ay, l.ay, bound.ay, "ay");
+            expectWithinRounding(r.drho, l.drho, bound.drho, "drho");
+            if (all_terms) {
+                expectClose(r.de, d.de, "de");
+                expectClose(r.xu, d.xu, "xu");
+                expectClose(r.xv, d.xv, "xv");
+                expectWithinRounding(r.de, l.de, bound.de, "de");
+                expectWithinRounding(r.xu, l.xu, bound.xu, "xu");
+                expectWithinRounding(r.xv, l.xv, bound.xv, "xv");
+            }
+            // The same bits on 1 to 4 threads (3: rows handed out unevenly; the even-numbered
+            // threads sweep their rows down, the odd-numbered ones up).
+            const int threads = omp_get_max_threads();
+            for (const int t : {1, 2, 3, 4}) {
+                omp_set_num_threads(t);
+                sph::Rates rt;
+                ev.evaluate(s, rt);
+                expectBitwise(rt.ax, r.ax, "ax");
+                expectBitwise(rt.ay, r.ay, "ay");
+                expectBitwise(rt.drho, r.drho, "drho");
+                expectBitwise(rt.de, r.de, "de");
+                expectBitwise(rt.xu, r.xu, "xu");
+                expectBitwise(rt.xv, r.xv, "xv");
+            }
+            omp_set_num_threads(threads);
         }
-        // The same bits on 1 and on 3 threads (3: rows handed out unevenly).
-        const int threads = omp_get_max_threads();
-        for (const int t : {1, 3}) {
-            omp_set_num_threads(t);
-            sph::Rates rt;
-            ev.evaluate(s, rt);
-            expectBitwise(rt.ax, r.ax, "ax");
-            expectBitwise(rt.ay, r.ay, "ay");
-            expectBitwise(rt.drho, r.drho, "drho");
-            expectBitwise(rt.de, r.de, "de");
-            expectBitwise(rt.xu, r.xu, "xu");
-            expectBitwise(rt.xv, r.xv, "xv");
-        }
-        omp_set_num_threads(threads);
+        s.x = x0; // the next domain starts from the lattice again
+        s.y = y0;
     }
 }
 
