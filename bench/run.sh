@@ -5,7 +5,8 @@
 #      each phase's share and the list builds per step; then the same flow at scale
 #      (BM_RealRunRefined: the state at dx = 0.0025 carried onto the lattices of 170 k and 1 M
 #      particles, each in a process of its own so that its peak memory is its own) and a moving
-#      wall's real run (BM_RealRunWavemaker: the piston wave-maker from t = 2 s);
+#      wall's real run (BM_RealRunWavemaker: the piston wave-maker from t = 2 s), and the growth of
+#      the cost per particle-step from 12 k (dx = 0.005) to 1 M particles on each thread count;
 #   2. the whole default dam break at dx = 0.005 m as `sphmovie run` runs it (figure, movie, VTK,
 #      the thread governor on): the solver's throughput, the wall time and the steps each team
 #      size took, from its run.json;
@@ -97,6 +98,18 @@ for name, rows in (("dam break", shown(real["benchmarks"])), ("dam break, refine
         print(f"| {name} | {dx:g} | {a['threads']} | {b['particles']:.0f} | {b['real_time']:.3g} | "
               f"{b['real_time'] * 1e6 / b['particles']:.0f} | {b['cpu_time'] * 1e6 / b['particles']:.0f} | "
               f"{b['builds/step']:.3g} | {b['share_fluid_forces']:.0%} | {b['share_neighbours']:.0%} | {peak} |")
+print()
+# The scale target (docs/PERFORMANCE.md, "The real run at scale"): the cost per particle-step at 1 M
+# against 12 k (dx = 0.005) grows by at
+# most 10 %, for each thread count both points ran on.
+small = {args(b)["threads"]: b for b in shown(real["benchmarks"]) if args(b).get("dx_um") == "5000"}
+large = {args(b)["threads"]: b for b in shown(scale) if args(b).get("k") == "5"}
+for threads in sorted(set(small) & set(large), key=int):
+    ns_small = small[threads]["real_time"] * 1e6 / small[threads]["particles"]
+    ns_large = large[threads]["real_time"] * 1e6 / large[threads]["particles"]
+    print(f"Scale on {threads} thread{'s' if threads != '1' else ''}: {ns_small:.1f} ns a particle-step at "
+          f"{small[threads]['particles']:.0f} particles, {ns_large:.1f} at {large[threads]['particles']:.0f}: "
+          f"{ns_large / ns_small - 1:+.0%} (the target: at most +10 %)")
 print()
 n = run["n_fluid"] + run["n_boundary"]
 solver = sum(run["solver_seconds"].values())
