@@ -13,8 +13,6 @@
 #include <type_traits>
 #include <vector>
 
-#include <omp.h>
-
 namespace sph {
 namespace {
 
