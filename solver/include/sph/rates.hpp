@@ -165,6 +165,9 @@ private:
 
     /// Fluid particle storage index -> id (see ids()).
     std::vector<std::uint32_t> ids_;
+    /// rebuildFluidList's new ids, made in this buffer and swapped into ids_ (the old ids'
+    /// buffer then serves the next build).
+    std::vector<std::uint32_t> next_ids_;
     /// The fluid list built again for the current positions (`lost` particles lost), the fluid
     /// particles of `s` and the evaluator's per-particle arrays first renumbered into the grid
     /// order of that build (with `reorder`, evaluate's), and, `with_wall_pairs`, the wall pairs
