@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -65,8 +67,8 @@ template <class F>
 void ownRows(PairRowShares& shares, EvenRowsDone& done, std::size_t t, std::size_t nt, F&& f) {
     using Clock = std::chrono::steady_clock;
     Clock::time_point at = Clock::now();
-    const auto run = [&](int phase, int r) {
-        f(phase, r);
+    const auto run = [&](int phase, int r, bool edge = false) {
+        f(phase, r, edge);
         const Clock::time_point end = Clock::now();
         shares.timed(r, std::chrono::duration<double>(end - at).count());
         at = end;
@@ -107,7 +109,7 @@ void ownRows(PairRowShares& shares, EvenRowsDone& done, std::size_t t, std::size
             if (!own(e))
                 done.waitFor(e);
         at = Clock::now(); // the row's time, not the wait's
-        run(1, r);
+        run(1, r, true);
     }
 #pragma omp barrier
 }
@@ -274,13 +276,61 @@ __attribute__((target("avx2"))) inline __m256d gradientFactor4(__m256d r, __m256
     return _mm256_and_pd(_mm256_cmp_pd(r, zero, _CMP_GT_OQ), f); // r > 0 ? f : 0
 }
 
-/// A particle's values that its neighbours' pair terms read, in one cache line (a record per
-/// particle in the grid's order): two vector loads instead of seven gathers. `diff` holds the
-/// particle's diffusion sum from the first phase of the rows to the second (the pair terms do
-/// not read it).
+/// A particle's values that its neighbours' pair terms read, in one cache line: two vector
+/// loads instead of seven gathers.
 struct alignas(64) PairRecord {
-    double x, y, u, v, rho, inv_rho, p_over_rho2, diff;
+    double x, y, u, v, rho, inv_rho, p_over_rho2, unused;
 };
+
+/// A thread's records of the particles of its rows, in a ring: the record of the particle at
+/// place q (its place in the grid's order) in slot q mod C, C a power of two that holds the
+/// particles of any three consecutive rows of cells (the row before a task's two rows and those
+/// two), and S slots after the ring (S: the most particles of two consecutive rows), where the
+/// slots from the ring's start go again when a task's two rows cross the ring's end: a task's
+/// records are consecutive slots from slot begin mod C on, read as the sums are,
+/// rec[q - begin]. A thread's sweep of its rows (ownRows) makes a row's records in its first
+/// task and reads them in its second before the ring comes round to them: they stay in the
+/// caches (one array of the records of a million particles, 64 B a particle, would be written
+/// back to memory and read from there again at every evaluation). A task whose rows another
+/// thread's sweep made (the odd rows at the edges of a thread's share) makes their records
+/// again in a scratch of its own.
+class RecordRing {
+public:
+    /// Sized for `grid`'s rows (allocating only when it grows).
+    void prepare(const NeighbourGrid& grid) {
+        const int rows = grid.rows();
+        std::uint32_t three = 1, two = 1;
+        for (int r = 0; r < rows; ++r) {
+            const std::uint32_t b = grid.rowBegin(r);
+            three = std::max(three, grid.rowBegin(std::min(r + 3, rows)) - b);
+            two = std::max(two, grid.rowBegin(std::min(r + 2, rows)) - b);
+        }
+        mask_ = std::bit_ceil(three) - 1;
+        if (slots_.size() < mask_ + 1 + two)
+            slots_.resize(mask_ + 1 + two);
+    }
+    /// Where the records of places begin .. begin + S - 1 are.
+    PairRecord* at(std::uint32_t begin) { return slots_.data() + (begin & mask_); }
+    /// The records of places [begin, end) have been written at at(begin): those past the ring's
+    /// end copied into its start.
+    void written(std::uint32_t begin, std::uint32_t end) {
+        const std::size_t c = mask_ + 1, p1 = (begin & mask_) + (end - begin);
+        if (p1 > c)
+            std::copy(slots_.data() + c, slots_.data() + p1, slots_.data());
+    }
+    /// The records of places [begin, end), written by earlier tasks, to be read from at(begin):
+    /// those past the ring's end copied there from its start.
+    void toRead(std::uint32_t begin, std::uint32_t end) {
+        const std::size_t c = mask_ + 1, p1 = (begin & mask_) + (end - begin);
+        if (p1 > c)
+            std::copy(slots_.data(), slots_.data() + (p1 - c), slots_.data() + c);
+    }
+
+private:
+    std::vector<PairRecord> slots_;
+    std::uint32_t mask_ = 0;
+};
+
 /// A particle's pair sums: momentum (ax, ay), continuity, diffusion.
 struct alignas(32) RecordSums {
     double ax, ay, div, diff;
@@ -377,11 +427,13 @@ pairStep4(const PairConstants4& c, Centre4& ci, const std::uint32_t* j, std::siz
     const std::uint32_t q2 = kFull || lanes > 2 ? places.at(j[2]) : q0;
     const std::uint32_t q3 = kFull || lanes > 3 ? places.at(j[3]) : q0;
     __m256d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j, unused;
-    transpose4(_mm256_load_pd(&rec[q0].x), _mm256_load_pd(&rec[q1].x), _mm256_load_pd(&rec[q2].x),
-               _mm256_load_pd(&rec[q3].x), x_j, y_j, u_j, v_j);
-    transpose4(_mm256_load_pd(&rec[q0].rho), _mm256_load_pd(&rec[q1].rho),
-               _mm256_load_pd(&rec[q2].rho), _mm256_load_pd(&rec[q3].rho), rho_j, inv_rho_j, p_j,
-               unused);
+    const std::uint32_t base = places.base;
+    const PairRecord &rec0 = rec[q0 - base], &rec1 = rec[q1 - base], &rec2 = rec[q2 - base],
+                     &rec3 = rec[q3 - base];
+    transpose4(_mm256_load_pd(&rec0.x), _mm256_load_pd(&rec1.x), _mm256_load_pd(&rec2.x),
+               _mm256_load_pd(&rec3.x), x_j, y_j, u_j, v_j);
+    transpose4(_mm256_load_pd(&rec0.rho), _mm256_load_pd(&rec1.rho), _mm256_load_pd(&rec2.rho),
+               _mm256_load_pd(&rec3.rho), rho_j, inv_rho_j, p_j, unused);
     const __m256d dx = _mm256_sub_pd(ci.xi, x_j);
     const __m256d dy = _mm256_sub_pd(ci.yi, y_j);
     const __m256d r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
@@ -429,7 +481,6 @@ pairStep4(const PairConstants4& c, Centre4& ci, const std::uint32_t* j, std::siz
     // j's terms from i, neighbour by neighbour.
     __m256d s0, s1, s2, s3;
     transpose4(b_ax, b_ay, b_div, b_diff, s0, s1, s2, s3);
-    const std::uint32_t base = places.base;
     addTo(acc[q0 - base], s0);
     addTo(kFull || lanes > 1 ? acc[q1 - base] : *sink, s1);
     addTo(kFull || lanes > 2 ? acc[q2 - base] : *sink, s2);
@@ -464,7 +515,7 @@ fluidRowAvx2(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* so
     RecordSums sink{}; // where the padding's lanes add their terms
     for (std::uint32_t k = k_begin; k < k_end; ++k) {
         const std::size_t i = kIdentity ? k : sorted[k];
-        Centre4 ci = centre4(rec[k]);
+        Centre4 ci = centre4(rec[k - places.base]);
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
         std::size_t e = 0;
@@ -547,7 +598,7 @@ pairStep8(const PairConstants8& c, const Centre8& i8, Centre4& ci, const std::ui
     __m512d r[8];
     for (int l = 0; l < 8; ++l) {
         q[l] = kFull || l < 5 || static_cast<std::size_t>(l) < lanes ? places.at(j[l]) : q[0];
-        r[l] = _mm512_load_pd(&rec[q[l]].x);
+        r[l] = _mm512_load_pd(&rec[q[l] - places.base].x);
     }
     __m512d x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j;
     simd::transpose8(r, x_j, y_j, u_j, v_j, rho_j, inv_rho_j, p_j);
@@ -631,7 +682,7 @@ fluidRowAvx512(std::uint32_t k_begin, std::uint32_t k_end, const std::uint32_t* 
         const std::size_t i = kIdentity ? k : sorted[k];
         // i's values broadcast once to eight lanes, whose low halves the four-pair step at the
         // list's end takes.
-        const Centre8 i8 = centre8(rec[k]);
+        const Centre8 i8 = centre8(rec[k - places.base]);
         Centre4 ci = centre4(i8);
         const std::uint32_t* list = nbrs.list(i);
         const std::size_t count = nbrs.count(i);
@@ -726,7 +777,7 @@ void fluidInteractions(const ParticleSet& s, const SolverConfig& cfg, const Kern
             if constexpr (kXsph)
                 sums.xu[i] = sums.xv[i] = 0.0;
         }
-        ownRows(shares, done, t, nt, [&](int, int r) { row(r); });
+        ownRows(shares, done, t, nt, [&](int, int r, bool) { row(r); });
 #pragma omp for schedule(static)
         for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
             const auto i = static_cast<std::size_t>(ii);
@@ -802,29 +853,29 @@ template <bool kIdentity> struct RowPasses {
                            _mm256_div_pd(_mm256_loadu_pd(pressure + k), _mm256_mul_pd(r, r)), zero,
                            c[4], c[5], c[6], c[7]);
                 for (int l = 0; l < 4; ++l) {
-                    _mm256_store_pd(&rec[k + l].x, c[l]);
-                    _mm256_store_pd(&rec[k + l].rho, c[4 + l]);
+                    _mm256_store_pd(&rec[k + l - begin].x, c[l]);
+                    _mm256_store_pd(&rec[k + l - begin].rho, c[4 + l]);
                 }
             }
         }
         for (; k < end; ++k) {
             const std::size_t i = particle(k);
-            rec[k] = {x[i],
-                      y[i],
-                      u[i],
-                      v[i],
-                      rho[i],
-                      1.0 / rho[i],
-                      pressureOverDensity2(pressure[i], rho[i]),
-                      0.0};
+            rec[k - begin] = {x[i],
+                              y[i],
+                              u[i],
+                              v[i],
+                              rho[i],
+                              1.0 / rho[i],
+                              pressureOverDensity2(pressure[i], rho[i]),
+                              0.0};
         }
     }
 
-    /// The sums into the rates' ax, ay, drho and the records' diff, kept there between the
+    /// The sums into the rates' ax, ay, drho and `diff` (by place), kept there between the
     /// phases.
     __attribute__((target("avx2"))) void keep(const RecordSums* sums, double* __restrict ax,
                                               double* __restrict ay, double* __restrict drho,
-                                              PairRecord* rec) const {
+                                              double* __restrict diff) const {
         std::uint32_t k = begin;
         if constexpr (kIdentity) {
             for (; k + 4 <= end; k += 4) {
@@ -835,8 +886,7 @@ template <bool kIdentity> struct RowPasses {
                 _mm256_storeu_pd(ax + k, c0);
                 _mm256_storeu_pd(ay + k, c1);
                 _mm256_storeu_pd(drho + k, c2);
-                for (int l = 0; l < 4; ++l)
-                    rec[k + l].diff = a[l].diff;
+                _mm256_storeu_pd(diff + k, c3);
             }
         }
         for (; k < end; ++k) {
@@ -845,23 +895,21 @@ template <bool kIdentity> struct RowPasses {
             ax[i] = a.ax;
             ay[i] = a.ay;
             drho[i] = a.div;
-            rec[k].diff = a.diff;
+            diff[k] = a.diff;
         }
     }
 
     /// keep()'s values back into the sums.
     __attribute__((target("avx2"))) void takeBack(RecordSums* sums, const double* ax,
                                                   const double* ay, const double* drho,
-                                                  const PairRecord* rec) const {
+                                                  const double* diff) const {
         std::uint32_t k = begin;
         if constexpr (kIdentity) {
             for (; k + 4 <= end; k += 4) {
                 RecordSums* a = sums + (k - begin);
                 __m256d c0, c1, c2, c3;
-                transpose4(
-                    _mm256_loadu_pd(ax + k), _mm256_loadu_pd(ay + k), _mm256_loadu_pd(drho + k),
-                    _mm256_setr_pd(rec[k].diff, rec[k + 1].diff, rec[k + 2].diff, rec[k + 3].diff),
-                    c0, c1, c2, c3);
+                transpose4(_mm256_loadu_pd(ax + k), _mm256_loadu_pd(ay + k),
+                           _mm256_loadu_pd(drho + k), _mm256_loadu_pd(diff + k), c0, c1, c2, c3);
                 _mm256_store_pd(&a[0].ax, c0);
                 _mm256_store_pd(&a[1].ax, c1);
                 _mm256_store_pd(&a[2].ax, c2);
@@ -870,7 +918,7 @@ template <bool kIdentity> struct RowPasses {
         }
         for (; k < end; ++k) {
             const std::size_t i = particle(k);
-            sums[k - begin] = {ax[i], ay[i], drho[i], rec[k].diff};
+            sums[k - begin] = {ax[i], ay[i], drho[i], diff[k]};
         }
     }
 
@@ -889,8 +937,8 @@ template <bool kIdentity> struct RowPasses {
                 __m256d sx, sy, sdiv, sdiff;
                 transpose4(_mm256_load_pd(&a[0].ax), _mm256_load_pd(&a[1].ax),
                            _mm256_load_pd(&a[2].ax), _mm256_load_pd(&a[3].ax), sx, sy, sdiv, sdiff);
-                const __m256d rho =
-                    _mm256_setr_pd(rec[k].rho, rec[k + 1].rho, rec[k + 2].rho, rec[k + 3].rho);
+                const __m256d rho = _mm256_setr_pd(rec[k - begin].rho, rec[k + 1 - begin].rho,
+                                                   rec[k + 2 - begin].rho, rec[k + 3 - begin].rho);
                 _mm256_storeu_pd(ax + k, _mm256_add_pd(_mm256_mul_pd(m4, sx), zero));
                 _mm256_storeu_pd(ay + k,
                                  _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(m4, sy), g4), zero));
@@ -902,26 +950,36 @@ template <bool kIdentity> struct RowPasses {
         }
         for (; k < end; ++k) {
             const RecordSums& a = sums[k - begin];
-            writeFlowRates<kDiffusion>(ax, ay, drho, particle(k), m, gravity, rec[k].rho,
+            writeFlowRates<kDiffusion>(ax, ay, drho, particle(k), m, gravity, rec[k - begin].rho,
                                        diffusion_coef, a.ax, a.ay, a.div, a.diff);
         }
     }
 };
+
+/// From how many particles in the grid the pair loop's records live in rings (RecordRing), 4 MB
+/// of records: below, one array of them stays in the caches and serves the edge tasks as it is
+/// (the dam break at dx = 0.005, 12 k particles, is 3 % faster on two threads that way; 45 k the
+/// same either way); above, the rings are faster (170 k 3-5 %, 1 M 6 %; docs/PERFORMANCE.md).
+inline constexpr std::size_t kRingMinParticles = 65536;
+/// kRingMinParticles unless chooseRecordRings has set another.
+std::size_t g_ring_min_particles = kRingMinParticles;
 
 /// The default terms' pair sums of every fluid particle on a CPU with AVX2 (fluidInteractions
 /// for the others), in fluidInteractions' two phases of rows (fluidRowAvx512 when `kAvx512`,
 /// else fluidRowAvx2), each particle's sum taking its terms in the same order. A row's pairs
 /// read the records of its own particles and the next row's and add to their sums only, so a
 /// row's task works on those two rows alone: in the first phase (even rows) it makes their
-/// records, sums from zero into a scratch of the two rows (the thread's own) and keeps the sums
-/// in the rates' ax, ay and drho and the records' diff; in the second (odd rows) it takes them
-/// back, adds its row's pairs and writes the two rows' rates, their sums then final (row 0,
-/// which no odd row adds to, gets its rates in the first phase). Lost particles (in no row) get
-/// zero rates. `rec`: scratch.
+/// records (in `whole`, or from kRingMinParticles particles on in its thread's RecordRing),
+/// sums from zero into a scratch of the two rows (the thread's own) and keeps the sums in the
+/// rates' ax, ay and drho and in `kept_diff`; in the second (odd rows) it takes them back, adds
+/// its row's pairs and writes the two rows' rates, their sums then final (row 0, which no odd
+/// row adds to, gets its rates in the first phase). Lost particles (in no row) get zero rates.
+/// `whole`, `kept_diff`: scratch.
 template <class Kernel, bool kViscosity, bool kDiffusion, bool kAvx512>
 void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, const Kernel& kernel,
                               const NeighbourList& nbrs, const std::vector<double>& pressure,
-                              std::vector<PairRecord>& rec, PairRowShares& shares, Rates& out) {
+                              std::vector<PairRecord>& whole, std::vector<double>& kept_diff,
+                              PairRowShares& shares, Rates& out) {
     const PhysicsParams& ph = cfg.physics;
     const double m = cfg.mass();
     const double diffusion_coef = ph.delta * cfg.h() * ph.c0;
@@ -930,24 +988,43 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     const std::uint32_t* rank = nbrs.ranks().data();
     const auto m_grid = static_cast<std::ptrdiff_t>(grid.sorted().size());
     const auto n = static_cast<std::ptrdiff_t>(s.n_fluid);
-    rec.resize(grid.sorted().size());
-    PairRecord* const records = rec.data();
+    kept_diff.resize(grid.sorted().size());
+    double* const diff = kept_diff.data();
     const int rows = grid.rows();
     thread_local std::vector<RecordSums> scratch;
+    // The records of a small flow in one array of the team's, by place (each evaluation writes
+    // them where the last one did, in the caches of the core that reads them); of a large one
+    // in each thread's ring, and its edge tasks' rows' in a scratch.
+    const bool in_rings = grid.sorted().size() >= g_ring_min_particles;
+    if (!in_rings)
+        whole.resize(grid.sorted().size());
+    thread_local RecordRing ring;
+    thread_local std::vector<PairRecord> edge_records;
     // Row r's task in `phase` on places [begin, end) (rows r and r + 1; r's end at `mid`),
-    // kIdentity when those places hold the particles of the same indices.
-    const auto task = [&]<bool kIdentity>(int phase, int r, std::uint32_t begin, std::uint32_t mid,
-                                          std::uint32_t end) {
+    // kIdentity when those places hold the particles of the same indices; `edge`: an odd row's
+    // task whose rows' records another thread's sweep may have made.
+    const auto task = [&]<bool kIdentity>(int phase, int r, bool edge, std::uint32_t begin,
+                                          std::uint32_t mid, std::uint32_t end) {
         if (scratch.size() < end - begin)
             scratch.resize(end - begin);
         RecordSums* sums = scratch.data();
+        const bool own_edge = edge && in_rings;
+        if (own_edge && edge_records.size() < end - begin)
+            edge_records.resize(end - begin);
+        PairRecord* const records = !in_rings  ? whole.data() + begin
+                                    : own_edge ? edge_records.data()
+                                               : ring.at(begin);
         const RowPasses<kIdentity> all{sorted, begin, end};
-        if (phase == 0) {
+        if (phase == 0 || own_edge)
             all.records(s, pressure.data(), records);
+        if (in_rings && phase == 0)
+            ring.written(begin, end);
+        else if (in_rings && !edge)
+            ring.toRead(begin, end);
+        if (phase == 0)
             std::fill(sums, sums + (end - begin), RecordSums{});
-        } else {
-            all.takeBack(sums, out.ax.data(), out.ay.data(), out.drho.data(), records);
-        }
+        else
+            all.takeBack(sums, out.ax.data(), out.ay.data(), out.drho.data(), diff);
         const Places<kIdentity> places{rank, begin};
         if constexpr (kAvx512)
             fluidRowAvx512<Kernel, kViscosity, kDiffusion, kIdentity>(
@@ -962,8 +1039,7 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
         done.template rates<kDiffusion>(sums, records, m, ph.gravity, diffusion_coef, out.ax.data(),
                                         out.ay.data(), out.drho.data());
         const RowPasses<kIdentity> kept{sorted, final_end, end};
-        kept.keep(sums + (final_end - begin), out.ax.data(), out.ay.data(), out.drho.data(),
-                  records);
+        kept.keep(sums + (final_end - begin), out.ax.data(), out.ay.data(), out.drho.data(), diff);
     };
     // Particles renumbered into the list's grid order (sorted()[k] = k throughout): every row
     // is, with no need to look.
@@ -972,13 +1048,15 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     // the lost particles' loop by `omp for`.
     EvenRowsDone done(shares.rows());
     detail::team(true, [&](std::size_t t, std::size_t nt) {
-        ownRows(shares, done, t, nt, [&](int phase, int r) {
+        if (in_rings)
+            ring.prepare(grid);
+        ownRows(shares, done, t, nt, [&](int phase, int r, bool edge) {
             const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
             const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
             if (all_in_order || storedInGridOrder(sorted, begin, end))
-                task.template operator()<true>(phase, r, begin, mid, end);
+                task.template operator()<true>(phase, r, edge, begin, mid, end);
             else
-                task.template operator()<false>(phase, r, begin, mid, end);
+                task.template operator()<false>(phase, r, edge, begin, mid, end);
         });
         if (m_grid < n) {
 #pragma omp for schedule(static)
@@ -1011,10 +1089,11 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
     const Kernel k(cfg.h());
     // Scratch of the calling thread, kept from one call to the next: the portable loop's
     // diffusion sums, P/rho^2 and 1/rho (made only where that loop runs), and the AVX2 loops'
-    // records (their sums live in a scratch of two rows of cells per thread).
+    // records of a small flow and diffusion sums between their two phases (their other sums,
+    // and a large flow's records, live in scratch of each thread).
     thread_local std::vector<double> diff, p_over_rho2, inv_rho;
 #ifdef SPH_X86_SIMD
-    thread_local std::vector<PairRecord> rec;
+    thread_local std::vector<PairRecord> records;
 #endif
     // One instantiation per combination: each switched-off term is compiled out.
     withFlags(
@@ -1022,13 +1101,13 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
 #ifdef SPH_X86_SIMD
             if constexpr (!E && !X) {
                 if (g_pair_loop == PairLoop::Avx512) {
-                    fluidInteractionsRecords<Kernel, V, D, true>(s, cfg, k, nbrs, pressure, rec,
-                                                                 shares, out);
+                    fluidInteractionsRecords<Kernel, V, D, true>(s, cfg, k, nbrs, pressure, records,
+                                                                 diff, shares, out);
                     return;
                 }
                 if (g_pair_loop == PairLoop::Avx2) {
-                    fluidInteractionsRecords<Kernel, V, D, false>(s, cfg, k, nbrs, pressure, rec,
-                                                                  shares, out);
+                    fluidInteractionsRecords<Kernel, V, D, false>(s, cfg, k, nbrs, pressure,
+                                                                  records, diff, shares, out);
                     return;
                 }
             }
@@ -1051,6 +1130,10 @@ void dispatchFluid(const ParticleSet& s, const SolverConfig& cfg, const ActiveTe
 
 PairLoop pairLoop() {
     return g_pair_loop;
+}
+
+void chooseRecordRings(std::optional<std::size_t> min_particles) {
+    g_ring_min_particles = min_particles.value_or(kRingMinParticles);
 }
 
 bool choosePairLoop(std::optional<PairLoop> loop) {

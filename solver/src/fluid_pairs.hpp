@@ -41,5 +41,9 @@ PairLoop pairLoop();
 /// widest again). False, and nothing changed, when the build or the CPU cannot run it. Not to
 /// be called while rates are evaluated.
 bool choosePairLoop(std::optional<PairLoop> loop);
+/// For tests and benchmarks: the AVX2 and AVX-512 loops keep their records in a ring of each
+/// thread's from `min_particles` particles in the list's grid on (std::nullopt: the default,
+/// 65 536), below that in one array. Not to be called while rates are evaluated.
+void chooseRecordRings(std::optional<std::size_t> min_particles);
 
 } // namespace sph

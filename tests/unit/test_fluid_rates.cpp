@@ -20,6 +20,7 @@
 //   term is of the order of M / n: it fails when the loop leaves out or repeats a pair, adds
 //   j's term with the wrong sign or to the wrong particle, or drops a term at a lane or list end.
 // - threads: 1 and 3 threads give the same bits (the loop's row phases fix every sum's order).
+#include "fluid_pairs.hpp"
 #include "sph/case_settings.hpp"
 #include "sph/kernel.hpp"
 #include "sph/physics.hpp"
@@ -31,6 +32,7 @@
 #include <cstdint>
 #include <limits>
 #include <omp.h>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -283,20 +285,31 @@ template <class Kernel> void checkAgainstDirectSums(sph::KernelType kernel, bool
                 expectWithinRounding(r.xv, l.xv, bound.xv, "xv");
             }
             // The same bits on 1 to 4 threads (3: rows handed out unevenly; the even-numbered
-            // threads sweep their rows down, the odd-numbered ones up).
+            // threads sweep their rows down, the odd-numbered ones up), with the intrinsics
+            // loops' records in one array and in each thread's ring (the ring then a few rows
+            // of these few particles, whose tasks often cross its end).
             const int threads = omp_get_max_threads();
-            for (const int t : {1, 2, 3, 4}) {
-                omp_set_num_threads(t);
-                sph::Rates rt;
-                ev.evaluate(s, rt);
-                expectBitwise(rt.ax, r.ax, "ax");
-                expectBitwise(rt.ay, r.ay, "ay");
-                expectBitwise(rt.drho, r.drho, "drho");
-                expectBitwise(rt.de, r.de, "de");
-                expectBitwise(rt.xu, r.xu, "xu");
-                expectBitwise(rt.xv, r.xv, "xv");
+            struct DefaultsAfter { // however the test ends
+                int threads;
+                ~DefaultsAfter() {
+                    sph::chooseRecordRings(std::nullopt);
+                    omp_set_num_threads(threads);
+                }
+            } restore{threads};
+            for (const bool rings : {false, true}) {
+                sph::chooseRecordRings(rings ? std::optional<std::size_t>(0) : std::nullopt);
+                for (const int t : {1, 2, 3, 4}) {
+                    omp_set_num_threads(t);
+                    sph::Rates rt;
+                    ev.evaluate(s, rt);
+                    expectBitwise(rt.ax, r.ax, "ax");
+                    expectBitwise(rt.ay, r.ay, "ay");
+                    expectBitwise(rt.drho, r.drho, "drho");
+                    expectBitwise(rt.de, r.de, "de");
+                    expectBitwise(rt.xu, r.xu, "xu");
+                    expectBitwise(rt.xv, r.xv, "xv");
+                }
             }
-            omp_set_num_threads(threads);
         }
         s.x = x0; // the next domain starts from the lattice again
         s.y = y0;

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 namespace {
 
@@ -227,6 +228,64 @@ TEST(PairLoops, SameBitsStoredInGridOrder) {
     for (std::vector<double>* v : {&swapped.x, &swapped.y, &swapped.u, &swapped.v, &swapped.rho})
         std::swap((*v)[a], (*v)[b]);
     compareLoops(swapped, cfg, dam.domain, swapped.x, swapped.y, "two particles swapped");
+}
+
+TEST(PairLoops, SameBitsWithRecordsInRings) {
+    // The intrinsics loops' records in each thread's ring (chooseRecordRings; a flow from
+    // 65 536 particles on runs so) and in one array, on 1 to 4 threads, against the portable
+    // loop: the dam break stored in its grid order (as a Simulation stores it) and moved
+    // without a rebuild. Its 33 rows of cells give each thread's ring several turns, and the odd
+    // rows at the edges of each thread's share make their records again.
+    if (!canRun(sph::PairLoop::Avx2))
+        GTEST_SKIP() << "this CPU has no AVX2: the portable loop alone runs";
+    const DamBreakState& dam = damBreakAt02();
+    sph::ParticleSet s = dam.particles;
+    const std::size_t n = s.n_fluid;
+    const sph::SolverConfig& cfg = dam.config;
+    const double h = cfg.h(), radius = 2.0 * h, skin = sph::kNeighbourSkin * h;
+    struct DefaultsAfter { // however the test ends
+        int threads = omp_get_max_threads();
+        ~DefaultsAfter() {
+            sph::chooseRecordRings(std::nullopt);
+            sph::choosePairLoop(std::nullopt);
+            omp_set_num_threads(threads);
+        }
+    } restore;
+    sph::NeighbourList list;
+    std::vector<std::uint32_t> order;
+    list.gridOrder(s.x.data(), s.y.data(), n, s.lost.data(), radius, skin, dam.domain, nullptr,
+                   order);
+    std::vector<double> spare;
+    sph::renumberParticles(s, order, spare);
+    list.build(s.x.data(), s.y.data(), n, s.lost.data(), 0, radius, skin, dam.domain);
+    ASSERT_GT(list.grid().rows(), 20);
+    sph::ParticleSet moved = s;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> move(-0.25 * skin, 0.25 * skin);
+    for (std::size_t i = 0; i < n; ++i) {
+        moved.x[i] += move(rng);
+        moved.y[i] += move(rng);
+    }
+    for (const sph::ParticleSet* state : {&s, &moved}) {
+        const std::string what = state == &s ? "just built" : "moved";
+        const sph::Rates portable = pairRates(sph::PairLoop::Portable, *state, cfg, list);
+        for (const sph::PairLoop loop : {sph::PairLoop::Avx2, sph::PairLoop::Avx512}) {
+            if (!canRun(loop))
+                continue;
+            for (const bool rings : {false, true})
+                for (const int t : {1, 2, 3, 4}) {
+                    sph::chooseRecordRings(rings ? std::optional<std::size_t>(0) : std::nullopt);
+                    omp_set_num_threads(t);
+                    const sph::Rates r = pairRates(loop, *state, cfg, list);
+                    const std::string how =
+                        what + ", loop " + std::to_string(static_cast<int>(loop)) +
+                        (rings ? ", rings, " : ", one array, ") + std::to_string(t) + " threads";
+                    expectSameBits(r.ax, portable.ax, how + ", ax");
+                    expectSameBits(r.ay, portable.ay, how + ", ay");
+                    expectSameBits(r.drho, portable.drho, how + ", drho");
+                }
+        }
+    }
 }
 
 TEST(PairLoops, SameBitsOnEveryListLength) {
