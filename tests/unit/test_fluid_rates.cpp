@@ -19,7 +19,8 @@
 //   to 2 (n + 3) u M. That is some 1e-14 of M, where a missing, doubled or wrong-signed pair
 //   term is of the order of M / n: it fails when the loop leaves out or repeats a pair, adds
 //   j's term with the wrong sign or to the wrong particle, or drops a term at a lane or list end.
-// - threads: 1 and 3 threads give the same bits (the loop's row phases fix every sum's order).
+// - threads: 1 to 4 threads give the same bits (the loop's row phases fix every sum's order),
+//   with the intrinsics loops' records in one array and in each thread's ring.
 #include "fluid_pairs.hpp"
 #include "sph/case_settings.hpp"
 #include "sph/kernel.hpp"
