@@ -100,8 +100,7 @@ for name, rows in (("dam break", shown(real["benchmarks"])), ("dam break, refine
               f"{b['builds/step']:.3g} | {b['share_fluid_forces']:.0%} | {b['share_neighbours']:.0%} | {peak} |")
 print()
 # The scale target (docs/PERFORMANCE.md, "The real run at scale"): the cost per particle-step at 1 M
-# against 12 k (dx = 0.005) grows by at
-# most 10 %, for each thread count both points ran on.
+# against 12 k (dx = 0.005) grows by at most 10 %, for each thread count both points ran on.
 small = {args(b)["threads"]: b for b in shown(real["benchmarks"]) if args(b).get("dx_um") == "5000"}
 large = {args(b)["threads"]: b for b in shown(scale) if args(b).get("k") == "5"}
 for threads in sorted(set(small) & set(large), key=int):
@@ -109,7 +108,8 @@ for threads in sorted(set(small) & set(large), key=int):
     ns_large = large[threads]["real_time"] * 1e6 / large[threads]["particles"]
     print(f"Scale on {threads} thread{'s' if threads != '1' else ''}: {ns_small:.1f} ns a particle-step at "
           f"{small[threads]['particles']:.0f} particles, {ns_large:.1f} at {large[threads]['particles']:.0f}: "
-          f"{ns_large / ns_small - 1:+.0%} (the target: at most +10 %)")
+          f"{100 * (ns_large / ns_small - 1):+.1f} % (the target: at most +10 %; one run each, "
+          f"so compare interleaved rounds before quoting it)")
 print()
 n = run["n_fluid"] + run["n_boundary"]
 solver = sum(run["solver_seconds"].values())
