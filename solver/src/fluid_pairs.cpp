@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -296,8 +295,11 @@ struct alignas(64) PairRecord {
 /// again in a scratch of its own.
 class RecordRing {
 public:
-    /// Sized for `grid`'s rows (allocating only when it grows).
-    void prepare(const NeighbourGrid& grid) {
+    /// A ring's size for a grid: C - 1 and S.
+    struct Size {
+        std::uint32_t mask, two;
+    };
+    static Size sizeFor(const NeighbourGrid& grid) {
         const int rows = grid.rows();
         std::uint32_t three = 1, two = 1;
         for (int r = 0; r < rows; ++r) {
@@ -305,9 +307,13 @@ public:
             three = std::max(three, grid.rowBegin(std::min(r + 3, rows)) - b);
             two = std::max(two, grid.rowBegin(std::min(r + 2, rows)) - b);
         }
-        mask_ = std::bit_ceil(three) - 1;
-        if (slots_.size() < mask_ + 1 + two)
-            slots_.resize(mask_ + 1 + two);
+        return {std::bit_ceil(three) - 1, two};
+    }
+    /// Sized `size` (allocating only when it grows).
+    void prepare(Size size) {
+        mask_ = size.mask;
+        if (slots_.size() < mask_ + 1 + size.two)
+            slots_.resize(mask_ + 1 + size.two);
     }
     /// Where the records of places begin .. begin + S - 1 are.
     PairRecord* at(std::uint32_t begin) { return slots_.data() + (begin & mask_); }
@@ -336,10 +342,11 @@ struct alignas(32) RecordSums {
     double ax, ay, div, diff;
 };
 
-/// Where a row's loop finds a list entry j's record, rec[at(j)], and its sums, acc[at(j) -
-/// base] (the sums of the two rows of cells a row's pairs add to, from the first one's first
-/// particle on): at(j) is j's place in the grid's order, rank[j], or j itself when the two
-/// rows' particles are stored in the grid's order (kIdentity).
+/// Where a row's loop finds a list entry j's record, rec[at(j) - base], and its sums,
+/// acc[at(j) - base] (the records and sums of the two rows of cells a row's pairs read and add
+/// to, from the first one's first particle on): at(j) is j's place in the grid's order,
+/// rank[j], or j itself when the two rows' particles are stored in the grid's order
+/// (kIdentity).
 template <bool kIdentity> struct Places {
     const std::uint32_t* rank;
     std::uint32_t base;
@@ -998,6 +1005,7 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     const bool in_rings = grid.sorted().size() >= g_ring_min_particles;
     if (!in_rings)
         whole.resize(grid.sorted().size());
+    const RecordRing::Size ring_size = in_rings ? RecordRing::sizeFor(grid) : RecordRing::Size{};
     thread_local RecordRing ring;
     thread_local std::vector<PairRecord> edge_records;
     // Row r's task in `phase` on places [begin, end) (rows r and r + 1; r's end at `mid`),
@@ -1049,7 +1057,7 @@ void fluidInteractionsRecords(const ParticleSet& s, const SolverConfig& cfg, con
     EvenRowsDone done(shares.rows());
     detail::team(true, [&](std::size_t t, std::size_t nt) {
         if (in_rings)
-            ring.prepare(grid);
+            ring.prepare(ring_size);
         ownRows(shares, done, t, nt, [&](int phase, int r, bool edge) {
             const std::uint32_t begin = grid.rowBegin(r), mid = grid.rowBegin(r + 1);
             const std::uint32_t end = grid.rowBegin(std::min(r + 2, rows));
