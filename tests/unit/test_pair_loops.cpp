@@ -136,6 +136,35 @@ bool canRun(sph::PairLoop loop) {
     return sph::choosePairLoop(loop);
 }
 
+/// `s` with its fluid particles moved by up to 0.25 of the skin in each coordinate (random, from
+/// `seed`): within the list built at s's positions, with more pairs between the support and the
+/// list's reach.
+sph::ParticleSet movedWithinSkin(const sph::ParticleSet& s, const sph::SolverConfig& cfg,
+                                 unsigned seed) {
+    sph::ParticleSet moved = s;
+    std::mt19937 rng(seed);
+    const double skin = sph::kNeighbourSkin * cfg.h();
+    std::uniform_real_distribution<double> move(-0.25 * skin, 0.25 * skin);
+    for (std::size_t i = 0; i < moved.n_fluid; ++i) {
+        moved.x[i] += move(rng);
+        moved.y[i] += move(rng);
+    }
+    return moved;
+}
+
+/// `s` renumbered into the grid order of `list` (as a Simulation stores its particles after
+/// each build); the order (the new index k holds the particle that was at order[k]).
+std::vector<std::uint32_t> storeInGridOrder(sph::ParticleSet& s, sph::NeighbourList& list,
+                                            const sph::SolverConfig& cfg, const sph::Bounds& box) {
+    const double h = cfg.h();
+    std::vector<std::uint32_t> order;
+    list.gridOrder(s.x.data(), s.y.data(), s.n_fluid, s.lost.data(), 2.0 * h,
+                   sph::kNeighbourSkin * h, box, nullptr, order);
+    std::vector<double> spare;
+    sph::renumberParticles(s, order, spare);
+    return order;
+}
+
 } // namespace
 
 TEST(PairLoops, SameBitsOnTheDamBreak) {
@@ -158,14 +187,7 @@ TEST(PairLoops, SameBitsOnTheDamBreak) {
             EXPECT_GT(by_remainder[r], 10u) << "lists of length " << r << " mod 8";
     }
     // Moved without a rebuild: up to 0.35 of the skin from the build's positions.
-    sph::ParticleSet moved = s;
-    std::mt19937 rng(3);
-    const double skin = sph::kNeighbourSkin * dam.config.h();
-    std::uniform_real_distribution<double> move(-0.25 * skin, 0.25 * skin);
-    for (std::size_t i = 0; i < moved.n_fluid; ++i) {
-        moved.x[i] += move(rng);
-        moved.y[i] += move(rng);
-    }
+    const sph::ParticleSet moved = movedWithinSkin(s, dam.config, 3);
     for (const auto& [name, cfg] : variants(dam.config)) {
         compareLoops(s, cfg, dam.domain, x0, y0, name + ", just built");
         compareLoops(moved, cfg, dam.domain, x0, y0, name + ", moved");
@@ -189,13 +211,9 @@ TEST(PairLoops, SameBitsStoredInGridOrder) {
     sph::NeighbourList list;
     list.build(s.x.data(), s.y.data(), n, s.lost.data(), lost, radius, skin, dam.domain);
     const sph::Rates by_id = pairRates(sph::PairLoop::Avx2, s, cfg, list);
-    std::vector<std::uint32_t> order;
-    list.gridOrder(s.x.data(), s.y.data(), n, s.lost.data(), radius, skin, dam.domain, nullptr,
-                   order);
-    ASSERT_EQ(order.size(), n);
     sph::ParticleSet stored = s;
-    std::vector<double> spare;
-    sph::renumberParticles(stored, order, spare);
+    const std::vector<std::uint32_t> order = storeInGridOrder(stored, list, cfg, dam.domain);
+    ASSERT_EQ(order.size(), n);
     for (std::size_t k = n - lost; k < n; ++k)
         ASSERT_TRUE(stored.lost[k]) << "a lost particle is stored after the others";
     compareLoops(stored, cfg, dam.domain, stored.x, stored.y, "stored in grid order");
@@ -252,20 +270,10 @@ TEST(PairLoops, SameBitsWithRecordsInRings) {
         }
     } restore;
     sph::NeighbourList list;
-    std::vector<std::uint32_t> order;
-    list.gridOrder(s.x.data(), s.y.data(), n, s.lost.data(), radius, skin, dam.domain, nullptr,
-                   order);
-    std::vector<double> spare;
-    sph::renumberParticles(s, order, spare);
+    storeInGridOrder(s, list, cfg, dam.domain);
     list.build(s.x.data(), s.y.data(), n, s.lost.data(), 0, radius, skin, dam.domain);
     ASSERT_GT(list.grid().rows(), 20);
-    sph::ParticleSet moved = s;
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<double> move(-0.25 * skin, 0.25 * skin);
-    for (std::size_t i = 0; i < n; ++i) {
-        moved.x[i] += move(rng);
-        moved.y[i] += move(rng);
-    }
+    sph::ParticleSet moved = movedWithinSkin(s, cfg, 5);
     for (const sph::ParticleSet* state : {&s, &moved}) {
         const std::string what = state == &s ? "just built" : "moved";
         const sph::Rates portable = pairRates(sph::PairLoop::Portable, *state, cfg, list);
